@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.18)
+project(sphdrop VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPHDROP_TESTS "Build the Catch2 test suite" ON)
+option(SPHDROP_BENCH "Build the benchmarks in bench/" ON)
+option(SPHDROP_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(SPHDROP_NATIVE "Tune for the build machine (-march=native); OFF gives a portable x86-64-v2 build" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+# Compile options shared by every sphdrop target (an INTERFACE target, not global flags).
+add_library(sphdrop_options INTERFACE)
+target_compile_options(sphdrop_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  $<$<BOOL:${SPHDROP_WERROR}>:-Werror>)
+# -O3 for the Release engine; -march: x86-64-v2 (SSE4.2, any x86 of the last decade) by default
+# so the binary and the container run anywhere, native on request for benchmarks.
+if(SPHDROP_NATIVE)
+  target_compile_options(sphdrop_options INTERFACE $<$<CONFIG:Release>:-O3 -march=native>)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_options(sphdrop_options INTERFACE $<$<CONFIG:Release>:-O3 -march=x86-64-v2>)
+else()
+  target_compile_options(sphdrop_options INTERFACE $<$<CONFIG:Release>:-O3>)
+endif()
+target_include_directories(sphdrop_options INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sphdrop_options INTERFACE SPHDROP_VERSION="${PROJECT_VERSION}"
+  SPHDROP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_subdirectory(core)
+add_subdirectory(render)
+add_subdirectory(jobs)
+add_subdirectory(server)
+add_subdirectory(app)
+
+if(SPHDROP_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SPHDROP_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,11 @@
+add_library(sphdrop_core
+  config/schema.cpp
+  config/run_config.cpp
+  eos/van_der_waals.cpp
+  neighbors/neighbor_list.cpp
+  io/vtp.cpp
+  simulation.cpp
+)
+target_link_libraries(sphdrop_core PUBLIC sphdrop_options Eigen3::Eigen nlohmann_json::nlohmann_json
+  OpenMP::OpenMP_CXX Threads::Threads)
+add_library(sphdrop::core ALIAS sphdrop_core)

@@ -1,0 +1,75 @@
+#include "core/config/run_config.h"
+
+namespace sphdrop {
+
+RunConfig RunConfig::from_json(const config::json& input) {
+  RunConfig c;
+  c.normalised = config::normalise(input);
+  const auto& j = c.normalised;
+  auto& ph = c.physics;
+  ph.dimension = j["dimension"];
+  const auto& f = j["fluid"];
+  ph.a = f["a"];
+  ph.b = f["b"];
+  ph.k_B = f["k_B"];
+  ph.dof = f["dof"];
+  ph.shear_viscosity = f["shear_viscosity"];
+  ph.bulk_viscosity = f["bulk_viscosity"];
+  ph.conductivity = f["conductivity"];
+
+  const auto& in = j["initial"];
+  c.initial.lattice = in["lattice"].get<std::vector<int>>();
+  c.initial.spacing = in["spacing"];
+  c.initial.mass = in["mass"];
+  c.initial.temperature = in["temperature"];
+  if (!in["from_checkpoint"].is_null()) c.initial.from_checkpoint = in["from_checkpoint"];
+  if (!in["from_job"].is_null()) c.initial.from_job = in["from_job"];
+  c.initial.aspect_ratio = in["aspect_ratio"];
+  c.initial.deformation = in["deformation"] == "incremental" ? DeformationMethod::Incremental
+                                                              : DeformationMethod::Instant;
+  c.initial.deformation_increments = in["deformation_increments"];
+  c.initial.deformation_relax_steps = in["deformation_relax_steps"];
+
+  const auto& k = j["kernel"];
+  ph.h0 = k["dilation"].get<double>() * c.initial.spacing;
+  ph.adke_k = k["adke"]["k"];
+  ph.adke_eps = k["adke"]["sensitivity"];
+  ph.adke_inverted = k["adke"]["sign"] == "inverted";
+  ph.cohesion_range = k["cohesion_range"];
+  ph.neighbor_skin = k["neighbor_skin"].get<double>() * c.initial.spacing;
+  ph.energy_form =
+      j["physics"]["energy_form"] == "asymmetric" ? EnergyForm::Asymmetric : EnergyForm::Symmetric;
+  ph.dt = j["time"]["dt"];
+  ph.integrator =
+      j["time"]["integrator"] == "midpoint" ? Integrator::Midpoint : Integrator::KickDriftKick;
+  c.steps = j["time"]["steps"];
+
+  const auto& o = j["output"];
+  c.output.energy_every = o["energy_every"];
+  c.output.snapshot_every = o["snapshot_every"];
+  c.output.frame_every = o["frame_every"];
+  c.output.checkpoint_every = o["checkpoint_every"];
+  c.output.keep_checkpoints = o["keep_checkpoints"];
+  c.output.frames = o["frames"];
+  const auto& fr = o["frame"];
+  auto& fo = c.output.frame;
+  fo.width = fr["width"];
+  fo.height = fr["height"];
+  fo.style = fr["style"];
+  fo.color_by = fr["color_by"];
+  fo.colormap = fr["colormap"];
+  if (fr["limits"].is_array()) fo.limits = std::array<double, 2>{fr["limits"][0], fr["limits"][1]};
+  if (fr["view"].is_array())
+    fo.view = std::array<double, 4>{fr["view"][0], fr["view"][1], fr["view"][2], fr["view"][3]};
+  fo.particle_radius = fr["particle_radius"];
+  if (fo.particle_radius <= 0) fo.particle_radius = 0.4 * c.initial.spacing;
+  return c;
+}
+
+long RunConfig::particle_count() const {
+  long n = 1;
+  for (int side : initial.lattice) n *= side;
+  return n;
+}
+
+}  // namespace sphdrop

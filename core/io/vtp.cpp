@@ -1,0 +1,180 @@
+#include "core/io/vtp.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+namespace sphdrop::io {
+
+namespace {
+
+void write_values(std::ostream& os, const std::vector<double>& v, bool integer) {
+  char buf[40];
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (integer)
+      std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v[i]));
+    else
+      std::snprintf(buf, sizeof buf, "%.17g", v[i]);
+    os << buf << ((i + 1) % 6 == 0 ? '\n' : ' ');
+  }
+  os << '\n';
+}
+
+std::string attribute(const std::string& tag, const std::string& name) {
+  std::smatch m;
+  std::regex re(name + "=\"([^\"]*)\"");
+  if (std::regex_search(tag, m, re)) return m[1];
+  return "";
+}
+
+void atomic_write(const std::filesystem::path& path, const std::string& text) {
+  auto tmp = path;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw std::runtime_error(path.string() + ": cannot write");
+    out << text;
+    if (!out.flush()) throw std::runtime_error(path.string() + ": write failed (disk full?)");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+void write_vtp(const std::filesystem::path& path, const Snapshot& s) {
+  const size_t n = s.points.size() / 3;
+  std::ostringstream os;
+  os << "<?xml version=\"1.0\"?>\n"
+     << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+        "header_type=\"UInt64\">\n<PolyData>\n<FieldData>\n"
+     << "<DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", s.time);
+  os << buf << "</DataArray>\n"
+     << "<DataArray type=\"Int64\" Name=\"step\" NumberOfTuples=\"1\" format=\"ascii\">" << s.step
+     << "</DataArray>\n"
+     << "<DataArray type=\"Int64\" Name=\"dimension\" NumberOfTuples=\"1\" format=\"ascii\">"
+     << s.dimension << "</DataArray>\n</FieldData>\n"
+     << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n << "\">\n<PointData>\n";
+  for (const auto& a : s.arrays) {
+    os << "<DataArray type=\"" << (a.integer ? "Int64" : "Float64") << "\" Name=\"" << a.name
+       << "\" NumberOfComponents=\"" << a.components << "\" format=\"ascii\">\n";
+    write_values(os, a.values, a.integer);
+    os << "</DataArray>\n";
+  }
+  os << "</PointData>\n<Points>\n"
+     << "<DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  write_values(os, s.points, false);
+  os << "</DataArray>\n</Points>\n<Verts>\n"
+     << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (size_t i = 0; i < n; ++i) os << i << ((i + 1) % 12 == 0 ? '\n' : ' ');
+  os << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (size_t i = 0; i < n; ++i) os << i + 1 << ((i + 1) % 12 == 0 ? '\n' : ' ');
+  os << "\n</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  atomic_write(path, os.str());
+}
+
+Snapshot read_vtp(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path.string() + ": cannot open snapshot");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  Snapshot s;
+  bool in_points = false, in_verts = false;
+  size_t pos = 0;
+  while ((pos = text.find('<', pos)) != std::string::npos) {
+    const size_t close = text.find('>', pos);
+    if (close == std::string::npos) break;
+    const std::string tag = text.substr(pos, close - pos + 1);
+    pos = close + 1;
+    if (tag.rfind("<Points", 0) == 0) in_points = true;
+    if (tag.rfind("</Points", 0) == 0) in_points = false;
+    if (tag.rfind("<Verts", 0) == 0) in_verts = true;
+    if (tag.rfind("</Verts", 0) == 0) in_verts = false;
+    if (tag.rfind("<DataArray", 0) != 0) continue;
+    const size_t end = text.find("</DataArray>", pos);
+    if (end == std::string::npos) throw std::runtime_error(path.string() + ": truncated file");
+    std::istringstream body(text.substr(pos, end - pos));
+    std::vector<double> values;
+    for (double v; body >> v;) values.push_back(v);
+    pos = end;
+    const std::string name = attribute(tag, "Name");
+    if (in_verts) continue;
+    if (name == "TIME" && !values.empty()) s.time = values[0];
+    else if (name == "step" && !values.empty()) s.step = static_cast<long>(values[0]);
+    else if (name == "dimension" && !values.empty()) s.dimension = static_cast<int>(values[0]);
+    else if (in_points) s.points = std::move(values);
+    else {
+      PointArray a;
+      a.name = name;
+      const std::string comps = attribute(tag, "NumberOfComponents");
+      a.components = comps.empty() ? 1 : std::stoi(comps);
+      a.integer = attribute(tag, "type") == "Int64";
+      a.values = std::move(values);
+      s.arrays.push_back(std::move(a));
+    }
+  }
+  const size_t n = s.points.size() / 3;
+  if (s.points.size() % 3 != 0) throw std::runtime_error(path.string() + ": bad Points array");
+  for (const auto& a : s.arrays)
+    if (a.values.size() != n * static_cast<size_t>(a.components))
+      throw std::runtime_error(path.string() + ": array " + a.name + " has the wrong length");
+  return s;
+}
+
+FrameData to_frame(const Snapshot& s) {
+  FrameData f;
+  f.step = s.step;
+  f.time = s.time;
+  f.dimension = s.dimension;
+  const size_t n = s.points.size() / 3;
+  f.x.resize(n);
+  f.y.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    f.x[i] = s.points[3 * i];
+    f.y[i] = s.points[3 * i + 1];
+  }
+  for (const auto& a : s.arrays) {
+    if (a.components == 1) {
+      f.fields[a.name] = a.values;
+    } else if (a.name == "velocity" && a.components == 3) {
+      std::vector<double> speed(n);
+      for (size_t i = 0; i < n; ++i)
+        speed[i] = std::sqrt(a.values[3 * i] * a.values[3 * i] +
+                             a.values[3 * i + 1] * a.values[3 * i + 1] +
+                             a.values[3 * i + 2] * a.values[3 * i + 2]);
+      f.fields["speed"] = std::move(speed);
+    }
+  }
+  return f;
+}
+
+void write_pvd(const std::filesystem::path& path, const std::vector<PvdEntry>& entries) {
+  std::ostringstream os;
+  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  char buf[40];
+  for (const auto& e : entries) {
+    std::snprintf(buf, sizeof buf, "%.10g", e.time);
+    os << "<DataSet timestep=\"" << buf << "\" part=\"0\" file=\"" << e.file << "\"/>\n";
+  }
+  os << "</Collection>\n</VTKFile>\n";
+  atomic_write(path, os.str());
+}
+
+std::vector<PvdEntry> read_pvd(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path.string() + ": cannot open collection");
+  std::vector<PvdEntry> entries;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find("<DataSet") == std::string::npos) continue;
+    entries.push_back({std::stod(attribute(line, "timestep")), attribute(line, "file")});
+  }
+  return entries;
+}
+
+}  // namespace sphdrop::io

@@ -1,0 +1,46 @@
+// VTK XML PolyData (.vtp) particle snapshots and the .pvd collection that lists them, readable
+// by ParaView, VisIt, VTK, pyvista and meshio. ASCII encoding, full double precision.
+#pragma once
+
+#include "core/run/frame_data.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sphdrop::io {
+
+/// One point-data array: `components` values per point, interleaved.
+struct PointArray {
+  std::string name;
+  int components = 1;
+  std::vector<double> values;
+  bool integer = false;  // written as Int64 (ids)
+};
+
+struct Snapshot {
+  long step = 0;
+  double time = 0.0;
+  int dimension = 2;
+  std::vector<double> points;  // 3 per particle (z = 0 in 2-D)
+  std::vector<PointArray> arrays;
+};
+
+/// Writes atomically (temporary file, then rename).
+void write_vtp(const std::filesystem::path& path, const Snapshot& snapshot);
+
+/// Reads a file written by write_vtp. Throws std::runtime_error naming the file on bad input.
+Snapshot read_vtp(const std::filesystem::path& path);
+
+/// Converts a snapshot to what a renderer needs: (x, y) and the scalar fields; a 3-component
+/// `velocity` array becomes the scalar field `speed`.
+FrameData to_frame(const Snapshot& snapshot);
+
+struct PvdEntry {
+  double time;
+  std::string file;  // relative to the .pvd
+};
+void write_pvd(const std::filesystem::path& path, const std::vector<PvdEntry>& entries);
+std::vector<PvdEntry> read_pvd(const std::filesystem::path& path);
+
+}  // namespace sphdrop::io

@@ -1,0 +1,150 @@
+#include "core/neighbors/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+
+namespace sphdrop {
+
+namespace {
+
+std::uint32_t bucket_hash(const long long* cell, int dim, std::uint32_t mask) {
+  std::uint64_t hsh = 1469598103934665603ull;
+  for (int d = 0; d < dim; ++d) {
+    hsh ^= static_cast<std::uint64_t>(cell[d]) * 0x9E3779B97F4A7C15ull;
+    hsh = (hsh << 29) | (hsh >> 35);
+    hsh *= 0xBF58476D1CE4E5B9ull;
+  }
+  return static_cast<std::uint32_t>(hsh >> 20) & mask;
+}
+
+double pair_reach(double ha, double hb, double h0, double c) {
+  return std::max(h0, 0.5 * c * (ha + hb));
+}
+
+}  // namespace
+
+template <int D>
+void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>& h, double h0,
+                            double c, double skin) {
+  const std::size_t n = x.size();
+  c_ = c;
+  skin_ = skin;
+  ++builds_;
+  x_build_ = x;
+  h_build_ = h;
+  double h_max = 0.0;
+  for (double hv : h) h_max = std::max(h_max, hv);
+  const double cell = std::max(h0, c * h_max) + skin;
+  const double inv_cell = 1.0 / cell;
+
+  std::uint32_t table = 16;
+  while (table < 2 * n) table <<= 1;
+  const std::uint32_t mask = table - 1;
+  bucket_of_.resize(n);
+  bucket_start_.assign(table + 1, 0);
+  sorted_.resize(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    long long cc[D];
+    for (int d = 0; d < D; ++d) cc[d] = static_cast<long long>(std::floor(x[a][d] * inv_cell));
+    bucket_of_[a] = bucket_hash(cc, D, mask);
+    ++bucket_start_[bucket_of_[a] + 1];
+  }
+  for (std::uint32_t b = 0; b < table; ++b) bucket_start_[b + 1] += bucket_start_[b];
+  {
+    std::vector<std::uint32_t>& fill = counts_;
+    fill.assign(bucket_start_.begin(), bucket_start_.end() - 1);
+    for (std::size_t a = 0; a < n; ++a) sorted_[fill[bucket_of_[a]]++] = static_cast<std::uint32_t>(a);
+  }
+
+  const int max_threads = omp_get_max_threads();
+  thread_indices_.resize(max_threads);
+  offsets_.assign(n + 1, 0);
+  int threads = 1;
+  constexpr int stencil = D == 2 ? 9 : 27;
+#pragma omp parallel num_threads(max_threads)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+#pragma omp single
+    threads = nt;
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    auto& out = thread_indices_[t];
+    out.clear();
+    std::uint32_t buckets[stencil];
+    for (std::size_t a = lo; a < hi; ++a) {
+      long long base[D];
+      for (int d = 0; d < D; ++d) base[d] = static_cast<long long>(std::floor(x[a][d] * inv_cell));
+      int nb = 0;
+      for (int s = 0; s < stencil; ++s) {
+        long long cc[D];
+        int rem = s;
+        for (int d = 0; d < D; ++d) {
+          cc[d] = base[d] + (rem % 3) - 1;
+          rem /= 3;
+        }
+        const std::uint32_t bk = bucket_hash(cc, D, mask);
+        if (std::find(buckets, buckets + nb, bk) == buckets + nb) buckets[nb++] = bk;
+      }
+      const std::size_t first = out.size();
+      for (int k = 0; k < nb; ++k) {
+        for (std::uint32_t i = bucket_start_[buckets[k]]; i < bucket_start_[buckets[k] + 1]; ++i) {
+          const std::uint32_t b = sorted_[i];
+          if (b == a) continue;
+          const double reach = pair_reach(h[a], h[b], h0, c) + skin;
+          if ((x[a] - x[b]).squaredNorm() < reach * reach) out.push_back(b);
+        }
+      }
+      std::sort(out.begin() + first, out.end());
+      offsets_[a + 1] = out.size() - first;
+    }
+  }
+  for (std::size_t a = 0; a < n; ++a) offsets_[a + 1] += offsets_[a];
+  indices_.resize(offsets_[n]);
+  for (int t = 0; t < threads; ++t) {
+    const std::size_t lo = n * t / threads;
+    std::copy(thread_indices_[t].begin(), thread_indices_[t].end(),
+              indices_.begin() + offsets_[lo]);
+  }
+}
+
+template <int D>
+bool NeighborList<D>::still_valid(const std::vector<Vec>& x, const std::vector<double>* h) const {
+  if (x_build_.size() != x.size()) return false;
+  const double limit = 0.5 * skin_;
+  const std::size_t n = x.size();
+  int bad = 0;
+#pragma omp parallel for reduction(| : bad) schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    double used = (x[a] - x_build_[a]).norm();
+    if (h) used += 0.5 * c_ * std::max(0.0, (*h)[a] - h_build_[a]);
+    if (!(used < limit)) bad |= 1;
+  }
+  return !bad;
+}
+
+template <int D>
+std::vector<std::vector<std::uint32_t>> brute_force_neighbors(
+    const std::vector<Eigen::Matrix<double, D, 1>>& x, const std::vector<double>& h, double h0,
+    double c, double skin) {
+  std::vector<std::vector<std::uint32_t>> out(x.size());
+  for (std::size_t a = 0; a < x.size(); ++a)
+    for (std::size_t b = 0; b < x.size(); ++b) {
+      if (a == b) continue;
+      const double reach = pair_reach(h[a], h[b], h0, c) + skin;
+      if ((x[a] - x[b]).squaredNorm() < reach * reach)
+        out[a].push_back(static_cast<std::uint32_t>(b));
+    }
+  return out;
+}
+
+template class NeighborList<2>;
+template class NeighborList<3>;
+template std::vector<std::vector<std::uint32_t>> brute_force_neighbors<2>(
+    const std::vector<Eigen::Matrix<double, 2, 1>>&, const std::vector<double>&, double, double,
+    double);
+template std::vector<std::vector<std::uint32_t>> brute_force_neighbors<3>(
+    const std::vector<Eigen::Matrix<double, 3, 1>>&, const std::vector<double>&, double, double,
+    double);
+
+}  // namespace sphdrop

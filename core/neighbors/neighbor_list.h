@@ -1,0 +1,57 @@
+// Verlet neighbour lists built with a hashed cell grid, for pair ranges that differ per pair.
+//
+// The pair (a, b) needs to be visited while r_ab < R_ab = max(h0, c (h_a + h_b)/2): the pilot
+// kernel h0, and the cohesive kernel H_ab = c h_ab, which is the longest range in use (c >= 1).
+// The list holds every b with r_ab < R_ab + skin at build time. It stays complete while every
+// particle satisfies |x_a - x_a^build| + (c/2) max(0, h_a - h_a^build) < skin/2, since then
+// r_now < R_now implies r_build < R_build + skin. Each particle's neighbours are sorted by index,
+// so every pair sum runs in the same order whenever the list was built: results do not depend
+// on the rebuild schedule (checkpoint/resume is bit-identical) nor on the thread count.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace sphdrop {
+
+template <int D>
+class NeighborList {
+ public:
+  using Vec = Eigen::Matrix<double, D, 1>;
+
+  /// Builds the list for positions x and smoothing lengths h.
+  void build(const std::vector<Vec>& x, const std::vector<double>& h, double h0, double c,
+             double skin);
+
+  /// True when the list built earlier still contains every pair within range (see above);
+  /// pass h = nullptr to check the displacement alone (valid for the pilot kernel h0).
+  bool still_valid(const std::vector<Vec>& x, const std::vector<double>* h) const;
+
+  const std::uint32_t* begin(std::size_t a) const { return indices_.data() + offsets_[a]; }
+  const std::uint32_t* end(std::size_t a) const { return indices_.data() + offsets_[a + 1]; }
+  std::size_t pair_count() const { return indices_.size(); }
+  long builds() const { return builds_; }
+  bool empty() const { return offsets_.empty(); }
+
+ private:
+  std::vector<std::uint64_t> offsets_;
+  std::vector<std::uint32_t> indices_;
+  std::vector<Vec> x_build_;
+  std::vector<double> h_build_;
+  double c_ = 2.0, skin_ = 0.0;
+  long builds_ = 0;
+  // scratch for the hashed grid (kept to avoid reallocation)
+  std::vector<std::uint32_t> bucket_of_, bucket_start_, sorted_;
+  std::vector<std::vector<std::uint32_t>> thread_indices_;
+  std::vector<std::uint32_t> counts_;
+};
+
+/// The O(N^2) reference: every b != a with r_ab < max(h0, c (h_a + h_b)/2) + skin, sorted.
+template <int D>
+std::vector<std::vector<std::uint32_t>> brute_force_neighbors(
+    const std::vector<Eigen::Matrix<double, D, 1>>& x, const std::vector<double>& h, double h0,
+    double c, double skin);
+
+}  // namespace sphdrop

@@ -1,0 +1,97 @@
+// One SPH run of a van der Waals fluid with adaptive kernels (Sigalotti, Daza & Donoso,
+// Condens. Matter Phys. 9 (2006) 359; equations reconstructed in docs/physics.md). All per-run
+// state lives here: several simulations can run side by side in one process.
+//
+// Each right-hand-side evaluation does, in order: pilot density with h0; ADKE smoothing lengths;
+// neighbour-list check (rebuild if needed); SPH and cohesive densities; temperature and
+// pressure; velocity and temperature gradients; stress and heat flux; accelerations and dU/dt.
+#pragma once
+
+#include "core/config/run_config.h"
+#include "core/eos/van_der_waals.h"
+#include "core/neighbors/neighbor_list.h"
+#include "core/particles.h"
+#include "core/physics/adke.h"
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace sphdrop {
+
+/// A numerical blow-up: which particle, at which step, and why.
+class NumericalFailure : public std::runtime_error {
+ public:
+  NumericalFailure(long step, long long particle_id, const std::string& reason);
+  long step;
+  long long particle_id;
+  std::string reason;
+};
+
+template <int D>
+class Simulation {
+ public:
+  using Vec = typename Particles<D>::Vec;
+  using Mat = typename Particles<D>::Mat;
+
+  Simulation(const PhysicsParams& params, Particles<D> particles, double time = 0.0,
+             long step = 0);
+
+  /// Sets U_a = (xi/2) k T0 - a rho_bar_a with rho_bar from the first evaluation, then
+  /// evaluates the rates (paper sec. 3.1 initial state).
+  void set_uniform_temperature(double T0);
+  /// Keeps each particle's T: U_a = (xi/2) k T_a - a rho_bar_a at the current positions (C15).
+  void set_temperatures(const std::vector<double>& T);
+  /// Evaluates densities and rates at the current state (after positions were changed).
+  void refresh();
+
+  /// Advances one time step. Throws NumericalFailure on a blow-up.
+  void step();
+
+  const Particles<D>& particles() const { return p_; }
+  Particles<D>& mutable_particles() { return p_; }
+  const PhysicsParams& params() const { return params_; }
+  const VanDerWaals& eos() const { return eos_; }
+  double time() const { return time_; }
+  long step_count() const { return step_; }
+  void set_clock(double time, long step) { time_ = time, step_ = step; }
+  double geometric_mean_pilot() const { return g_; }
+  long neighbor_builds() const { return list_.builds(); }
+  std::size_t neighbor_pairs() const { return list_.pair_count(); }
+  /// Pair evaluations of the last right-hand side (pairs within h_ab and within H_ab).
+  std::size_t pairs_within_h() const { return pairs_h_; }
+  std::size_t pairs_within_H() const { return pairs_H_; }
+
+  /// The first problem in the current state (non-finite values, negative T, rho >= 1/b,
+  /// collapsed h), as a NumericalFailure ready to throw; empty when healthy.
+  std::optional<NumericalFailure> check_health() const;
+
+ private:
+  void evaluate(const std::vector<Vec>& v, const std::vector<double>& U);
+  void compute_densities();
+  void compute_thermo(const std::vector<double>& U);
+  void compute_gradients(const std::vector<Vec>& v);
+  void compute_rates(const std::vector<Vec>& v);
+  void step_kick_drift_kick();
+  void step_midpoint();
+
+  PhysicsParams params_;
+  VanDerWaals eos_;
+  AdaptiveKernel adke_;
+  Particles<D> p_;
+  NeighborList<D> list_;
+  double time_ = 0.0;
+  long step_ = 0;
+  double g_ = 1.0;
+  std::size_t pairs_h_ = 0, pairs_H_ = 0;
+  std::optional<NumericalFailure> eval_failure_;
+  // scratch, allocated once
+  std::vector<Vec> v_pred_, x_start_, v_start_;
+  std::vector<double> U_pred_, U_start_, log_pilot_;
+  std::vector<unsigned char> bad_density_;
+};
+
+extern template class Simulation<2>;
+extern template class Simulation<3>;
+
+}  // namespace sphdrop

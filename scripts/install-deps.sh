@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs sphdrop's build and runtime dependencies from Debian bookworm's archive.
+# Idempotent: exits quietly when everything is present. Needs root (or sudo) only to install.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git curl ca-certificates
+  libeigen3-dev libosmesa6-dev libpng-dev nlohmann-json3-dev libcpp-httplib-dev
+  catch2 libsqlite3-dev libfreetype-dev fonts-dejavu-core
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""
+if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

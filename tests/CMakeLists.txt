@@ -1,0 +1,26 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(sphdrop_catch_main OBJECT catch_main.cpp)
+target_link_libraries(sphdrop_catch_main PUBLIC Catch2::Catch2)
+
+# sphdrop_add_test(NAME SOURCES... LIBS lib...): one executable per test file, registered in CTest
+# per test case so that failures are reported by name.
+function(sphdrop_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:sphdrop_catch_main>)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 ${T_LIBS})
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${T_LABELS}"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+
+add_subdirectory(core)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/jobs/CMakeLists.txt)
+  add_subdirectory(jobs)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/server/CMakeLists.txt)
+  add_subdirectory(server)
+endif()

@@ -4,6 +4,11 @@ add_library(sphdrop_core
   eos/van_der_waals.cpp
   neighbors/neighbor_list.cpp
   io/vtp.cpp
+  io/checkpoint.cpp
+  io/energy_log.cpp
+  diagnostics.cpp
+  scenarios.cpp
+  run/run_driver.cpp
   simulation.cpp
 )
 target_link_libraries(sphdrop_core PUBLIC sphdrop_options Eigen3::Eigen nlohmann_json::nlohmann_json

@@ -1,0 +1,38 @@
+// Global diagnostics of a run: energies, momentum, centre of mass, shape (inertia tensor about
+// the centre of mass), equivalent radius and the ranges of T, rho and h.
+//   E_kin = sum m |v|^2 / 2,  E_th = sum m (xi/2) k T,  E_co = -a sum m rho_bar,
+//   E_tot = sum m (|v|^2/2 + U) = E_kin + E_th + E_co.
+//   I = sum m (x - x_c)(x - x_c)^T;  a/b = sqrt(lambda_max / lambda_min);
+//   D = (I_yy - I_xx)/(I_yy + I_xx);  A = sqrt((I_xx - I_yy)^2 + 4 I_xy^2)/(I_xx + I_yy);
+//   R_eq = sqrt(2 <r^2>) in 2-D (uniform disc), sqrt(5/3 <r^2>) in 3-D (uniform ball).
+#pragma once
+
+#include "core/simulation.h"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace sphdrop {
+
+struct Diagnostics {
+  long step = 0;
+  double time = 0;
+  double e_kinetic = 0, e_thermal = 0, e_cohesive = 0, e_total = 0;
+  std::array<double, 3> momentum{}, com{};
+  double aspect_ratio = 1, deformation = 0, anisotropy = 0, radius = 0;
+  double t_mean = 0, t_min = 0, t_max = 0;
+  double rho_mean = 0, rho_max = 0;
+  double h_min = 0, h_max = 0, h_mean = 0;
+  std::array<double, 9> inertia{};  // row-major 3x3 (z entries 0 in 2-D)
+};
+
+template <int D>
+Diagnostics measure(const Simulation<D>& sim);
+
+/// The energy.csv column names, in order (the row also ends with wall_s).
+const std::vector<std::string>& diagnostic_columns();
+/// Values in the order of diagnostic_columns(), without wall_s.
+std::vector<double> diagnostic_values(const Diagnostics& d);
+
+}  // namespace sphdrop

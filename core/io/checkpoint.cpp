@@ -1,0 +1,166 @@
+#include "core/io/checkpoint.h"
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+#include <unistd.h>
+#include <vector>
+
+namespace sphdrop {
+
+namespace {
+
+constexpr char kMagic[12] = {'S', 'P', 'H', 'D', 'R', 'O', 'P', 'C', 'K', 'P', 'T', '\0'};
+constexpr std::uint32_t kVersion = 1;
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+class Writer {
+ public:
+  template <class T>
+  void put(const T& v) {
+    buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  void put_bytes(const void* data, std::size_t n) { buf_.append(static_cast<const char*>(data), n); }
+  std::string& bytes() { return buf_; }
+
+ private:
+  std::string buf_;
+};
+
+class Reader {
+ public:
+  Reader(std::string bytes, std::string name) : buf_(std::move(bytes)), name_(std::move(name)) {}
+  template <class T>
+  T get() {
+    T v;
+    take(&v, sizeof(T));
+    return v;
+  }
+  void take(void* out, std::size_t n) {
+    if (pos_ + n > buf_.size()) fail("truncated");
+    std::memcpy(out, buf_.data() + pos_, n);
+    pos_ += n;
+  }
+  [[noreturn]] void fail(const std::string& why) const {
+    throw std::runtime_error(name_ + ": not a usable sphdrop checkpoint (" + why + ")");
+  }
+  std::size_t pos() const { return pos_; }
+  const std::string& bytes() const { return buf_; }
+
+ private:
+  std::string buf_;
+  std::string name_;
+  std::size_t pos_ = 0;
+};
+
+Reader open_checked(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot open checkpoint");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Reader r(std::move(bytes), path.string());
+  if (r.bytes().size() < sizeof(kMagic) + 8) r.fail("file too short");
+  if (std::memcmp(r.bytes().data(), kMagic, sizeof(kMagic)) != 0) r.fail("bad magic");
+  const std::string body = r.bytes().substr(0, r.bytes().size() - 8);
+  std::uint64_t stored;
+  std::memcpy(&stored, r.bytes().data() + body.size(), 8);
+  if (fnv1a(body) != stored) r.fail("checksum mismatch");
+  char magic[sizeof(kMagic)];
+  r.take(magic, sizeof(magic));
+  if (r.get<std::uint32_t>() != kVersion) r.fail("unsupported version");
+  return r;
+}
+
+}  // namespace
+
+template <int D>
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint<D>& c) {
+  const auto& p = c.particles;
+  const std::uint64_t n = p.size();
+  Writer w;
+  w.put_bytes(kMagic, sizeof(kMagic));
+  w.put(kVersion);
+  w.put(static_cast<std::int32_t>(D));
+  w.put(n);
+  w.put(static_cast<std::int64_t>(c.step));
+  w.put(c.time);
+  w.put(c.initial_energy);
+  w.put(static_cast<std::uint64_t>(c.config_json.size()));
+  w.put_bytes(c.config_json.data(), c.config_json.size());
+  auto put_vecs = [&](const auto& vs) {
+    for (const auto& v : vs) w.put_bytes(v.data(), sizeof(double) * D);
+  };
+  put_vecs(p.x);
+  put_vecs(p.v);
+  w.put_bytes(p.U.data(), sizeof(double) * n);
+  w.put_bytes(p.m.data(), sizeof(double) * n);
+  w.put_bytes(p.id.data(), sizeof(std::int64_t) * n);
+  put_vecs(p.acc);
+  w.put_bytes(p.dUdt.data(), sizeof(double) * n);
+  w.put(fnv1a(w.bytes()));
+
+  auto tmp = path;
+  tmp += ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error(path.string() + ": cannot write checkpoint");
+  const bool ok = std::fwrite(w.bytes().data(), 1, w.bytes().size(), f) == w.bytes().size() &&
+                  std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
+  std::fclose(f);
+  if (!ok) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error(path.string() + ": writing the checkpoint failed (disk full?)");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+template <int D>
+Checkpoint<D> read_checkpoint(const std::filesystem::path& path) {
+  Reader r = open_checked(path);
+  const int dim = r.get<std::int32_t>();
+  if (dim != D)
+    r.fail("it holds a " + std::to_string(dim) + "-D state, expected " + std::to_string(D) + "-D");
+  const std::uint64_t n = r.get<std::uint64_t>();
+  if (n == 0 || n > (1ull << 31)) r.fail("bad particle count");
+  Checkpoint<D> c;
+  c.step = r.get<std::int64_t>();
+  c.time = r.get<double>();
+  c.initial_energy = r.get<double>();
+  const std::uint64_t len = r.get<std::uint64_t>();
+  if (len > r.bytes().size()) r.fail("bad configuration length");
+  c.config_json.resize(len);
+  r.take(c.config_json.data(), len);
+  auto& p = c.particles;
+  p.resize(n);
+  auto get_vecs = [&](auto& vs) {
+    for (auto& v : vs) r.take(v.data(), sizeof(double) * D);
+  };
+  get_vecs(p.x);
+  get_vecs(p.v);
+  r.take(p.U.data(), sizeof(double) * n);
+  r.take(p.m.data(), sizeof(double) * n);
+  r.take(p.id.data(), sizeof(std::int64_t) * n);
+  get_vecs(p.acc);
+  r.take(p.dUdt.data(), sizeof(double) * n);
+  if (r.pos() + 8 != r.bytes().size()) r.fail("unexpected trailing bytes");
+  return c;
+}
+
+int checkpoint_dimension(const std::filesystem::path& path) {
+  Reader r = open_checked(path);
+  return r.get<std::int32_t>();
+}
+
+template void write_checkpoint<2>(const std::filesystem::path&, const Checkpoint<2>&);
+template void write_checkpoint<3>(const std::filesystem::path&, const Checkpoint<3>&);
+template Checkpoint<2> read_checkpoint<2>(const std::filesystem::path&);
+template Checkpoint<3> read_checkpoint<3>(const std::filesystem::path&);
+
+}  // namespace sphdrop

@@ -1,0 +1,428 @@
+#include "core/run/run_driver.h"
+
+#include "core/diagnostics.h"
+#include "core/io/checkpoint.h"
+#include "core/io/energy_log.h"
+#include "core/io/vtp.h"
+#include "core/scenarios.h"
+#include "core/simulation.h"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <new>
+
+namespace sphdrop {
+
+const char* to_string(FailureKind kind) {
+  switch (kind) {
+    case FailureKind::Input: return "input";
+    case FailureKind::Numerical: return "numerical";
+    case FailureKind::Resource: return "resource";
+    case FailureKind::Timeout: return "timeout";
+    case FailureKind::Internal: return "internal";
+  }
+  return "internal";
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+/// A failure that carries its kind up to run_simulation.
+struct RunFailure : std::runtime_error {
+  RunFailure(FailureKind k, const std::string& what) : std::runtime_error(what), kind(k) {}
+  FailureKind kind;
+};
+
+template <int D>
+io::Snapshot make_snapshot(const Simulation<D>& sim) {
+  const auto& p = sim.particles();
+  const std::size_t n = p.size();
+  io::Snapshot s;
+  s.step = sim.step_count();
+  s.time = sim.time();
+  s.dimension = D;
+  s.points.assign(3 * n, 0.0);
+  auto vec3 = [&](const std::string& name, const auto& vs) {
+    io::PointArray a{name, 3, std::vector<double>(3 * n, 0.0), false};
+    for (std::size_t i = 0; i < n; ++i)
+      for (int d = 0; d < D; ++d) a.values[3 * i + d] = vs[i][d];
+    s.arrays.push_back(std::move(a));
+  };
+  auto scalar = [&](const std::string& name, const std::vector<double>& v) {
+    s.arrays.push_back({name, 1, v, false});
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < D; ++d) s.points[3 * i + d] = p.x[i][d];
+  scalar("density", p.rho);
+  scalar("pilot_density", p.rho_pilot);
+  scalar("cohesive_density", p.rho_bar);
+  scalar("smoothing_length", p.h);
+  vec3("velocity", p.v);
+  scalar("temperature", p.T);
+  scalar("internal_energy", p.U);
+  scalar("pressure", p.p);
+  scalar("mass", p.m);
+  std::vector<double> ids(p.id.begin(), p.id.end());
+  s.arrays.push_back({"id", 1, std::move(ids), true});
+  return s;
+}
+
+template <int D>
+FrameData make_frame(const Simulation<D>& sim) {
+  const auto& p = sim.particles();
+  const std::size_t n = p.size();
+  FrameData f;
+  f.step = sim.step_count();
+  f.time = sim.time();
+  f.dimension = D;
+  f.x.resize(n);
+  f.y.resize(n);
+  std::vector<double> speed(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    f.x[i] = p.x[i][0];
+    f.y[i] = p.x[i][1];
+    speed[i] = p.v[i].norm();
+  }
+  f.fields["density"] = p.rho;
+  f.fields["temperature"] = p.T;
+  f.fields["smoothing_length"] = p.h;
+  f.fields["speed"] = std::move(speed);
+  f.fields["pressure"] = p.p;
+  f.fields["cohesive_density"] = p.rho_bar;
+  f.fields["pilot_density"] = p.rho_pilot;
+  f.fields["mass"] = p.m;
+  return f;
+}
+
+void write_text_atomic(const fs::path& path, const std::string& text) {
+  auto tmp = path;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out.flush()) throw RunFailure(FailureKind::Resource, path.string() + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+template <int D>
+class Runner {
+ public:
+  Runner(const RunConfig& config, fs::path out, const RunHooks& hooks)
+      : cfg_(config), out_(std::move(out)), hooks_(hooks) {}
+
+  RunResult run() {
+    start_ = Clock::now();
+    fs::create_directories(out_ / "particles");
+    const fs::path ckpt = out_ / "checkpoint.bin";
+    const bool resuming = hooks_.resume && fs::exists(ckpt);
+    if (resuming)
+      resume_from(ckpt);
+    else
+      start_fresh();
+    write_run_json("running", nullptr);
+    log_ = std::make_unique<io::EnergyLog>(out_ / "energy.csv",
+                                           resuming ? sim_->step_count() : -1);
+    if (!resuming) {
+      record_diagnostics();
+      write_snapshot();
+      write_frame();
+    }
+    const long first_step = sim_->step_count();
+    RunResult result;
+    try {
+      while (sim_->step_count() < cfg_.steps) {
+        if (hooks_.should_stop && hooks_.should_stop()) {
+          write_checkpoint_now();
+          result.status = RunStatus::Stopped;
+          result.message = "stopped at step " + std::to_string(sim_->step_count());
+          break;
+        }
+        sim_->step();
+        after_step();
+      }
+    } catch (const NumericalFailure& e) {
+      write_snapshot();  // the state that failed, for inspection
+      throw RunFailure(FailureKind::Numerical, e.what());
+    }
+    if (result.status == RunStatus::Completed) finish_outputs();
+    result.steps_done = sim_->step_count();
+    result.time = sim_->time();
+    result.wall_seconds = seconds();
+    if (result.status == RunStatus::Completed) {
+      const Diagnostics d = measure(*sim_);
+      const double rate = (sim_->step_count() - first_step) * double(sim_->particles().size()) /
+                          std::max(result.wall_seconds, 1e-9);
+      char line[512];
+      std::snprintf(line, sizeof line,
+                    "completed %ld steps (t = %.3f) of %zu particles in %.1f s (%.3g "
+                    "particle-steps/s); E drift %.2e, a/b %.3f, R %.3f, T %.4f",
+                    result.steps_done, result.time, sim_->particles().size(),
+                    result.wall_seconds, rate, relative_drift(d), d.aspect_ratio, d.radius,
+                    d.t_mean);
+      result.message = line;
+      write_run_json("successful", &result);
+    } else {
+      write_run_json("stopped", &result);
+    }
+    return result;
+  }
+
+ private:
+  double seconds() const {
+    return std::chrono::duration<double>(Clock::now() - start_).count();
+  }
+
+  double relative_drift(const Diagnostics& d) const {
+    return std::fabs(d.e_total - e0_) / std::max(std::fabs(e0_), 1e-300);
+  }
+
+  void start_fresh() {
+    if (cfg_.initial.from_checkpoint) {
+      const fs::path src = *cfg_.initial.from_checkpoint;
+      Checkpoint<D> c;
+      try {
+        c = read_checkpoint<D>(src);
+      } catch (const std::exception& e) {
+        throw RunFailure(FailureKind::Input, std::string("initial.from_checkpoint: ") + e.what());
+      }
+      Particles<D> p = std::move(c.particles);
+      sim_ = std::make_unique<Simulation<D>>(cfg_.physics, std::move(p));
+      sim_->refresh();
+      if (cfg_.initial.aspect_ratio > 1.0) deform();
+    } else {
+      sim_ = std::make_unique<Simulation<D>>(cfg_.physics, make_lattice<D>(cfg_.initial));
+      sim_->set_uniform_temperature(cfg_.initial.temperature);
+      if (cfg_.initial.aspect_ratio > 1.0) deform();
+    }
+    sim_->set_clock(0.0, 0);
+    e0_ = measure(*sim_).e_total;
+  }
+
+  /// Eq. 16 about the centre of mass, v = 0, each particle keeps its temperature (C15).
+  void deform() {
+    const double s_total = elongation_factor(cfg_.initial.aspect_ratio);
+    const bool incremental = cfg_.initial.deformation == DeformationMethod::Incremental;
+    const int increments = incremental ? cfg_.initial.deformation_increments : 1;
+    const double s_step = std::pow(s_total, 1.0 / increments);
+    for (int k = 0; k < increments; ++k) {
+      const std::vector<double> T = sim_->particles().T;
+      move_to_rest_frame(sim_->mutable_particles());
+      stretch(sim_->mutable_particles(), s_step);
+      sim_->set_temperatures(T);
+      if (!incremental) break;
+      for (int i = 0; i < cfg_.initial.deformation_relax_steps; ++i) sim_->step();
+    }
+    if (incremental) {
+      const std::vector<double> T = sim_->particles().T;
+      move_to_rest_frame(sim_->mutable_particles());
+      sim_->set_temperatures(T);
+    }
+  }
+
+  void resume_from(const fs::path& ckpt) {
+    Checkpoint<D> c = read_checkpoint<D>(ckpt);
+    e0_ = c.initial_energy;
+    sim_ = std::make_unique<Simulation<D>>(cfg_.physics, std::move(c.particles), c.time, c.step);
+    // densities and T for diagnostics; the stored rates are kept (refresh recomputes them
+    // from v and U, and only the stored ones continue the run bit-identically)
+    const auto acc = sim_->particles().acc;
+    const auto dUdt = sim_->particles().dUdt;
+    sim_->refresh();
+    if (cfg_.physics.integrator == Integrator::KickDriftKick) {
+      sim_->mutable_particles().acc = acc;
+      sim_->mutable_particles().dUdt = dUdt;
+    }
+    if (fs::exists(out_ / "particles.pvd")) {
+      for (const auto& e : io::read_pvd(out_ / "particles.pvd"))
+        if (e.time <= c.time + 1e-12) pvd_.push_back(e);
+    }
+  }
+
+  void after_step() {
+    const long s = sim_->step_count();
+    const bool last = s == cfg_.steps;
+    const auto& o = cfg_.output;
+    if (s % o.energy_every == 0 || last) record_diagnostics();
+    if ((o.snapshot_every > 0 && s % o.snapshot_every == 0) || last) write_snapshot();
+    if ((o.frame_every > 0 && s % o.frame_every == 0) || last) write_frame();
+    if ((o.checkpoint_every > 0 && s % o.checkpoint_every == 0) || last) write_checkpoint_now();
+  }
+
+  void record_diagnostics() {
+    const Diagnostics d = measure(*sim_);
+    log_->write(d, seconds());
+    if (hooks_.on_progress) {
+      Progress pr;
+      pr.step = d.step;
+      pr.total_steps = cfg_.steps;
+      pr.time = d.time;
+      pr.t_end = cfg_.steps * cfg_.physics.dt;
+      pr.e_kinetic = d.e_kinetic;
+      pr.e_thermal = d.e_thermal;
+      pr.e_cohesive = d.e_cohesive;
+      pr.e_total = d.e_total;
+      pr.energy_rel_drift = relative_drift(d);
+      pr.particles = static_cast<long>(sim_->particles().size());
+      pr.wall_seconds = seconds();
+      const long done = d.step - steps_at_start();
+      pr.steps_per_second = pr.wall_seconds > 0 ? done / pr.wall_seconds : 0;
+      hooks_.on_progress(pr);
+    }
+  }
+
+  long steps_at_start() {
+    if (first_step_ < 0) first_step_ = sim_->step_count();
+    return first_step_;
+  }
+
+  void write_snapshot() {
+    const long s = sim_->step_count();
+    if (s == last_snapshot_) return;
+    last_snapshot_ = s;
+    char name[64];
+    std::snprintf(name, sizeof name, "particles/particles_%08ld.vtp", s);
+    io::write_vtp(out_ / name, make_snapshot(*sim_));
+    pvd_.push_back({sim_->time(), name});
+    io::write_pvd(out_ / "particles.pvd", pvd_);
+  }
+
+  void write_frame() {
+    if (!hooks_.frames || !cfg_.output.frames) return;
+    const long s = sim_->step_count();
+    if (s == last_frame_) return;
+    last_frame_ = s;
+    hooks_.frames->frame(make_frame(*sim_), out_);
+  }
+
+  void write_checkpoint_now() {
+    Checkpoint<D> c;
+    c.particles = sim_->particles();
+    c.step = sim_->step_count();
+    c.time = sim_->time();
+    c.initial_energy = e0_;
+    c.config_json = cfg_.normalised.dump();
+    write_checkpoint(out_ / "checkpoint.bin", c);
+    if (cfg_.output.keep_checkpoints) {
+      char name[64];
+      std::snprintf(name, sizeof name, "checkpoint_%08ld.bin", c.step);
+      fs::copy_file(out_ / "checkpoint.bin", out_ / name, fs::copy_options::overwrite_existing);
+    }
+  }
+
+  void finish_outputs() {
+    write_snapshot();
+    write_frame();
+    if (hooks_.frames && cfg_.output.frames) hooks_.frames->finish(out_);
+  }
+
+  void write_run_json(const std::string& status, const RunResult* result) {
+    config::json j;
+    j["program"] = "sphdrop";
+    j["version"] = SPHDROP_VERSION;
+    j["status"] = status;
+    j["config"] = cfg_.normalised;
+    j["definitions"] = {
+        {"e_kinetic", "sum m |v|^2 / 2"},
+        {"e_thermal", "sum m (dof/2) k_B T"},
+        {"e_cohesive", "-a sum m rho_bar (rho_bar: density with the cohesive kernel H = c h)"},
+        {"e_total", "e_kinetic + e_thermal + e_cohesive = sum m (|v|^2/2 + U)"},
+        {"aspect_ratio", "sqrt(lambda_max/lambda_min) of the inertia tensor about the centre of mass"},
+        {"deformation", "(I_yy - I_xx)/(I_yy + I_xx)"},
+        {"radius", "equivalent radius sqrt(2<r^2>) (2-D), sqrt(5<r^2>/3) (3-D)"}};
+    if (sim_) {
+      const Diagnostics d = measure(*sim_);
+      j["summary"] = {{"particles", sim_->particles().size()},
+                      {"step", d.step},
+                      {"time", d.time},
+                      {"e_total_initial", e0_},
+                      {"e_total", d.e_total},
+                      {"energy_rel_drift", relative_drift(d)},
+                      {"aspect_ratio", d.aspect_ratio},
+                      {"radius", d.radius},
+                      {"t_mean", d.t_mean},
+                      {"rho_max", d.rho_max},
+                      {"h_min", d.h_min},
+                      {"h_max", d.h_max},
+                      {"neighbor_builds", sim_->neighbor_builds()}};
+    }
+    if (result) {
+      j["summary"]["wall_seconds"] = result->wall_seconds;
+      j["summary"]["message"] = result->message;
+    }
+    write_text_atomic(out_ / "run.json", j.dump(2) + "\n");
+  }
+
+  const RunConfig& cfg_;
+  fs::path out_;
+  const RunHooks& hooks_;
+  std::unique_ptr<Simulation<D>> sim_;
+  std::unique_ptr<io::EnergyLog> log_;
+  std::vector<io::PvdEntry> pvd_;
+  Clock::time_point start_;
+  double e0_ = 0.0;
+  long last_snapshot_ = -1, last_frame_ = -1, first_step_ = -1;
+};
+
+}  // namespace
+
+RunResult run_simulation(const RunConfig& config, const fs::path& out_dir, const RunHooks& hooks) {
+  const int saved_threads = omp_get_max_threads();
+  if (hooks.threads > 0) omp_set_num_threads(hooks.threads);
+  RunResult result;
+  const auto t0 = Clock::now();
+  try {
+    if (config.physics.dimension == 3)
+      result = Runner<3>(config, out_dir, hooks).run();
+    else
+      result = Runner<2>(config, out_dir, hooks).run();
+  } catch (const RunFailure& e) {
+    result.status = RunStatus::Failed;
+    result.failure_kind = e.kind;
+    result.message = e.what();
+  } catch (const NumericalFailure& e) {
+    result.status = RunStatus::Failed;
+    result.failure_kind = FailureKind::Numerical;
+    result.message = e.what();
+  } catch (const config::ConfigError& e) {
+    result.status = RunStatus::Failed;
+    result.failure_kind = FailureKind::Input;
+    result.message = e.what();
+  } catch (const std::bad_alloc&) {
+    result.status = RunStatus::Failed;
+    result.failure_kind = FailureKind::Resource;
+    result.message = "out of memory";
+  } catch (const fs::filesystem_error& e) {
+    result.status = RunStatus::Failed;
+    result.failure_kind = FailureKind::Resource;
+    result.message = e.what();
+  } catch (const std::exception& e) {
+    result.status = RunStatus::Failed;
+    result.failure_kind = FailureKind::Internal;
+    result.message = e.what();
+  }
+  if (result.status == RunStatus::Failed) {
+    result.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    try {
+      config::json j = {{"program", "sphdrop"}, {"version", SPHDROP_VERSION},
+                        {"status", "failed"}, {"config", config.normalised},
+                        {"failure", {{"kind", to_string(result.failure_kind)},
+                                     {"reason", result.message}}}};
+      fs::create_directories(out_dir);
+      write_text_atomic(out_dir / "run.json", j.dump(2) + "\n");
+    } catch (...) {
+      // the failure itself is reported through the result
+    }
+  }
+  if (hooks.threads > 0) omp_set_num_threads(saved_threads);
+  return result;
+}
+
+}  // namespace sphdrop

@@ -1,0 +1,111 @@
+// The run driver end to end: outputs, failures as results, presets.
+#include "core/config/run_config.h"
+#include "core/io/vtp.h"
+#include "core/run/run_driver.h"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace sphdrop;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("sphdrop-test-" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+config::json small_config(int steps) {
+  return {{"initial", {{"lattice", {10, 10}}}},
+          {"kernel", {{"adke", {{"k", 0.9}, {"sensitivity", 0.6}}}}},
+          {"time", {{"steps", steps}}},
+          {"output",
+           {{"energy_every", 10}, {"snapshot_every", 50}, {"frame_every", 0},
+            {"checkpoint_every", 50}}}};
+}
+
+std::vector<std::string> lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a run writes run.json, energy.csv, snapshots and a checkpoint", "[run]") {
+  const fs::path dir = fresh_dir("outputs");
+  const RunResult r = run_simulation(RunConfig::from_json(small_config(100)), dir, {});
+  REQUIRE(r.status == RunStatus::Completed);
+  CHECK(r.steps_done == 100);
+  CHECK(fs::exists(dir / "checkpoint.bin"));
+  const auto csv = lines(dir / "energy.csv");
+  REQUIRE(csv.size() == 1 + 11);  // header + steps 0, 10, ..., 100
+  CHECK(csv[0].rfind("step,time,e_kinetic,e_thermal,e_cohesive,e_total,momentum_x,momentum_y", 0) == 0);
+  const auto pvd = io::read_pvd(dir / "particles.pvd");
+  REQUIRE(pvd.size() == 3);  // steps 0, 50, 100
+  CHECK(pvd.back().time == Approx(0.5));
+  const io::Snapshot s = io::read_vtp(dir / pvd.back().file);
+  CHECK(s.step == 100);
+  CHECK(s.points.size() == 3 * 100);
+  std::vector<std::string> names;
+  for (const auto& a : s.arrays) names.push_back(a.name);
+  for (const char* want : {"density", "pilot_density", "cohesive_density", "smoothing_length",
+                           "velocity", "temperature", "internal_energy", "pressure", "mass", "id"})
+    CHECK(std::find(names.begin(), names.end(), want) != names.end());
+  const auto run = config::read_json_file((dir / "run.json").string());
+  CHECK(run["status"] == "successful");
+  CHECK(run["config"]["time"]["steps"] == 100);
+  CHECK(run["summary"]["step"] == 100);
+}
+
+TEST_CASE("a blow-up ends the run as failed/numerical, not a crash", "[run]") {
+  auto cfg = small_config(200);
+  cfg["time"]["dt"] = 2.0;
+  const fs::path dir = fresh_dir("blowup");
+  const RunResult r = run_simulation(RunConfig::from_json(cfg), dir, {});
+  CHECK(r.status == RunStatus::Failed);
+  CHECK(r.failure_kind == FailureKind::Numerical);
+  CHECK(r.message.find("particle") != std::string::npos);
+  CHECK(config::read_json_file((dir / "run.json").string())["failure"]["kind"] == "numerical");
+}
+
+TEST_CASE("a missing checkpoint is an input failure naming the key", "[run]") {
+  auto cfg = small_config(10);
+  cfg["initial"]["from_checkpoint"] = "/nonexistent/checkpoint.bin";
+  const RunResult r = run_simulation(RunConfig::from_json(cfg), fresh_dir("nockpt"), {});
+  CHECK(r.status == RunStatus::Failed);
+  CHECK(r.failure_kind == FailureKind::Input);
+  CHECK(r.message.find("initial.from_checkpoint") != std::string::npos);
+}
+
+TEST_CASE("should_stop stops the run and leaves a resumable checkpoint", "[run]") {
+  const fs::path dir = fresh_dir("stop");
+  RunHooks hooks;
+  long calls = 0;
+  hooks.should_stop = [&] { return ++calls > 30; };
+  const RunResult r = run_simulation(RunConfig::from_json(small_config(100)), dir, hooks);
+  CHECK(r.status == RunStatus::Stopped);
+  CHECK(r.steps_done == 30);
+  RunHooks resume;
+  resume.resume = true;
+  const RunResult r2 = run_simulation(RunConfig::from_json(small_config(100)), dir, resume);
+  CHECK(r2.status == RunStatus::Completed);
+  CHECK(r2.steps_done == 100);
+  CHECK(lines(dir / "energy.csv").size() == 1 + 11);  // no duplicated rows after the resume
+}
+
+TEST_CASE("every shipped preset is a valid configuration", "[run][presets]") {
+  int found = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(SPHDROP_SOURCE_DIR) / "examples")) {
+    if (entry.path().extension() != ".json") continue;
+    CAPTURE(entry.path().string());
+    CHECK_NOTHROW(RunConfig::from_json(config::read_json_file(entry.path().string())));
+    ++found;
+  }
+  CHECK(found >= 6);
+}

@@ -5,6 +5,8 @@
 #include "core/physics/heat_conduction.h"
 #include "core/physics/viscous_stress.h"
 
+#include <omp.h>
+
 #include <cmath>
 #include <sstream>
 
@@ -39,21 +41,17 @@ Simulation<D>::Simulation(const PhysicsParams& params, Particles<D> particles, d
 // ---- right-hand side -------------------------------------------------------------------
 
 template <int D>
-void Simulation<D>::compute_densities() {
+void Simulation<D>::compute_pilot_and_smoothing_lengths() {
   using Kernel = LucyKernel<D>;
   const std::size_t n = p_.size();
   const double h0 = params_.h0, h0_sq = h0 * h0, inv_h0 = 1.0 / h0;
-  const double c = params_.cohesion_range;
   const auto& x = p_.x;
   const auto& m = p_.m;
-
   if (list_.empty() || !list_.still_valid(x, nullptr))
-    list_.build(x, p_.h, h0, c, params_.neighbor_skin);
-
-  // pilot density with the fixed kernel h0 (self term included)
+    list_.build(x, p_.h, h0, params_.cohesion_range, params_.neighbor_skin);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    double sum = m[a] * Kernel::value_inv(0.0, inv_h0);
+    double sum = m[a] * Kernel::value_inv(0.0, inv_h0);  // self term
     for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
       const double r2 = (x[a] - x[*it]).squaredNorm();
       if (r2 < h0_sq) sum += m[*it] * Kernel::value_inv(std::sqrt(r2), inv_h0);
@@ -67,31 +65,71 @@ void Simulation<D>::compute_densities() {
   g_ = std::exp(log_sum / static_cast<double>(n));
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) p_.h[a] = adke_.smoothing_length(p_.rho_pilot[a], g_);
+  if (!list_.still_valid(x, &p_.h))
+    list_.build(x, p_.h, h0, params_.cohesion_range, params_.neighbor_skin);
+}
 
-  if (!list_.still_valid(x, &p_.h)) list_.build(x, p_.h, h0, c, params_.neighbor_skin);
-
-  // SPH density (range h_ab) and cohesive density (range H_ab = c h_ab)
+// One pass over the neighbour list for everything of range H_ab: the SPH density (h_ab), the
+// cohesive density, the cohesive force and its work (cohesion.h), and the short list of pairs
+// within h_ab for the gradient and stress passes.
+template <int D>
+void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v) {
+  using Kernel = LucyKernel<D>;
+  compute_pilot_and_smoothing_lengths();
+  const std::size_t n = p_.size();
+  const double c = params_.cohesion_range, a_vdw = eos_.a;
+  const auto& x = p_.x;
+  const auto& m = p_.m;
+  short_index_.resize(n);
+  short_factor_.resize(n);
+  short_count_.resize(n);
+  short_offset_.resize(n);
+  const int max_threads = omp_get_max_threads();
+  if (static_cast<int>(short_buffers_.size()) < max_threads) short_buffers_.resize(max_threads);
   std::size_t pairs_h = 0, pairs_H = 0;
-#pragma omp parallel for schedule(static) reduction(+ : pairs_h, pairs_H)
-  for (std::size_t a = 0; a < n; ++a) {
-    const double ha = p_.h[a];
-    double rho = m[a] * Kernel::value(0.0, ha);
-    double rho_bar = m[a] * Kernel::value(0.0, c * ha);
-    for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
-      const std::uint32_t b = *it;
-      const double hab = 0.5 * (ha + p_.h[b]), Hab = c * hab;
-      const double r2 = (x[a] - x[b]).squaredNorm();
-      if (r2 >= Hab * Hab) continue;
-      const double r = std::sqrt(r2);
-      rho_bar += m[b] * Kernel::value(r, Hab);
-      ++pairs_H;
-      if (r < hab) {
-        rho += m[b] * Kernel::value(r, hab);
+#pragma omp parallel num_threads(max_threads) reduction(+ : pairs_h, pairs_H)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    ShortPairs& buf = short_buffers_[t];
+    buf.index.clear();
+    buf.factor.clear();
+    for (std::size_t a = lo; a < hi; ++a) {
+      const double ha = p_.h[a];
+      double rho = m[a] * Kernel::value(0.0, ha);
+      double rho_bar = m[a] * Kernel::value(0.0, c * ha);
+      Vec acc = Vec::Zero();
+      double work = 0.0;
+      short_offset_[a] = buf.index.size();
+      for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
+        const std::uint32_t b = *it;
+        const double hab = 0.5 * (ha + p_.h[b]), Hab = c * hab;
+        const Vec dx = x[a] - x[b];
+        const double r2 = dx.squaredNorm();
+        if (r2 >= Hab * Hab) continue;
+        const double r = std::sqrt(r2), inv_H = 1.0 / Hab;
+        rho_bar += m[b] * Kernel::value_inv(r, inv_H);
+        const CohesivePair co = cohesive_pair(a_vdw, m[b], Kernel::gradient_factor_inv(r, inv_H));
+        acc += co.force_factor * dx;
+        work += co.work_factor * (v[b] - v[a]).dot(dx);
+        ++pairs_H;
+        if (r >= hab) continue;
+        const double inv_h = c * inv_H;
+        rho += m[b] * Kernel::value_inv(r, inv_h);
+        buf.index.push_back(b);
+        buf.factor.push_back(Kernel::gradient_factor_inv(r, inv_h));
         ++pairs_h;
       }
+      short_count_[a] = static_cast<std::uint32_t>(buf.index.size() - short_offset_[a]);
+      p_.rho[a] = rho;
+      p_.rho_bar[a] = rho_bar;
+      p_.acc[a] = acc;
+      p_.dUdt[a] = work;
     }
-    p_.rho[a] = rho;
-    p_.rho_bar[a] = rho_bar;
+    for (std::size_t a = lo; a < hi; ++a) {  // buffers no longer grow: pointers are stable
+      short_index_[a] = buf.index.data() + short_offset_[a];
+      short_factor_[a] = buf.factor.data() + short_offset_[a];
+    }
   }
   pairs_h_ = pairs_h;
   pairs_H_ = pairs_H;
@@ -119,22 +157,18 @@ void Simulation<D>::compute_thermo(const std::vector<double>& U) {
 
 template <int D>
 void Simulation<D>::compute_gradients(const std::vector<Vec>& v) {
-  using Kernel = LucyKernel<D>;
   const std::size_t n = p_.size();
   const auto& x = p_.x;
   const auto& m = p_.m;
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    const double ha = p_.h[a];
     Mat G = Mat::Zero();
     Vec gT = Vec::Zero();
-    for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
-      const std::uint32_t b = *it;
-      const double hab = 0.5 * (ha + p_.h[b]);
-      const Vec dx = x[a] - x[b];
-      const double r2 = dx.squaredNorm();
-      if (r2 >= hab * hab) continue;
-      const Vec grad_w = Kernel::gradient_factor(std::sqrt(r2), hab) * dx;
+    const std::uint32_t* idx = short_index_[a];
+    const double* F = short_factor_[a];
+    for (std::uint32_t k = 0; k < short_count_[a]; ++k) {
+      const std::uint32_t b = idx[k];
+      const Vec grad_w = F[k] * (x[a] - x[b]);
       G.noalias() += m[b] * (v[b] - v[a]) * grad_w.transpose();
       gT += m[b] * (p_.T[b] - p_.T[a]) * grad_w;
     }
@@ -149,35 +183,26 @@ void Simulation<D>::compute_gradients(const std::vector<Vec>& v) {
   }
 }
 
+// The short-range rates: momentum flux of the stress, its work, heat conduction. They add to
+// the cohesive acceleration and work left by compute_densities_and_cohesion.
 template <int D>
 void Simulation<D>::compute_rates(const std::vector<Vec>& v) {
-  using Kernel = LucyKernel<D>;
   const std::size_t n = p_.size();
   const auto& x = p_.x;
   const auto& m = p_.m;
-  const double c = params_.cohesion_range, a_vdw = eos_.a;
   const bool symmetric = params_.energy_form == EnergyForm::Symmetric;
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    const double ha = p_.h[a];
-    Vec acc = Vec::Zero();
-    double dU = 0.0;
-    for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
-      const std::uint32_t b = *it;
-      const double hab = 0.5 * (ha + p_.h[b]), Hab = c * hab;
-      const Vec dx = x[a] - x[b];
-      const double r2 = dx.squaredNorm();
-      if (r2 >= Hab * Hab) continue;
-      const double r = std::sqrt(r2);
-      const Vec v_ba = v[b] - v[a];
-      const CohesivePair co = cohesive_pair(a_vdw, m[b], Kernel::gradient_factor(r, Hab));
-      acc += co.force_factor * dx;
-      dU += co.work_factor * v_ba.dot(dx);
-      if (r >= hab) continue;
-      const Vec grad_w = Kernel::gradient_factor(r, hab) * dx;
+    Vec acc = p_.acc[a];
+    double dU = p_.dUdt[a];
+    const std::uint32_t* idx = short_index_[a];
+    const double* F = short_factor_[a];
+    for (std::uint32_t k = 0; k < short_count_[a]; ++k) {
+      const std::uint32_t b = idx[k];
+      const Vec grad_w = F[k] * (x[a] - x[b]);
       const Vec momentum_flux = (p_.stress_over_rho2[a] + p_.stress_over_rho2[b]) * grad_w;
       acc += m[b] * momentum_flux;
-      if (symmetric) dU += 0.5 * m[b] * v_ba.dot(momentum_flux);
+      if (symmetric) dU += 0.5 * m[b] * (v[b] - v[a]).dot(momentum_flux);
       dU -= m[b] * (p_.heat_over_rho2[a] + p_.heat_over_rho2[b]).dot(grad_w);
     }
     if (!symmetric)  // (S_a/rho_a^2) : sum_b m_b v_ba grad W = (S_a : G_a) / rho_a
@@ -189,7 +214,7 @@ void Simulation<D>::compute_rates(const std::vector<Vec>& v) {
 
 template <int D>
 void Simulation<D>::evaluate(const std::vector<Vec>& v, const std::vector<double>& U) {
-  compute_densities();
+  compute_densities_and_cohesion(v);
   compute_thermo(U);
   compute_gradients(v);
   compute_rates(v);

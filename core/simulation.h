@@ -68,7 +68,9 @@ class Simulation {
 
  private:
   void evaluate(const std::vector<Vec>& v, const std::vector<double>& U);
-  void compute_densities();
+  void compute_densities() { compute_densities_and_cohesion(p_.v); }
+  void compute_densities_and_cohesion(const std::vector<Vec>& v);
+  void compute_pilot_and_smoothing_lengths();
   void compute_thermo(const std::vector<double>& U);
   void compute_gradients(const std::vector<Vec>& v);
   void compute_rates(const std::vector<Vec>& v);
@@ -89,6 +91,17 @@ class Simulation {
   std::vector<Vec> v_pred_, x_start_, v_start_;
   std::vector<double> U_pred_, U_start_, log_pilot_;
   std::vector<unsigned char> bad_density_;
+  // pairs within h_ab found by the density pass, with their kernel gradient factor F(r, h_ab):
+  // per-thread buffers, addressed per particle (deterministic for any thread count)
+  struct ShortPairs {
+    std::vector<std::uint32_t> index;
+    std::vector<double> factor;
+  };
+  std::vector<ShortPairs> short_buffers_;
+  std::vector<const std::uint32_t*> short_index_;
+  std::vector<const double*> short_factor_;
+  std::vector<std::uint32_t> short_count_;
+  std::vector<std::size_t> short_offset_;
 };
 
 extern template class Simulation<2>;

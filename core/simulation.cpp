@@ -36,6 +36,7 @@ Simulation<D>::Simulation(const PhysicsParams& params, Particles<D> particles, d
   U_start_.resize(n);
   log_pilot_.resize(n);
   bad_density_.resize(n);
+  pair_sums_.resize(n * (D * D + D + 3));
 }
 
 // ---- right-hand side -------------------------------------------------------------------
@@ -49,15 +50,22 @@ void Simulation<D>::compute_pilot_and_smoothing_lengths() {
   const auto& m = p_.m;
   if (list_.empty() || !list_.still_valid(x, nullptr))
     list_.build(x, p_.h, h0, params_.cohesion_range, params_.neighbor_skin);
+  pairs_.accumulate(n, 1, pair_sums_.data(), [&](int t, int nt, double* out) {
+    const ThreadRange range(n, t, nt);
+    for (std::size_t a = range.lo; a < range.hi; ++a)
+      for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
+        const std::uint32_t b = *it;
+        const double r2 = (x[a] - x[b]).squaredNorm();
+        if (r2 >= h0_sq) continue;
+        const double w = Kernel::value_inv(std::sqrt(r2), inv_h0);
+        out[a] += m[b] * w;
+        out[b] += m[a] * w;
+      }
+  });
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    double sum = m[a] * Kernel::value_inv(0.0, inv_h0);  // self term
-    for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
-      const double r2 = (x[a] - x[*it]).squaredNorm();
-      if (r2 < h0_sq) sum += m[*it] * Kernel::value_inv(std::sqrt(r2), inv_h0);
-    }
-    p_.rho_pilot[a] = sum;
-    log_pilot_[a] = std::log(sum);
+    p_.rho_pilot[a] = m[a] * Kernel::value_inv(0.0, inv_h0) + pair_sums_[a];  // self term
+    log_pilot_[a] = std::log(p_.rho_pilot[a]);
   }
   // geometric mean over all particles: a serial sum, so the result never depends on threads
   double log_sum = 0.0;
@@ -69,9 +77,9 @@ void Simulation<D>::compute_pilot_and_smoothing_lengths() {
     list_.build(x, p_.h, h0, params_.cohesion_range, params_.neighbor_skin);
 }
 
-// One pass over the neighbour list for everything of range H_ab: the SPH density (h_ab), the
-// cohesive density, the cohesive force and its work (cohesion.h), and the short list of pairs
-// within h_ab for the gradient and stress passes.
+// One pass over the neighbour list for everything of range H_ab: the SPH density (range h_ab),
+// the cohesive density (H_ab), the cohesive force and its work (cohesion.h), and the list of
+// pairs within h_ab for the gradient and stress passes.
 template <int D>
 void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v) {
   using Kernel = LucyKernel<D>;
@@ -80,59 +88,62 @@ void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v) {
   const double c = params_.cohesion_range, a_vdw = eos_.a;
   const auto& x = p_.x;
   const auto& m = p_.m;
-  short_index_.resize(n);
-  short_factor_.resize(n);
-  short_count_.resize(n);
-  short_offset_.resize(n);
+  const auto& h = p_.h;
+  constexpr int W = D + 3;  // slots: rho, rho_bar, cohesive work, cohesive acceleration (D)
   const int max_threads = omp_get_max_threads();
-  if (static_cast<int>(short_buffers_.size()) < max_threads) short_buffers_.resize(max_threads);
-  std::size_t pairs_h = 0, pairs_H = 0;
-#pragma omp parallel num_threads(max_threads) reduction(+ : pairs_h, pairs_H)
-  {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    ShortPairs& buf = short_buffers_[t];
-    buf.index.clear();
-    buf.factor.clear();
-    for (std::size_t a = lo; a < hi; ++a) {
-      const double ha = p_.h[a];
-      double rho = m[a] * Kernel::value(0.0, ha);
-      double rho_bar = m[a] * Kernel::value(0.0, c * ha);
-      Vec acc = Vec::Zero();
-      double work = 0.0;
-      short_offset_[a] = buf.index.size();
+  if (static_cast<int>(short_pairs_.size()) < max_threads) short_pairs_.resize(max_threads);
+  std::size_t pairs_H = 0;
+  pairs_.accumulate(n, W, pair_sums_.data(), [&](int t, int nt, double* out) {
+    std::vector<ShortPair>& shorts = short_pairs_[t];
+    shorts.clear();
+    std::size_t within_H = 0;
+    const ThreadRange range(n, t, nt);
+    for (std::size_t a = range.lo; a < range.hi; ++a) {
+      double* oa = out + a * W;
       for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
         const std::uint32_t b = *it;
-        const double hab = 0.5 * (ha + p_.h[b]), Hab = c * hab;
+        const double hab = 0.5 * (h[a] + h[b]), Hab = c * hab;
         const Vec dx = x[a] - x[b];
         const double r2 = dx.squaredNorm();
         if (r2 >= Hab * Hab) continue;
+        ++within_H;
+        double* ob = out + b * W;
         const double r = std::sqrt(r2), inv_H = 1.0 / Hab;
-        rho_bar += m[b] * Kernel::value_inv(r, inv_H);
-        const CohesivePair co = cohesive_pair(a_vdw, m[b], Kernel::gradient_factor_inv(r, inv_H));
-        acc += co.force_factor * dx;
-        work += co.work_factor * (v[b] - v[a]).dot(dx);
-        ++pairs_H;
+        const double wH = Kernel::value_inv(r, inv_H), FH = Kernel::gradient_factor_inv(r, inv_H);
+        oa[1] += m[b] * wH;
+        ob[1] += m[a] * wH;
+        // cohesive force 2a m_b F_H dx on a and its reaction on b; work a m F_H v_ba.dx on both
+        const CohesivePair on_a = cohesive_pair(a_vdw, m[b], FH);
+        const CohesivePair on_b = cohesive_pair(a_vdw, m[a], FH);
+        const double v_dx = (v[b] - v[a]).dot(dx);
+        oa[2] += on_a.work_factor * v_dx;
+        ob[2] += on_b.work_factor * v_dx;
+        for (int d = 0; d < D; ++d) {
+          oa[3 + d] += on_a.force_factor * dx[d];
+          ob[3 + d] -= on_b.force_factor * dx[d];
+        }
         if (r >= hab) continue;
-        const double inv_h = c * inv_H;
-        rho += m[b] * Kernel::value_inv(r, inv_h);
-        buf.index.push_back(b);
-        buf.factor.push_back(Kernel::gradient_factor_inv(r, inv_h));
-        ++pairs_h;
+        const double inv_h = 1.0 / hab, w = Kernel::value_inv(r, inv_h);
+        oa[0] += m[b] * w;
+        ob[0] += m[a] * w;
+        shorts.push_back({static_cast<std::uint32_t>(a), b, Kernel::gradient_factor_inv(r, inv_h)});
       }
-      short_count_[a] = static_cast<std::uint32_t>(buf.index.size() - short_offset_[a]);
-      p_.rho[a] = rho;
-      p_.rho_bar[a] = rho_bar;
-      p_.acc[a] = acc;
-      p_.dUdt[a] = work;
     }
-    for (std::size_t a = lo; a < hi; ++a) {  // buffers no longer grow: pointers are stable
-      short_index_[a] = buf.index.data() + short_offset_[a];
-      short_factor_[a] = buf.factor.data() + short_offset_[a];
-    }
-  }
+#pragma omp atomic
+    pairs_H += within_H;
+  });
+  std::size_t pairs_h = 0;
+  for (int t = 0; t < max_threads; ++t) pairs_h += short_pairs_[t].size();
   pairs_h_ = pairs_h;
   pairs_H_ = pairs_H;
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    const double* s = pair_sums_.data() + a * W;
+    p_.rho[a] = m[a] * Kernel::value(0.0, h[a]) + s[0];  // self terms
+    p_.rho_bar[a] = m[a] * Kernel::value(0.0, c * h[a]) + s[1];
+    p_.dUdt[a] = s[2];
+    for (int d = 0; d < D; ++d) p_.acc[a][d] = s[3 + d];
+  }
 }
 
 template <int D>
@@ -160,21 +171,37 @@ void Simulation<D>::compute_gradients(const std::vector<Vec>& v) {
   const std::size_t n = p_.size();
   const auto& x = p_.x;
   const auto& m = p_.m;
+  const auto& T = p_.T;
+  constexpr int W = D * D + D;  // slots: G (row-major), grad T
+  pairs_.accumulate(n, W, pair_sums_.data(), [&](int t, int, double* out) {
+    for (const ShortPair& sp : short_pairs_[t]) {
+      const std::uint32_t a = sp.a, b = sp.b;
+      const Vec grad_w = sp.factor * (x[a] - x[b]);  // grad_a W_ab = -grad_b W_ba
+      const Vec v_ba = v[b] - v[a];
+      const double T_ba = T[b] - T[a];
+      double* oa = out + a * W;
+      double* ob = out + b * W;
+      for (int i = 0; i < D; ++i) {
+        for (int j = 0; j < D; ++j) {
+          const double X = v_ba[i] * grad_w[j];
+          oa[i * D + j] += m[b] * X;
+          ob[i * D + j] += m[a] * X;
+        }
+        oa[D * D + i] += m[b] * T_ba * grad_w[i];
+        ob[D * D + i] += m[a] * T_ba * grad_w[i];
+      }
+    }
+  });
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    Mat G = Mat::Zero();
-    Vec gT = Vec::Zero();
-    const std::uint32_t* idx = short_index_[a];
-    const double* F = short_factor_[a];
-    for (std::uint32_t k = 0; k < short_count_[a]; ++k) {
-      const std::uint32_t b = idx[k];
-      const Vec grad_w = F[k] * (x[a] - x[b]);
-      G.noalias() += m[b] * (v[b] - v[a]) * grad_w.transpose();
-      gT += m[b] * (p_.T[b] - p_.T[a]) * grad_w;
-    }
+    const double* s = pair_sums_.data() + a * W;
     const double inv_rho = 1.0 / p_.rho[a];
-    G *= inv_rho;
-    gT *= inv_rho;
+    Mat G;
+    Vec gT;
+    for (int i = 0; i < D; ++i) {
+      for (int j = 0; j < D; ++j) G(i, j) = s[i * D + j] * inv_rho;
+      gT[i] = s[D * D + i] * inv_rho;
+    }
     p_.grad_v[a] = G;
     p_.grad_T[a] = gT;
     const Mat S = newtonian_stress<D>(G, p_.p[a], params_.shear_viscosity, params_.bulk_viscosity);
@@ -183,32 +210,41 @@ void Simulation<D>::compute_gradients(const std::vector<Vec>& v) {
   }
 }
 
-// The short-range rates: momentum flux of the stress, its work, heat conduction. They add to
-// the cohesive acceleration and work left by compute_densities_and_cohesion.
+// The short-range rates: momentum flux of the stress, its work and heat conduction, added to
+// the cohesive acceleration and work of compute_densities_and_cohesion.
 template <int D>
 void Simulation<D>::compute_rates(const std::vector<Vec>& v) {
   const std::size_t n = p_.size();
   const auto& x = p_.x;
   const auto& m = p_.m;
   const bool symmetric = params_.energy_form == EnergyForm::Symmetric;
+  constexpr int W = D + 1;  // slots: acceleration (D), dU/dt
+  pairs_.accumulate(n, W, pair_sums_.data(), [&](int t, int, double* out) {
+    for (const ShortPair& sp : short_pairs_[t]) {
+      const std::uint32_t a = sp.a, b = sp.b;
+      const Vec grad_w = sp.factor * (x[a] - x[b]);
+      // (S_a/rho_a^2 + S_b/rho_b^2) grad_a W_ab: m_b times it on a, minus m_a times it on b
+      const Vec flux = (p_.stress_over_rho2[a] + p_.stress_over_rho2[b]) * grad_w;
+      const double heat = (p_.heat_over_rho2[a] + p_.heat_over_rho2[b]).dot(grad_w);
+      double* oa = out + a * W;
+      double* ob = out + b * W;
+      for (int d = 0; d < D; ++d) {
+        oa[d] += m[b] * flux[d];
+        ob[d] -= m[a] * flux[d];
+      }
+      // the stress work is symmetric in (a, b), the heat flow antisymmetric
+      const double work = symmetric ? 0.5 * (v[b] - v[a]).dot(flux) : 0.0;
+      oa[D] += m[b] * (work - heat);
+      ob[D] += m[a] * (work + heat);
+    }
+  });
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    Vec acc = p_.acc[a];
-    double dU = p_.dUdt[a];
-    const std::uint32_t* idx = short_index_[a];
-    const double* F = short_factor_[a];
-    for (std::uint32_t k = 0; k < short_count_[a]; ++k) {
-      const std::uint32_t b = idx[k];
-      const Vec grad_w = F[k] * (x[a] - x[b]);
-      const Vec momentum_flux = (p_.stress_over_rho2[a] + p_.stress_over_rho2[b]) * grad_w;
-      acc += m[b] * momentum_flux;
-      if (symmetric) dU += 0.5 * m[b] * (v[b] - v[a]).dot(momentum_flux);
-      dU -= m[b] * (p_.heat_over_rho2[a] + p_.heat_over_rho2[b]).dot(grad_w);
-    }
+    const double* s = pair_sums_.data() + a * W;
+    for (int d = 0; d < D; ++d) p_.acc[a][d] += s[d];
+    p_.dUdt[a] += s[D];
     if (!symmetric)  // (S_a/rho_a^2) : sum_b m_b v_ba grad W = (S_a : G_a) / rho_a
-      dU += p_.rho[a] * (p_.stress_over_rho2[a].array() * p_.grad_v[a].array()).sum();
-    p_.acc[a] = acc;
-    p_.dUdt[a] = dU;
+      p_.dUdt[a] += p_.rho[a] * (p_.stress_over_rho2[a].array() * p_.grad_v[a].array()).sum();
   }
 }
 

@@ -10,6 +10,7 @@
 #include "core/config/run_config.h"
 #include "core/eos/van_der_waals.h"
 #include "core/neighbors/neighbor_list.h"
+#include "core/pair_loop.h"
 #include "core/particles.h"
 #include "core/physics/adke.h"
 
@@ -91,17 +92,14 @@ class Simulation {
   std::vector<Vec> v_pred_, x_start_, v_start_;
   std::vector<double> U_pred_, U_start_, log_pilot_;
   std::vector<unsigned char> bad_density_;
-  // pairs within h_ab found by the density pass, with their kernel gradient factor F(r, h_ab):
-  // per-thread buffers, addressed per particle (deterministic for any thread count)
-  struct ShortPairs {
-    std::vector<std::uint32_t> index;
-    std::vector<double> factor;
+  PairAccumulator pairs_;
+  std::vector<double> pair_sums_;  // n * (D*D + D + 3) doubles, reused by every pass
+  /// Pairs within h_ab found by the density pass, per thread, with F(r, h_ab).
+  struct ShortPair {
+    std::uint32_t a, b;
+    double factor;
   };
-  std::vector<ShortPairs> short_buffers_;
-  std::vector<const std::uint32_t*> short_index_;
-  std::vector<const double*> short_factor_;
-  std::vector<std::uint32_t> short_count_;
-  std::vector<std::size_t> short_offset_;
+  std::vector<std::vector<ShortPair>> short_pairs_;
 };
 
 extern template class Simulation<2>;

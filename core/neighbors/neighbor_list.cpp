@@ -90,7 +90,7 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
       for (int k = 0; k < nb; ++k) {
         for (std::uint32_t i = bucket_start_[buckets[k]]; i < bucket_start_[buckets[k] + 1]; ++i) {
           const std::uint32_t b = sorted_[i];
-          if (b == a) continue;
+          if (b <= a) continue;  // half list: each pair once, at its lower index
           const double reach = pair_reach(h[a], h[b], h0, c) + skin;
           if ((x[a] - x[b]).squaredNorm() < reach * reach) out.push_back(b);
         }
@@ -129,8 +129,7 @@ std::vector<std::vector<std::uint32_t>> brute_force_neighbors(
     double c, double skin) {
   std::vector<std::vector<std::uint32_t>> out(x.size());
   for (std::size_t a = 0; a < x.size(); ++a)
-    for (std::size_t b = 0; b < x.size(); ++b) {
-      if (a == b) continue;
+    for (std::size_t b = a + 1; b < x.size(); ++b) {
       const double reach = pair_reach(h[a], h[b], h0, c) + skin;
       if ((x[a] - x[b]).squaredNorm() < reach * reach)
         out[a].push_back(static_cast<std::uint32_t>(b));

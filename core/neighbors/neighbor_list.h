@@ -1,6 +1,7 @@
 // Verlet neighbour lists built with a hashed cell grid, for pair ranges that differ per pair.
 //
-// The pair (a, b) needs to be visited while r_ab < R_ab = max(h0, c (h_a + h_b)/2): the pilot
+// A half list: each pair (a, b) is stored once, with b > a, in a's list; pair terms add to both
+// particles (see pair_loop.h). The pair (a, b) needs to be visited while r_ab < R_ab = max(h0, c (h_a + h_b)/2): the pilot
 // kernel h0, and the cohesive kernel H_ab = c h_ab, which is the longest range in use (c >= 1).
 // The list holds every b with r_ab < R_ab + skin at build time. It stays complete while every
 // particle satisfies |x_a - x_a^build| + (c/2) max(0, h_a - h_a^build) < skin/2, since then
@@ -48,7 +49,7 @@ class NeighborList {
   std::vector<std::uint32_t> counts_;
 };
 
-/// The O(N^2) reference: every b != a with r_ab < max(h0, c (h_a + h_b)/2) + skin, sorted.
+/// The O(N^2) reference: every b > a with r_ab < max(h0, c (h_a + h_b)/2) + skin, sorted.
 template <int D>
 std::vector<std::vector<std::uint32_t>> brute_force_neighbors(
     const std::vector<Eigen::Matrix<double, D, 1>>& x, const std::vector<double>& h, double h0,

@@ -67,6 +67,9 @@ TEST_CASE("neighbour list validity follows displacement and kernel growth", "[ne
   }
   REQUIRE(list.still_valid(moved.x, &moved.h));
   const auto now = brute_force_neighbors<2>(moved.x, moved.h, h0, coh, 0.0);
+  std::size_t pairs_now = 0;
+  for (const auto& l : now) pairs_now += l.size();
+  CHECK(pairs_now > 1000);
   for (std::size_t a = 0; a < now.size(); ++a) {
     std::set<std::uint32_t> have(list.begin(a), list.end(a));
     for (auto b : now[a]) CHECK(have.count(b) == 1);
@@ -81,15 +84,16 @@ TEST_CASE("neighbour list validity follows displacement and kernel growth", "[ne
   CHECK_FALSE(list.still_valid(grown.x, &grown.h));
 }
 
-TEST_CASE("neighbour lists are sorted and symmetric", "[neighbors]") {
+TEST_CASE("neighbour lists hold each pair once, sorted, at the lower index", "[neighbors]") {
   auto c = random_cloud<2>(400, 8.0, 5);
   NeighborList<2> list;
   list.build(c.x, c.h, 1.5, 2.0, 0.2);
+  std::size_t pairs = 0;
   for (std::size_t a = 0; a < c.x.size(); ++a) {
     CHECK(std::is_sorted(list.begin(a), list.end(a)));
-    for (auto it = list.begin(a); it != list.end(a); ++it) {
-      REQUIRE(*it != a);
-      CHECK(std::binary_search(list.begin(*it), list.end(*it), static_cast<std::uint32_t>(a)));
-    }
+    for (auto it = list.begin(a); it != list.end(a); ++it) REQUIRE(*it > a);
+    pairs += list.end(a) - list.begin(a);
   }
+  CHECK(pairs == list.pair_count());
+  CHECK(pairs > 2000);
 }

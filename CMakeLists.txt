@@ -8,7 +8,10 @@ endif()
 option(SPHDROP_TESTS "Build the Catch2 test suite" ON)
 option(SPHDROP_BENCH "Build the benchmarks in bench/" ON)
 option(SPHDROP_WERROR "Treat compiler warnings as errors (CI)" OFF)
-option(SPHDROP_NATIVE "Tune for the build machine (-march=native); OFF gives a portable x86-64-v2 build" OFF)
+option(SPHDROP_NATIVE "Tune for the build machine (-march=native) instead of SPHDROP_ARCH" OFF)
+# x86-64-v3 (AVX2 + FMA: Intel Haswell 2013+, AMD Zen) is 10% faster than v2 on the engine's pair
+# loops (measured, docs/performance.md); set -DSPHDROP_ARCH=x86-64-v2 for older CPUs.
+set(SPHDROP_ARCH "x86-64-v3" CACHE STRING "x86-64 micro-architecture level for -march")
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,12 +28,11 @@ find_package(PkgConfig REQUIRED)
 add_library(sphdrop_options INTERFACE)
 target_compile_options(sphdrop_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   $<$<BOOL:${SPHDROP_WERROR}>:-Werror>)
-# -O3 for the Release engine; -march: x86-64-v2 (SSE4.2, any x86 of the last decade) by default
-# so the binary and the container run anywhere, native on request for benchmarks.
+# -O3 for the Release engine; -march=SPHDROP_ARCH by default, native on request.
 if(SPHDROP_NATIVE)
   target_compile_options(sphdrop_options INTERFACE $<$<CONFIG:Release>:-O3 -march=native>)
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_compile_options(sphdrop_options INTERFACE $<$<CONFIG:Release>:-O3 -march=x86-64-v2>)
+  target_compile_options(sphdrop_options INTERFACE $<$<CONFIG:Release>:-O3 -march=${SPHDROP_ARCH}>)
 else()
   target_compile_options(sphdrop_options INTERFACE $<$<CONFIG:Release>:-O3>)
 endif()

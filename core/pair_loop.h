@@ -21,14 +21,16 @@ struct ThreadRange {
 
 class PairAccumulator {
  public:
-  /// Calls body(t, nt, out) on every thread, where out is that thread's zeroed array of
-  /// n * width doubles (particle a's slots at out + a * width); then writes the per-particle
-  /// sums over threads to result (n * width doubles).
-  template <class Body>
-  void accumulate(std::size_t n, int width, double* result, Body&& body) {
+  /// In one parallel region: calls body(t, nt, out) on every thread, where out is that
+  /// thread's zeroed array of n * kWidth doubles (particle a's slots at out + a * kWidth);
+  /// then, after a barrier, finish(a, sums) for every particle with its slots summed over
+  /// threads in thread order.
+  template <int kWidth, class Body, class Finish>
+  void accumulate(std::size_t n, Body&& body, Finish&& finish) {
+    constexpr std::size_t width = kWidth;
     const int max_threads = omp_get_max_threads();
     if (static_cast<int>(scratch_.size()) < max_threads) scratch_.resize(max_threads);
-    const std::size_t len = n * static_cast<std::size_t>(width);
+    const std::size_t len = n * width;
 #pragma omp parallel num_threads(max_threads)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -37,11 +39,16 @@ class PairAccumulator {
       std::fill(mine.begin(), mine.begin() + len, 0.0);
       body(t, nt, mine.data());
 #pragma omp barrier
-      const ThreadRange range(len, t, nt);
-      for (std::size_t i = range.lo; i < range.hi; ++i) {
-        double sum = scratch_[0][i];
-        for (int s = 1; s < nt; ++s) sum += scratch_[s][i];
-        result[i] = sum;
+      const ThreadRange range(n, t, nt);
+      double sums[kWidth] = {};
+      for (std::size_t a = range.lo; a < range.hi; ++a) {
+        const std::size_t at = a * width;
+        for (std::size_t w = 0; w < width; ++w) {
+          double sum = scratch_[0][at + w];
+          for (int s = 1; s < nt; ++s) sum += scratch_[s][at + w];
+          sums[w] = sum;
+        }
+        finish(a, static_cast<const double*>(sums));
       }
     }
   }

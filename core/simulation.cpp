@@ -36,7 +36,6 @@ Simulation<D>::Simulation(const PhysicsParams& params, Particles<D> particles, d
   U_start_.resize(n);
   log_pilot_.resize(n);
   bad_density_.resize(n);
-  pair_sums_.resize(n * (D * D + D + 3));
 }
 
 // ---- right-hand side -------------------------------------------------------------------
@@ -50,23 +49,25 @@ void Simulation<D>::compute_pilot_and_smoothing_lengths() {
   const auto& m = p_.m;
   if (list_.empty() || !list_.still_valid(x, nullptr))
     list_.build(x, p_.h, h0, params_.cohesion_range, params_.neighbor_skin);
-  pairs_.accumulate(n, 1, pair_sums_.data(), [&](int t, int nt, double* out) {
-    const ThreadRange range(n, t, nt);
-    for (std::size_t a = range.lo; a < range.hi; ++a)
-      for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
-        const std::uint32_t b = *it;
-        const double r2 = (x[a] - x[b]).squaredNorm();
-        if (r2 >= h0_sq) continue;
-        const double w = Kernel::value_inv(std::sqrt(r2), inv_h0);
-        out[a] += m[b] * w;
-        out[b] += m[a] * w;
-      }
-  });
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
-    p_.rho_pilot[a] = m[a] * Kernel::value_inv(0.0, inv_h0) + pair_sums_[a];  // self term
-    log_pilot_[a] = std::log(p_.rho_pilot[a]);
-  }
+  const double self_w = Kernel::value_inv(0.0, inv_h0);
+  pairs_.accumulate<1>(
+      n,
+      [&](int t, int nt, double* out) {
+        const ThreadRange range(n, t, nt);
+        for (std::size_t a = range.lo; a < range.hi; ++a)
+          for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
+            const std::uint32_t b = *it;
+            const double r2 = (x[a] - x[b]).squaredNorm();
+            if (r2 >= h0_sq) continue;
+            const double w = Kernel::value_inv(std::sqrt(r2), inv_h0);
+            out[a] += m[b] * w;
+            out[b] += m[a] * w;
+          }
+      },
+      [&](std::size_t a, const double* sum) {
+        p_.rho_pilot[a] = m[a] * self_w + sum[0];  // self term
+        log_pilot_[a] = std::log(p_.rho_pilot[a]);
+      });
   // geometric mean over all particles: a serial sum, so the result never depends on threads
   double log_sum = 0.0;
   for (std::size_t a = 0; a < n; ++a) log_sum += log_pilot_[a];
@@ -81,7 +82,8 @@ void Simulation<D>::compute_pilot_and_smoothing_lengths() {
 // the cohesive density (H_ab), the cohesive force and its work (cohesion.h), and the list of
 // pairs within h_ab for the gradient and stress passes.
 template <int D>
-void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v) {
+void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v,
+                                                   const std::vector<double>* U) {
   using Kernel = LucyKernel<D>;
   compute_pilot_and_smoothing_lengths();
   const std::size_t n = p_.size();
@@ -93,7 +95,7 @@ void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v) {
   const int max_threads = omp_get_max_threads();
   if (static_cast<int>(short_pairs_.size()) < max_threads) short_pairs_.resize(max_threads);
   std::size_t pairs_H = 0;
-  pairs_.accumulate(n, W, pair_sums_.data(), [&](int t, int nt, double* out) {
+  pairs_.accumulate<W>(n, [&](int t, int nt, double* out) {
     std::vector<ShortPair>& shorts = short_pairs_[t];
     shorts.clear();
     std::size_t within_H = 0;
@@ -109,7 +111,7 @@ void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v) {
         ++within_H;
         double* ob = out + b * W;
         const double r = std::sqrt(r2), inv_H = 1.0 / Hab;
-        const double wH = Kernel::value_inv(r, inv_H), FH = Kernel::gradient_factor_inv(r, inv_H);
+        const auto [wH, FH] = Kernel::value_and_factor_inv(r, inv_H);
         oa[1] += m[b] * wH;
         ob[1] += m[a] * wH;
         // cohesive force 2a m_b F_H dx on a and its reaction on b; work a m F_H v_ba.dx on both
@@ -123,40 +125,38 @@ void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v) {
           ob[3 + d] -= on_b.force_factor * dx[d];
         }
         if (r >= hab) continue;
-        const double inv_h = 1.0 / hab, w = Kernel::value_inv(r, inv_h);
+        const auto [w, F] = Kernel::value_and_factor_inv(r, c * inv_H);  // 1/h_ab = c/H_ab
         oa[0] += m[b] * w;
         ob[0] += m[a] * w;
-        shorts.push_back({static_cast<std::uint32_t>(a), b, Kernel::gradient_factor_inv(r, inv_h)});
+        shorts.push_back({static_cast<std::uint32_t>(a), b, F});
       }
     }
 #pragma omp atomic
     pairs_H += within_H;
+  }, [&](std::size_t a, const double* s) {
+    p_.rho[a] = m[a] * Kernel::value(0.0, h[a]) + s[0];  // self terms
+    p_.rho_bar[a] = m[a] * Kernel::value(0.0, c * h[a]) + s[1];
+    p_.dUdt[a] = s[2];
+    for (int d = 0; d < D; ++d) p_.acc[a][d] = s[3 + d];
+    if (U) update_thermo(a, *U);
   });
   std::size_t pairs_h = 0;
   for (int t = 0; t < max_threads; ++t) pairs_h += short_pairs_[t].size();
   pairs_h_ = pairs_h;
   pairs_H_ = pairs_H;
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
-    const double* s = pair_sums_.data() + a * W;
-    p_.rho[a] = m[a] * Kernel::value(0.0, h[a]) + s[0];  // self terms
-    p_.rho_bar[a] = m[a] * Kernel::value(0.0, c * h[a]) + s[1];
-    p_.dUdt[a] = s[2];
-    for (int d = 0; d < D; ++d) p_.acc[a][d] = s[3 + d];
-  }
 }
 
 template <int D>
-void Simulation<D>::compute_thermo(const std::vector<double>& U) {
-  const std::size_t n = p_.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
-    p_.T[a] = eos_.temperature(U[a], p_.rho_bar[a]);
-    bad_density_[a] = !(eos_.b * p_.rho[a] < 1.0);
-    p_.p[a] = eos_.repulsive_pressure(p_.rho[a], p_.T[a]);
-  }
+void Simulation<D>::update_thermo(std::size_t a, const std::vector<double>& U) {
+  p_.T[a] = eos_.temperature(U[a], p_.rho_bar[a]);
+  bad_density_[a] = !(eos_.b * p_.rho[a] < 1.0);
+  p_.p[a] = eos_.repulsive_pressure(p_.rho[a], p_.T[a]);
+}
+
+template <int D>
+void Simulation<D>::record_density_failure() {
   if (eval_failure_) return;
-  for (std::size_t a = 0; a < n; ++a)
+  for (std::size_t a = 0; a < p_.size(); ++a)
     if (bad_density_[a]) {
       std::ostringstream why;
       why << "density " << p_.rho[a] << " reached the van der Waals limit 1/b = "
@@ -167,13 +167,21 @@ void Simulation<D>::compute_thermo(const std::vector<double>& U) {
 }
 
 template <int D>
+void Simulation<D>::compute_thermo(const std::vector<double>& U) {
+  const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) update_thermo(a, U);
+  record_density_failure();
+}
+
+template <int D>
 void Simulation<D>::compute_gradients(const std::vector<Vec>& v) {
   const std::size_t n = p_.size();
   const auto& x = p_.x;
   const auto& m = p_.m;
   const auto& T = p_.T;
   constexpr int W = D * D + D;  // slots: G (row-major), grad T
-  pairs_.accumulate(n, W, pair_sums_.data(), [&](int t, int, double* out) {
+  pairs_.accumulate<W>(n, [&](int t, int, double* out) {
     for (const ShortPair& sp : short_pairs_[t]) {
       const std::uint32_t a = sp.a, b = sp.b;
       const Vec grad_w = sp.factor * (x[a] - x[b]);  // grad_a W_ab = -grad_b W_ba
@@ -191,10 +199,7 @@ void Simulation<D>::compute_gradients(const std::vector<Vec>& v) {
         ob[D * D + i] += m[a] * T_ba * grad_w[i];
       }
     }
-  });
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
-    const double* s = pair_sums_.data() + a * W;
+  }, [&](std::size_t a, const double* s) {
     const double inv_rho = 1.0 / p_.rho[a];
     Mat G;
     Vec gT;
@@ -207,7 +212,7 @@ void Simulation<D>::compute_gradients(const std::vector<Vec>& v) {
     const Mat S = newtonian_stress<D>(G, p_.p[a], params_.shear_viscosity, params_.bulk_viscosity);
     p_.stress_over_rho2[a] = S * (inv_rho * inv_rho);
     p_.heat_over_rho2[a] = fourier_heat_flux<D>(gT, params_.conductivity) * (inv_rho * inv_rho);
-  }
+  });
 }
 
 // The short-range rates: momentum flux of the stress, its work and heat conduction, added to
@@ -219,7 +224,7 @@ void Simulation<D>::compute_rates(const std::vector<Vec>& v) {
   const auto& m = p_.m;
   const bool symmetric = params_.energy_form == EnergyForm::Symmetric;
   constexpr int W = D + 1;  // slots: acceleration (D), dU/dt
-  pairs_.accumulate(n, W, pair_sums_.data(), [&](int t, int, double* out) {
+  pairs_.accumulate<W>(n, [&](int t, int, double* out) {
     for (const ShortPair& sp : short_pairs_[t]) {
       const std::uint32_t a = sp.a, b = sp.b;
       const Vec grad_w = sp.factor * (x[a] - x[b]);
@@ -237,21 +242,18 @@ void Simulation<D>::compute_rates(const std::vector<Vec>& v) {
       oa[D] += m[b] * (work - heat);
       ob[D] += m[a] * (work + heat);
     }
-  });
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
-    const double* s = pair_sums_.data() + a * W;
+  }, [&](std::size_t a, const double* s) {
     for (int d = 0; d < D; ++d) p_.acc[a][d] += s[d];
     p_.dUdt[a] += s[D];
     if (!symmetric)  // (S_a/rho_a^2) : sum_b m_b v_ba grad W = (S_a : G_a) / rho_a
       p_.dUdt[a] += p_.rho[a] * (p_.stress_over_rho2[a].array() * p_.grad_v[a].array()).sum();
-  }
+  });
 }
 
 template <int D>
 void Simulation<D>::evaluate(const std::vector<Vec>& v, const std::vector<double>& U) {
-  compute_densities_and_cohesion(v);
-  compute_thermo(U);
+  compute_densities_and_cohesion(v, &U);  // with T and p
+  record_density_failure();
   compute_gradients(v);
   compute_rates(v);
 }

@@ -69,8 +69,11 @@ class Simulation {
 
  private:
   void evaluate(const std::vector<Vec>& v, const std::vector<double>& U);
-  void compute_densities() { compute_densities_and_cohesion(p_.v); }
-  void compute_densities_and_cohesion(const std::vector<Vec>& v);
+  void compute_densities() { compute_densities_and_cohesion(p_.v, nullptr); }
+  /// Densities, cohesive force and work; with U also T and p of each particle.
+  void compute_densities_and_cohesion(const std::vector<Vec>& v, const std::vector<double>* U);
+  void update_thermo(std::size_t a, const std::vector<double>& U);
+  void record_density_failure();
   void compute_pilot_and_smoothing_lengths();
   void compute_thermo(const std::vector<double>& U);
   void compute_gradients(const std::vector<Vec>& v);
@@ -93,7 +96,6 @@ class Simulation {
   std::vector<double> U_pred_, U_start_, log_pilot_;
   std::vector<unsigned char> bad_density_;
   PairAccumulator pairs_;
-  std::vector<double> pair_sums_;  // n * (D*D + D + 3) doubles, reused by every pass
   /// Pairs within h_ab found by the density pass, per thread, with F(r, h_ab).
   struct ShortPair {
     std::uint32_t a, b;

@@ -43,6 +43,16 @@ struct LucyKernel {
     const double s = 1.0 - q;
     return -12.0 * norm * inv_pow_d(inv_h) * inv_h * inv_h * s * s;
   }
+
+  /// W and F together for r inside the support (q < 1), sharing q, 1 - q and the normalisation.
+  struct ValueAndFactor {
+    double value, factor;
+  };
+  static ValueAndFactor value_and_factor_inv(double r, double inv_h) {
+    const double q = r * inv_h, s = 1.0 - q;
+    const double c = norm * inv_pow_d(inv_h), s2 = s * s;
+    return {c * (1.0 + 3.0 * q) * s2 * s, -12.0 * c * inv_h * inv_h * s2};
+  }
 };
 
 }  // namespace sphdrop

@@ -27,7 +27,8 @@ TEST_CASE("lattice summation densities with fixed kernels (V3)", "[lattice]") {
     CHECK(p.rho[kEdgeMid] == Approx(r.edge).epsilon(1e-5));
     CHECK(p.rho[kCorner] == Approx(r.corner).epsilon(1e-5));
     CHECK(sim->geometric_mean_pilot() == Approx(r.g).epsilon(1e-5));
-    CHECK(p.rho == p.rho_pilot);  // fixed kernel: adaptive density is the pilot density
+    for (std::size_t a = 0; a < p.size(); ++a)  // fixed kernel: the density is the pilot one
+      REQUIRE(p.rho[a] == Approx(p.rho_pilot[a]).epsilon(1e-13));
   }
   auto sim = paper_lattice(paper_params(3.0, 1.0, 0.0));
   // the spec rounds the mean to 1.70620; the sum gives 1.706181 (centre, edge, corner and g

@@ -1,1 +1,3 @@
-
+# ---- engine benchmark (core) ----
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE sphdrop_core)

@@ -19,6 +19,17 @@ struct ThreadRange {
   ThreadRange(std::size_t n, int t, int nt) : lo(n * t / nt), hi(n * (t + 1) / nt) {}
 };
 
+/// Keeps a reused buffer's capacity near its need: after growth by doubling (or a spike) it is
+/// cut back to 1.15 x its size, so later small growth does not reallocate.
+template <class T>
+void trim_capacity(std::vector<T>& v) {
+  if (v.capacity() <= v.size() + v.size() / 2 + 1024) return;
+  std::vector<T> trimmed;
+  trimmed.reserve(v.size() + v.size() / 8 + 64);
+  trimmed.assign(v.begin(), v.end());
+  v.swap(trimmed);
+}
+
 class PairAccumulator {
  public:
   /// In one parallel region: calls body(t, nt, out) on every thread, where out is that

@@ -25,7 +25,7 @@ struct Particles {
   // derived at each evaluation
   std::vector<double> rho_pilot, h, rho, rho_bar, T, p;
   std::vector<Mat> grad_v, stress_over_rho2;
-  std::vector<Vec> grad_T, heat_over_rho2;
+  std::vector<Vec> heat_over_rho2;  // q/rho^2 with q = -kappa grad T
 
   std::size_t size() const { return x.size(); }
 
@@ -40,7 +40,6 @@ struct Particles {
     for (auto* a : {&rho_pilot, &h, &rho, &rho_bar, &T, &p}) a->resize(n, 0.0);
     grad_v.resize(n, Mat::Zero());
     stress_over_rho2.resize(n, Mat::Zero());
-    grad_T.resize(n, Vec::Zero());
     heat_over_rho2.resize(n, Vec::Zero());
   }
 };

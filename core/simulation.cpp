@@ -30,11 +30,7 @@ Simulation<D>::Simulation(const PhysicsParams& params, Particles<D> particles, d
   for (auto& h : p_.h)
     if (!(h > 0)) h = params.adke_k * params.h0;
   v_pred_.resize(n);
-  x_start_.resize(n);
-  v_start_.resize(n);
   U_pred_.resize(n);
-  U_start_.resize(n);
-  log_pilot_.resize(n);
   bad_density_.resize(n);
 }
 
@@ -66,11 +62,10 @@ void Simulation<D>::compute_pilot_and_smoothing_lengths() {
       },
       [&](std::size_t a, const double* sum) {
         p_.rho_pilot[a] = m[a] * self_w + sum[0];  // self term
-        log_pilot_[a] = std::log(p_.rho_pilot[a]);
       });
-  // geometric mean over all particles: a serial sum, so the result never depends on threads
+  // geometric mean over all particles (a serial sum: the same for every thread count)
   double log_sum = 0.0;
-  for (std::size_t a = 0; a < n; ++a) log_sum += log_pilot_[a];
+  for (std::size_t a = 0; a < n; ++a) log_sum += std::log(p_.rho_pilot[a]);
   g_ = std::exp(log_sum / static_cast<double>(n));
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) p_.h[a] = adke_.smoothing_length(p_.rho_pilot[a], g_);
@@ -131,6 +126,7 @@ void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v,
         shorts.push_back({static_cast<std::uint32_t>(a), b, F});
       }
     }
+    trim_capacity(shorts);
 #pragma omp atomic
     pairs_H += within_H;
   }, [&](std::size_t a, const double* s) {
@@ -208,7 +204,6 @@ void Simulation<D>::compute_gradients(const std::vector<Vec>& v) {
       gT[i] = s[D * D + i] * inv_rho;
     }
     p_.grad_v[a] = G;
-    p_.grad_T[a] = gT;
     const Mat S = newtonian_stress<D>(G, p_.p[a], params_.shear_viscosity, params_.bulk_viscosity);
     p_.stress_over_rho2[a] = S * (inv_rho * inv_rho);
     p_.heat_over_rho2[a] = fourier_heat_flux<D>(gT, params_.conductivity) * (inv_rho * inv_rho);

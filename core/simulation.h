@@ -93,7 +93,7 @@ class Simulation {
   std::optional<NumericalFailure> eval_failure_;
   // scratch, allocated once
   std::vector<Vec> v_pred_, x_start_, v_start_;
-  std::vector<double> U_pred_, U_start_, log_pilot_;
+  std::vector<double> U_pred_, U_start_;
   std::vector<unsigned char> bad_density_;
   PairAccumulator pairs_;
   /// Pairs within h_ab found by the density pass, per thread, with F(r, h_ab).

@@ -59,7 +59,8 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
 
   const int max_threads = omp_get_max_threads();
   thread_indices_.resize(max_threads);
-  offsets_.assign(n + 1, 0);
+  begin_.resize(n);
+  count_.resize(n);
   int threads = 1;
   constexpr int stencil = D == 2 ? 9 : 27;
 #pragma omp parallel num_threads(max_threads)
@@ -70,11 +71,11 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
     threads = nt;
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
     auto& out = thread_indices_[t];
-    out.clear();
-    std::uint32_t buckets[stencil];
-    for (std::size_t a = lo; a < hi; ++a) {
+    // visits every b > a within reach of a, in bucket order
+    auto for_candidates = [&](std::size_t a, auto&& take) {
       long long base[D];
       for (int d = 0; d < D; ++d) base[d] = static_cast<long long>(std::floor(x[a][d] * inv_cell));
+      std::uint32_t buckets[stencil];
       int nb = 0;
       for (int s = 0; s < stencil; ++s) {
         long long cc[D];
@@ -86,26 +87,37 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
         const std::uint32_t bk = bucket_hash(cc, D, mask);
         if (std::find(buckets, buckets + nb, bk) == buckets + nb) buckets[nb++] = bk;
       }
-      const std::size_t first = out.size();
-      for (int k = 0; k < nb; ++k) {
+      for (int k = 0; k < nb; ++k)
         for (std::uint32_t i = bucket_start_[buckets[k]]; i < bucket_start_[buckets[k] + 1]; ++i) {
           const std::uint32_t b = sorted_[i];
           if (b <= a) continue;  // half list: each pair once, at its lower index
           const double reach = pair_reach(h[a], h[b], h0, c) + skin;
-          if ((x[a] - x[b]).squaredNorm() < reach * reach) out.push_back(b);
+          if ((x[a] - x[b]).squaredNorm() < reach * reach) take(b);
         }
-      }
-      std::sort(out.begin() + first, out.end());
-      offsets_[a + 1] = out.size() - first;
+    };
+    // two passes (count, then fill) so that the buffer is sized exactly: no growth by
+    // doubling, no transient copies
+    std::size_t total = 0;
+    for (std::size_t a = lo; a < hi; ++a) {
+      std::uint32_t count = 0;
+      for_candidates(a, [&](std::uint32_t) { ++count; });
+      count_[a] = count;
+      total += count;
+    }
+    if (out.capacity() < total) {
+      std::vector<std::uint32_t>().swap(out);
+      out.reserve(total + total / 8);
+    }
+    out.resize(total);
+    std::uint32_t* next = out.data();
+    for (std::size_t a = lo; a < hi; ++a) {
+      begin_[a] = next;
+      for_candidates(a, [&](std::uint32_t b) { *next++ = b; });
+      std::sort(next - count_[a], next);
     }
   }
-  for (std::size_t a = 0; a < n; ++a) offsets_[a + 1] += offsets_[a];
-  indices_.resize(offsets_[n]);
-  for (int t = 0; t < threads; ++t) {
-    const std::size_t lo = n * t / threads;
-    std::copy(thread_indices_[t].begin(), thread_indices_[t].end(),
-              indices_.begin() + offsets_[lo]);
-  }
+  pairs_ = 0;
+  for (int t = 0; t < threads; ++t) pairs_ += thread_indices_[t].size();
 }
 
 template <int D>

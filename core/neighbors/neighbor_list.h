@@ -30,22 +30,24 @@ class NeighborList {
   /// pass h = nullptr to check the displacement alone (valid for the pilot kernel h0).
   bool still_valid(const std::vector<Vec>& x, const std::vector<double>* h) const;
 
-  const std::uint32_t* begin(std::size_t a) const { return indices_.data() + offsets_[a]; }
-  const std::uint32_t* end(std::size_t a) const { return indices_.data() + offsets_[a + 1]; }
-  std::size_t pair_count() const { return indices_.size(); }
+  const std::uint32_t* begin(std::size_t a) const { return begin_[a]; }
+  const std::uint32_t* end(std::size_t a) const { return begin_[a] + count_[a]; }
+  std::size_t pair_count() const { return pairs_; }
   long builds() const { return builds_; }
-  bool empty() const { return offsets_.empty(); }
+  bool empty() const { return begin_.empty(); }
 
  private:
-  std::vector<std::uint64_t> offsets_;
-  std::vector<std::uint32_t> indices_;
+  // each thread's particles' lists live in that thread's buffer (no copy into one array)
+  std::vector<std::vector<std::uint32_t>> thread_indices_;
+  std::vector<const std::uint32_t*> begin_;
+  std::vector<std::uint32_t> count_;
+  std::size_t pairs_ = 0;
   std::vector<Vec> x_build_;
   std::vector<double> h_build_;
   double c_ = 2.0, skin_ = 0.0;
   long builds_ = 0;
   // scratch for the hashed grid (kept to avoid reallocation)
   std::vector<std::uint32_t> bucket_of_, bucket_start_, sorted_;
-  std::vector<std::vector<std::uint32_t>> thread_indices_;
   std::vector<std::uint32_t> counts_;
 };
 

@@ -1,8 +1,249 @@
+// `sphdrop analyze DIR`: the measurements docs/validation.md compares with the paper, from a
+// finished (or running) run directory. Prints a summary and writes DIR/analysis.json.
 #include "app/commands.h"
+#include "core/analysis/analysis.h"
+#include "core/config/run_config.h"
+#include "core/diagnostics.h"
+#include "core/eos/van_der_waals.h"
+#include "core/io/checkpoint.h"
+#include "core/simulation.h"
+
+#include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
 namespace sphdrop::cli {
-int cmd_analyze(int, char**) {
-  std::fprintf(stderr, "sphdrop analyze: not available in this build yet\n");
-  return 2;
+
+namespace {
+
+namespace fs = std::filesystem;
+using config::json;
+
+const char* kHelp =
+    "usage: sphdrop analyze DIR [--bin B] [--quiet]\n\n"
+    "Measures a run directory (run.json, energy.csv, checkpoint.bin) and writes\n"
+    "DIR/analysis.json:\n"
+    "  - energy history: KE maximum and the time KE falls to 5 % of it (t95), final energies\n"
+    "  - deformation D(t) = (I_yy - I_xx)/(I_yy + I_xx): zero crossings, extrema, period,\n"
+    "    aspect ratios at the extrema, decay rate\n"
+    "  - final state (2-D): radial number-density profile, 90 %->10 % interface width, ring\n"
+    "    count, surface tension from the Laplace pressure (pair virial of the core r < R/2, and\n"
+    "    the EOS value p + p_co), bulk density against the vdW coexistence density at T,\n"
+    "    smoothing lengths of the outer ring against the bulk (V5)\n"
+    "  --bin B   radial bin width for the profiles (default 0.25 * spacing)\n";
+
+double interpolate(const std::vector<double>& t, const std::vector<double>& f, double at) {
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] >= at) return f[i - 1] + (at - t[i - 1]) * (f[i] - f[i - 1]) / (t[i] - t[i - 1]);
+  return f.empty() ? 0 : f.back();
 }
+
+json history(const analysis::Table& energy) {
+  const auto& t = energy.column("time");
+  json j;
+  const auto diss = analysis::dissipation(t, energy.column("e_kinetic"), 0.05);
+  j["ke_max"] = diss.ke_max;
+  j["t_ke_max"] = diss.t_ke_max;
+  j["t95_ke_dissipated"] = diss.t_dissipated;
+  if (diss.t_dissipated > 0) {
+    j["anisotropy_at_t95"] = interpolate(t, energy.column("anisotropy"), diss.t_dissipated);
+  }
+  j["final"] = {{"time", t.back()},
+                {"e_kinetic", energy.column("e_kinetic").back()},
+                {"ke_over_ke_max", energy.column("e_kinetic").back() / std::max(diss.ke_max, 1e-300)},
+                {"anisotropy", energy.column("anisotropy").back()},
+                {"aspect_ratio", energy.column("aspect_ratio").back()},
+                {"t_mean", energy.column("t_mean").back()},
+                {"t_min", energy.column("t_min").back()},
+                {"t_max", energy.column("t_max").back()},
+                {"radius", energy.column("radius").back()}};
+  const auto& e = energy.column("e_total");
+  double drift = 0;
+  for (double v : e) drift = std::max(drift, std::fabs(v - e.front()));
+  j["energy_max_abs_drift"] = drift;
+  j["energy_drift_over_ke_max"] = drift / std::max(diss.ke_max, 1e-300);
+
+  const auto& D = energy.column("deformation");
+  double d_max = 0;
+  for (double v : D) d_max = std::max(d_max, std::fabs(v));
+  json o;
+  o["max_abs_deformation"] = d_max;
+  if (d_max < 1e-6) {  // a symmetric drop: D is round-off noise, nothing oscillates
+    j["deformation"] = o;
+    return j;
+  }
+  const auto osc = analysis::oscillation(t, D);
+  o["zero_crossings"] = osc.zero_crossings;
+  json ext = json::array();
+  for (const auto& x : osc.extrema)
+    ext.push_back({{"time", x[0]},
+                   {"deformation", x[1]},
+                   {"aspect_ratio", interpolate(t, energy.column("aspect_ratio"), x[0])}});
+  o["extrema"] = ext;
+  o["period_estimates"] = osc.period_estimates;
+  o["period"] = osc.period;
+  o["decay_rate"] = osc.decay_rate;
+  j["deformation"] = o;
+  return j;
+}
+
+json final_state(const RunConfig& cfg, const fs::path& dir, double bin) {
+  const Checkpoint<2> ck = read_checkpoint<2>(dir / "checkpoint.bin");
+  Simulation<2> sim(cfg.physics, ck.particles, ck.time, ck.step);
+  sim.refresh();
+  const auto& p = sim.particles();
+  const std::size_t n = p.size();
+  std::vector<double> x(n), y(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    x[a] = p.x[a][0];
+    y[a] = p.x[a][1];
+  }
+  const auto profile = analysis::radial_profile(x, y, p.m, bin);
+  const auto rings = analysis::ring_structure(x, y, bin);
+  const auto sh = analysis::shape(x, y, p.m);
+  const Diagnostics d = measure(sim);
+  // core region r < R/2 (R: equivalent radius), and the outer ring r > R - spacing
+  const double R = sh.radius, spacing = cfg.initial.spacing;
+  std::vector<unsigned char> core(n, 0);
+  double area = 3.14159265358979323846 * 0.25 * R * R, kinetic = 0, eos_p = 0, rho_core = 0;
+  double h_core = 0, h_outer = 0, T_core = 0;
+  int n_core = 0, n_outer = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    const double r = std::hypot(x[a] - sh.cx, y[a] - sh.cy);
+    if (r < 0.5 * R) {
+      core[a] = 1;
+      ++n_core;
+      kinetic += p.m[a] * p.v[a].squaredNorm();
+      eos_p += p.p[a] + sim.eos().cohesive_pressure(p.rho_bar[a]);
+      rho_core += p.rho[a];
+      h_core += p.h[a];
+      T_core += p.T[a];
+    }
+    if (r > rings.outer_radius - 0.5 * spacing) {
+      h_outer += p.h[a];
+      ++n_outer;
+    }
+  }
+  const double virial = sim.pair_virial(core);
+  const double p_virial = (kinetic + 0.5 * virial) / (2.0 * area);
+  eos_p /= std::max(n_core, 1);
+  rho_core /= std::max(n_core, 1);
+  T_core /= std::max(n_core, 1);
+  json j;
+  j["step"] = ck.step;
+  j["time"] = ck.time;
+  j["particles"] = n;
+  j["radius_equivalent"] = R;
+  j["radius_outer_ring"] = rings.outer_radius;
+  j["aspect_ratio"] = sh.aspect_ratio;
+  j["profile"] = {{"bin", bin},
+                  {"r", profile.r},
+                  {"number_density", profile.density},
+                  {"core_density", profile.core_density},
+                  {"r90", profile.r90},
+                  {"r10", profile.r10},
+                  {"width_90_10", profile.width()}};
+  j["rings"] = {{"count", rings.rings}, {"radii", rings.radii}};
+  j["core"] = {{"particles", n_core},
+               {"rho_mean", rho_core},
+               {"T_mean", T_core},
+               {"pressure_virial", p_virial},
+               {"pressure_eos", eos_p},
+               {"h_mean", h_core / std::max(n_core, 1)}};
+  j["surface_tension"] = {{"laplace_virial", R * p_virial}, {"laplace_eos", R * eos_p}};
+  j["h_outer_over_h_core"] = (h_outer / std::max(n_outer, 1)) / (h_core / std::max(n_core, 1));
+  try {
+    const auto coex = coexistence(sim.eos(), T_core);
+    j["coexistence"] = {{"T", T_core},
+                        {"rho_liquid", coex.rho_liquid},
+                        {"bulk_over_rho_liquid", rho_core / coex.rho_liquid}};
+  } catch (const std::exception&) {
+  }
+  j["T_uniformity"] = (d.t_max - d.t_min) / d.t_mean;
+  return j;
+}
+
+}  // namespace
+
+int cmd_analyze(int argc, char** argv) {
+  std::string dir_arg;
+  double bin = 0;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    } else if (a == "--bin" && i + 1 < argc) {
+      bin = std::atof(argv[++i]);
+      if (!(bin > 0)) {
+        std::fprintf(stderr, "sphdrop analyze: --bin must be a positive number\n");
+        return 2;
+      }
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else if (dir_arg.empty() && a[0] != '-') {
+      dir_arg = a;
+    } else {
+      std::fprintf(stderr, "sphdrop analyze: unexpected argument %s (see --help)\n", a.c_str());
+      return 2;
+    }
+  }
+  if (dir_arg.empty()) {
+    std::fprintf(stderr, "sphdrop analyze: missing run directory (see --help)\n");
+    return 2;
+  }
+  const fs::path dir = dir_arg;
+  try {
+    const json run = config::read_json_file((dir / "run.json").string());
+    const RunConfig cfg = RunConfig::from_json(run.at("config"));
+    if (bin <= 0) bin = 0.25 * cfg.initial.spacing;
+    json out;
+    out["run"] = dir.string();
+    out["kernel"] = cfg.normalised["kernel"];
+    out["history"] = history(analysis::read_csv((dir / "energy.csv").string()));
+    if (cfg.physics.dimension == 2 && fs::exists(dir / "checkpoint.bin"))
+      out["final_state"] = final_state(cfg, dir, bin);
+    std::ofstream(dir / "analysis.json") << out.dump(2) << "\n";
+    if (!quiet) {
+      const auto& h = out["history"];
+      std::printf("%s: KE max %.4g at t = %.2f; 95%% dissipated at t = %.2f; E drift %.2e of KE max\n",
+                  dir.string().c_str(), h["ke_max"].get<double>(), h["t_ke_max"].get<double>(),
+                  h["t95_ke_dissipated"].get<double>(), h["energy_drift_over_ke_max"].get<double>());
+      const auto& o = h["deformation"];
+      if (!o["zero_crossings"].empty()) {
+        std::printf("  D(t) zero crossings:");
+        for (const auto& z : o["zero_crossings"]) std::printf(" %.1f", z.get<double>());
+        std::printf("\n  extrema (t, a/b):");
+        for (const auto& e : o["extrema"])
+          std::printf(" (%.1f, %.3f)", e["time"].get<double>(), e["aspect_ratio"].get<double>());
+        std::printf("\n  period %.2f, decay rate %.4g\n", o["period"].get<double>(),
+                    o["decay_rate"].get<double>());
+      }
+      if (out.contains("final_state")) {
+        const auto& f = out["final_state"];
+        std::printf("  final t = %.1f: R_eq %.3f, outer ring %.3f, a/b %.4f, rings %d, "
+                    "interface 90->10 %.3f\n",
+                    f["time"].get<double>(), f["radius_equivalent"].get<double>(),
+                    f["radius_outer_ring"].get<double>(), f["aspect_ratio"].get<double>(),
+                    f["rings"]["count"].get<int>(), f["profile"]["width_90_10"].get<double>());
+        std::printf("  core rho %.4f, T %.4f; surface tension (Laplace) virial %.3f, EOS %.3f; "
+                    "h_outer/h_core %.3f\n",
+                    f["core"]["rho_mean"].get<double>(), f["core"]["T_mean"].get<double>(),
+                    f["surface_tension"]["laplace_virial"].get<double>(),
+                    f["surface_tension"]["laplace_eos"].get<double>(),
+                    f["h_outer_over_h_core"].get<double>());
+      }
+      std::printf("  -> %s\n", (dir / "analysis.json").string().c_str());
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sphdrop analyze: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
+
 }  // namespace sphdrop::cli

@@ -9,6 +9,7 @@ add_library(sphdrop_core
   diagnostics.cpp
   scenarios.cpp
   run/run_driver.cpp
+  analysis/analysis.cpp
   simulation.cpp
 )
 target_link_libraries(sphdrop_core PUBLIC sphdrop_options Eigen3::Eigen nlohmann_json::nlohmann_json

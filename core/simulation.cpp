@@ -356,6 +356,29 @@ std::optional<NumericalFailure> Simulation<D>::check_health() const {
   return std::nullopt;
 }
 
+template <int D>
+double Simulation<D>::pair_virial(const std::vector<unsigned char>& in_region) const {
+  using Kernel = LucyKernel<D>;
+  const double c = params_.cohesion_range;
+  double virial = 0.0;
+  for (std::size_t a = 0; a < p_.size(); ++a)
+    for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
+      const std::uint32_t b = *it;
+      const int weight = in_region[a] + in_region[b];
+      if (!weight) continue;
+      const double hab = 0.5 * (p_.h[a] + p_.h[b]), Hab = c * hab;
+      const Vec dx = p_.x[a] - p_.x[b];
+      const double r = dx.norm();
+      if (r >= Hab) continue;
+      Vec force = 2.0 * eos_.a * Kernel::gradient_factor(r, Hab) * dx;  // per m_a m_b
+      if (r < hab)
+        force += (p_.stress_over_rho2[a] + p_.stress_over_rho2[b]) *
+                 (Kernel::gradient_factor(r, hab) * dx);
+      virial += weight * p_.m[a] * p_.m[b] * dx.dot(force);
+    }
+  return virial;
+}
+
 template class Simulation<2>;
 template class Simulation<3>;
 

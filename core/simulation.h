@@ -63,6 +63,12 @@ class Simulation {
   std::size_t pairs_within_h() const { return pairs_h_; }
   std::size_t pairs_within_H() const { return pairs_H_; }
 
+  /// Virial of the pair forces over a region: sum over a with in_region[a] of
+  /// sum_b r_ab . F_ab, with F_ab the force of b on a (stress and cohesion). With the kinetic
+  /// term it gives the region's pressure P = (sum m|v|^2 + virial/2) / (d V). Needs a current
+  /// evaluation (after refresh() or step()).
+  double pair_virial(const std::vector<unsigned char>& in_region) const;
+
   /// The first problem in the current state (non-finite values, negative T, rho >= 1/b,
   /// collapsed h), as a NumericalFailure ready to throw; empty when healthy.
   std::optional<NumericalFailure> check_health() const;

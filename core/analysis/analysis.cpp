@@ -1,0 +1,240 @@
+#include "core/analysis/analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+namespace sphdrop::analysis {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+struct Centre {
+  double x = 0, y = 0;
+};
+
+Centre centre_of_mass(const std::vector<double>& x, const std::vector<double>& y,
+                      const std::vector<double>* mass) {
+  Centre c;
+  double m_sum = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double m = mass ? (*mass)[i] : 1.0;
+    c.x += m * x[i];
+    c.y += m * y[i];
+    m_sum += m;
+  }
+  c.x /= m_sum;
+  c.y /= m_sum;
+  return c;
+}
+
+std::vector<double> radii(const std::vector<double>& x, const std::vector<double>& y, Centre c) {
+  std::vector<double> r(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) r[i] = std::hypot(x[i] - c.x, y[i] - c.y);
+  return r;
+}
+
+// Radius where a decreasing profile first falls below `level` beyond r_start.
+double crossing(const std::vector<double>& r, const std::vector<double>& f, double level,
+                double r_start) {
+  for (std::size_t i = 1; i < r.size(); ++i) {
+    if (r[i] < r_start) continue;
+    if (f[i - 1] >= level && f[i] < level)
+      return r[i - 1] + (level - f[i - 1]) * (r[i] - r[i - 1]) / (f[i] - f[i - 1]);
+  }
+  return r.empty() ? 0 : r.back();
+}
+
+}  // namespace
+
+RadialProfile radial_profile(const std::vector<double>& x, const std::vector<double>& y,
+                             const std::vector<double>& mass, double bin) {
+  RadialProfile p;
+  if (x.empty() || !(bin > 0)) return p;
+  const Centre c = centre_of_mass(x, y, &mass);
+  const auto r = radii(x, y, c);
+  const double r_max = *std::max_element(r.begin(), r.end());
+  const std::size_t bins = static_cast<std::size_t>(r_max / bin) + 3;
+  p.r.resize(bins);
+  p.density.assign(bins, 0.0);
+  for (std::size_t i = 0; i < r.size(); ++i)
+    p.density[static_cast<std::size_t>(r[i] / bin)] += mass[i];
+  for (std::size_t k = 0; k < bins; ++k) {
+    p.r[k] = (k + 0.5) * bin;
+    p.density[k] /= pi * bin * bin * (2.0 * k + 1.0);  // ring area pi ((k+1)^2 - k^2) bin^2
+  }
+  // core value over r < R/2, with R the equivalent radius of a uniform disc
+  double r2 = 0, m_sum = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    r2 += mass[i] * r[i] * r[i];
+    m_sum += mass[i];
+  }
+  const double R = std::sqrt(2 * r2 / m_sum);
+  double mass_core = 0;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    if (r[i] < 0.5 * R) mass_core += mass[i];
+  p.core_density = mass_core / (pi * 0.25 * R * R);
+  p.r90 = crossing(p.r, p.density, 0.9 * p.core_density, 0.5 * R);
+  p.r10 = crossing(p.r, p.density, 0.1 * p.core_density, p.r90);
+  return p;
+}
+
+RingStructure ring_structure(const std::vector<double>& x, const std::vector<double>& y,
+                             double bin, double inner_fraction, double contrast) {
+  RingStructure rs;
+  if (x.empty()) return rs;
+  const auto r = radii(x, y, centre_of_mass(x, y, nullptr));
+  const double r_max = *std::max_element(r.begin(), r.end());
+  const std::size_t bins = static_cast<std::size_t>(r_max / bin) + 3;
+  std::vector<double> hist(bins, 0.0), smooth(bins, 0.0);
+  for (double ri : r) hist[static_cast<std::size_t>(ri / bin)] += 1.0;
+  for (std::size_t k = 0; k < bins; ++k) {  // 1-2-1 smoothing
+    const double left = k > 0 ? hist[k - 1] : 0, right = k + 1 < bins ? hist[k + 1] : 0;
+    smooth[k] = 0.25 * left + 0.5 * hist[k] + 0.25 * right;
+  }
+  const std::size_t first = static_cast<std::size_t>(inner_fraction * r_max / bin);
+  // a peak counts when the profile dips below contrast * peak on both sides before the next
+  // peak (or the end): separated rings, not noise on a plateau
+  std::vector<std::size_t> peaks;
+  for (std::size_t k = std::max<std::size_t>(first, 1); k + 1 < bins; ++k)
+    if (smooth[k] > 0 && smooth[k] >= smooth[k - 1] && smooth[k] > smooth[k + 1]) peaks.push_back(k);
+  std::vector<std::size_t> rings;
+  for (std::size_t i = 0; i < peaks.size(); ++i) {
+    const std::size_t k = peaks[i];
+    const std::size_t next = i + 1 < peaks.size() ? peaks[i + 1] : bins - 1;
+    double dip = smooth[k];
+    for (std::size_t j = k; j <= next; ++j) dip = std::min(dip, smooth[j]);
+    if (dip < contrast * smooth[k]) rings.push_back(k);
+  }
+  rs.rings = static_cast<int>(rings.size());
+  for (std::size_t k : rings) rs.radii.push_back((k + 0.5) * bin);
+  rs.outer_radius = rs.radii.empty() ? 0 : rs.radii.back();
+  return rs;
+}
+
+Shape shape(const std::vector<double>& x, const std::vector<double>& y,
+            const std::vector<double>& mass) {
+  Shape s;
+  const Centre c = centre_of_mass(x, y, &mass);
+  s.cx = c.x;
+  s.cy = c.y;
+  double m_sum = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double dx = x[i] - c.x, dy = y[i] - c.y;
+    s.ixx += mass[i] * dx * dx;
+    s.iyy += mass[i] * dy * dy;
+    s.ixy += mass[i] * dx * dy;
+    m_sum += mass[i];
+  }
+  const double tr = s.ixx + s.iyy;
+  const double disc = std::sqrt((s.ixx - s.iyy) * (s.ixx - s.iyy) + 4 * s.ixy * s.ixy);
+  const double l_max = 0.5 * (tr + disc), l_min = 0.5 * (tr - disc);
+  s.aspect_ratio = l_min > 0 ? std::sqrt(l_max / l_min) : 0;
+  s.deformation = (s.iyy - s.ixx) / tr;
+  s.radius = std::sqrt(2 * tr / m_sum);
+  return s;
+}
+
+Oscillation oscillation(const std::vector<double>& t, const std::vector<double>& D) {
+  Oscillation o;
+  const std::size_t n = std::min(t.size(), D.size());
+  for (std::size_t i = 1; i < n; ++i)
+    if ((D[i - 1] > 0) != (D[i] > 0) && D[i - 1] != D[i])
+      o.zero_crossings.push_back(t[i - 1] - D[i - 1] * (t[i] - t[i - 1]) / (D[i] - D[i - 1]));
+  // one extremum of |D| between consecutive crossings (and before the first, after the last)
+  std::vector<double> bounds;
+  bounds.push_back(n ? t[0] : 0);
+  bounds.insert(bounds.end(), o.zero_crossings.begin(), o.zero_crossings.end());
+  bounds.push_back(n ? t[n - 1] : 0);
+  for (std::size_t k = 0; k + 1 < bounds.size(); ++k) {
+    std::size_t best = n;
+    for (std::size_t i = 0; i < n; ++i)
+      if (t[i] > bounds[k] && t[i] < bounds[k + 1] && (best == n || std::fabs(D[i]) > std::fabs(D[best])))
+        best = i;
+    if (best == n || best == 0 || best + 1 >= n) continue;  // at an end: not a true extremum
+    if (std::fabs(D[best - 1]) > std::fabs(D[best]) || std::fabs(D[best + 1]) > std::fabs(D[best]))
+      continue;  // |D| still falling from the start (or rising to the end) of the interval
+    // parabola through the three samples around the maximum of |D|
+    const double t0 = t[best - 1], t1 = t[best], t2 = t[best + 1];
+    const double d0 = D[best - 1], d1 = D[best], d2 = D[best + 1];
+    const double denom = (t0 - t1) * (t0 - t2) * (t1 - t2);
+    const double A = (t2 * (d1 - d0) + t1 * (d0 - d2) + t0 * (d2 - d1)) / denom;
+    const double B = (t2 * t2 * (d0 - d1) + t1 * t1 * (d2 - d0) + t0 * t0 * (d1 - d2)) / denom;
+    const double C = d1 - A * t1 * t1 - B * t1;
+    double te = t1, de = d1;
+    if (A != 0) {
+      te = -B / (2 * A);
+      if (te < t0 || te > t2) te = t1;
+      de = A * te * te + B * te + C;
+    }
+    o.extrema.push_back({te, de});
+  }
+  for (std::size_t k = 2; k < o.zero_crossings.size(); ++k)
+    o.period_estimates.push_back(o.zero_crossings[k] - o.zero_crossings[k - 2]);
+  if (!o.period_estimates.empty())
+    o.period = std::accumulate(o.period_estimates.begin(), o.period_estimates.end(), 0.0) /
+               o.period_estimates.size();
+  if (o.extrema.size() >= 2) {  // least-squares slope of log|D| against t
+    double st = 0, sl = 0, stt = 0, stl = 0;
+    for (const auto& e : o.extrema) {
+      const double l = std::log(std::fabs(e[1]));
+      st += e[0];
+      sl += l;
+      stt += e[0] * e[0];
+      stl += e[0] * l;
+    }
+    const double m = static_cast<double>(o.extrema.size());
+    o.decay_rate = -(m * stl - st * sl) / (m * stt - st * st);
+  }
+  return o;
+}
+
+Dissipation dissipation(const std::vector<double>& t, const std::vector<double>& ke,
+                        double fraction) {
+  Dissipation d;
+  const std::size_t n = std::min(t.size(), ke.size());
+  std::size_t peak = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (ke[i] > ke[peak]) peak = i;
+  if (n == 0) return d;
+  d.ke_max = ke[peak];
+  d.t_ke_max = t[peak];
+  const double level = fraction * d.ke_max;
+  for (std::size_t i = peak + 1; i < n; ++i)
+    if (ke[i] <= level) {
+      d.t_dissipated = t[i - 1] + (level - ke[i - 1]) * (t[i] - t[i - 1]) / (ke[i] - ke[i - 1]);
+      break;
+    }
+  return d;
+}
+
+const std::vector<double>& Table::column(const std::string& name) const {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return columns[i];
+  throw std::runtime_error("no column '" + name + "'");
+}
+
+Table read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  Table t;
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file");
+  std::stringstream header(line);
+  for (std::string name; std::getline(header, name, ',');) t.names.push_back(name);
+  t.columns.resize(t.names.size());
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::stringstream row(line);
+    std::string cell;
+    for (std::size_t i = 0; i < t.names.size() && std::getline(row, cell, ','); ++i)
+      t.columns[i].push_back(std::stod(cell));
+  }
+  return t;
+}
+
+}  // namespace sphdrop::analysis

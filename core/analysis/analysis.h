@@ -1,0 +1,74 @@
+// Measurements of finished runs, for validation against the paper (docs/validation.md):
+// the radial structure of a drop, its interface, the deformation history of an oscillating
+// drop and the dissipation of the formation run. Pure functions of data, tested on synthetic
+// inputs with known answers.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace sphdrop::analysis {
+
+/// Number-density profile about the centre of mass: particles per unit area in rings of width
+/// `bin`, and the ring radius at which it falls from 90 % to 10 % of its core value.
+struct RadialProfile {
+  std::vector<double> r;        // bin centres
+  std::vector<double> density;  // mass per unit area in each ring
+  double core_density = 0;      // mean over r < R/2
+  double r90 = 0, r10 = 0;      // where the profile crosses 90 % and 10 % of core_density
+  double width() const { return r10 - r90; }
+};
+RadialProfile radial_profile(const std::vector<double>& x, const std::vector<double>& y,
+                             const std::vector<double>& mass, double bin);
+
+/// Concentric particle rings near the surface: peaks of the histogram of particle radii
+/// (fine bins, lightly smoothed) in the outer part of the drop (r > inner_fraction R_max).
+struct RingStructure {
+  int rings = 0;                // peaks separated by dips below `contrast` of the peak height
+  std::vector<double> radii;    // peak positions, outermost last
+  double outer_radius = 0;      // outermost peak
+};
+RingStructure ring_structure(const std::vector<double>& x, const std::vector<double>& y,
+                             double bin, double inner_fraction = 0.6, double contrast = 0.6);
+
+/// Shape from the second moments about the centre of mass.
+struct Shape {
+  double cx = 0, cy = 0;
+  double ixx = 0, iyy = 0, ixy = 0;
+  double aspect_ratio = 1;  // sqrt(lambda_max / lambda_min)
+  double deformation = 0;   // (I_yy - I_xx) / (I_yy + I_xx)
+  double radius = 0;        // sqrt(2 <r^2>) (uniform disc)
+};
+Shape shape(const std::vector<double>& x, const std::vector<double>& y,
+            const std::vector<double>& mass);
+
+/// Zero crossings, extrema and period of a deformation history D(t).
+struct Oscillation {
+  std::vector<double> zero_crossings;                // linear interpolation
+  std::vector<std::array<double, 2>> extrema;        // (t, D) at local |D| maxima, parabolic fit
+  std::vector<double> period_estimates;              // between every other zero crossing
+  double period = 0;                                 // mean of period_estimates (0 if none)
+  double decay_rate = 0;                             // fit of log|D| at the extrema (0 if < 2)
+};
+Oscillation oscillation(const std::vector<double>& t, const std::vector<double>& D);
+
+/// Kinetic-energy history: the peak and the time after it when KE falls to `fraction` of it.
+struct Dissipation {
+  double ke_max = 0, t_ke_max = 0;
+  double t_dissipated = -1;  // -1 when never reached
+};
+Dissipation dissipation(const std::vector<double>& t, const std::vector<double>& ke,
+                        double fraction = 0.05);
+
+/// Columns of a CSV file with a header line, by name.
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+  const std::vector<double>& column(const std::string& name) const;  // throws if absent
+};
+Table read_csv(const std::string& path);
+
+}  // namespace sphdrop::analysis

@@ -1,0 +1,105 @@
+// sphdrop analyze's measurements on synthetic inputs with known answers.
+#include "core/analysis/analysis.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace sphdrop::analysis;
+
+namespace {
+constexpr double pi = 3.14159265358979323846;
+
+struct Cloud {
+  std::vector<double> x, y, m;
+};
+
+// uniform points in the ellipse x^2/a^2 + y^2/b^2 < 1, centred at (cx, cy)
+Cloud uniform_ellipse(double a, double b, std::size_t n, double cx = 0, double cy = 0) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Cloud c;
+  while (c.x.size() < n) {
+    const double px = u(rng), py = u(rng);
+    if (px * px + py * py >= 1) continue;
+    c.x.push_back(cx + a * px);
+    c.y.push_back(cy + b * py);
+    c.m.push_back(1.0);
+  }
+  return c;
+}
+}  // namespace
+
+TEST_CASE("a uniform disc: radius, flat profile, sharp edge", "[analysis]") {
+  const double R = 12.0;
+  const Cloud c = uniform_ellipse(R, R, 200000, 3.0, -2.0);
+  const Shape s = shape(c.x, c.y, c.m);
+  CHECK(s.cx == Approx(3.0).margin(0.05));
+  CHECK(s.radius == Approx(R).epsilon(0.005));
+  CHECK(s.aspect_ratio == Approx(1.0).margin(0.01));
+  const RadialProfile p = radial_profile(c.x, c.y, c.m, 0.2);
+  const double n = 200000 / (pi * R * R);
+  CHECK(p.core_density == Approx(n).epsilon(0.01));
+  // a step at R: the 90 % and 10 % points are within about a bin of R
+  CHECK(p.r90 == Approx(R).margin(0.3));
+  CHECK(p.r10 == Approx(R).margin(0.3));
+  CHECK(p.width() < 0.4);
+}
+
+TEST_CASE("a known ellipse: aspect ratio and deformation", "[analysis]") {
+  const Cloud c = uniform_ellipse(4.0, 12.0, 100000);  // b along y: prolate in y
+  const Shape s = shape(c.x, c.y, c.m);
+  CHECK(s.aspect_ratio == Approx(3.0).epsilon(0.01));
+  // I_yy/I_xx = 9: D = (9 - 1)/(9 + 1)
+  CHECK(s.deformation == Approx(0.8).epsilon(0.01));
+}
+
+TEST_CASE("concentric rings are counted", "[analysis]") {
+  Cloud c;
+  const double radii[] = {8.0, 9.0, 10.0, 11.0};
+  for (double r : radii)
+    for (int k = 0; k < 200; ++k) {
+      c.x.push_back(r * std::cos(2 * pi * k / 200));
+      c.y.push_back(r * std::sin(2 * pi * k / 200));
+    }
+  const RingStructure rs = ring_structure(c.x, c.y, 0.1, 0.6);
+  CHECK(rs.rings == 4);
+  CHECK(rs.outer_radius == Approx(11.0).margin(0.1));
+  // a uniform disc has no ring structure beyond noise: at most the edge
+  const Cloud disc = uniform_ellipse(11.0, 11.0, 20000);
+  CHECK(ring_structure(disc.x, disc.y, 0.1, 0.6).rings <= 2);
+}
+
+TEST_CASE("a damped sine D(t): crossings, extrema, period and decay", "[analysis]") {
+  const double omega = 2 * pi / 110.0, gamma = 0.004, A = 0.8;
+  std::vector<double> t, D;
+  for (double s = 0; s <= 400; s += 0.1) {
+    t.push_back(s);
+    D.push_back(A * std::exp(-gamma * s) * std::cos(omega * s));
+  }
+  const Oscillation o = oscillation(t, D);
+  REQUIRE(o.zero_crossings.size() >= 6);
+  for (std::size_t k = 0; k < o.zero_crossings.size(); ++k)
+    CHECK(o.zero_crossings[k] == Approx((0.5 + k) * pi / omega).epsilon(1e-4));
+  CHECK(o.period == Approx(110.0).epsilon(1e-4));
+  REQUIRE(o.extrema.size() >= 3);
+  // extrema of e^{-gt} cos(wt) sit where tan(wt) = -g/w, slightly before k pi / w
+  const double shift = std::atan(gamma / omega) / omega;
+  CHECK(o.extrema[0][0] == Approx(pi / omega - shift).epsilon(1e-3));
+  CHECK(o.extrema[0][1] < 0);
+  CHECK(o.decay_rate == Approx(gamma).epsilon(0.01));
+}
+
+TEST_CASE("dissipation time of a kinetic-energy history", "[analysis]") {
+  std::vector<double> t, ke;
+  for (double s = 0; s <= 200; s += 0.5) {
+    t.push_back(s);
+    ke.push_back(s < 10 ? s : 10 * std::exp(-(s - 10) / 20.0));  // peak 10 at t = 10
+  }
+  const Dissipation d = dissipation(t, ke, 0.05);
+  CHECK(d.ke_max == Approx(10.0));
+  CHECK(d.t_ke_max == Approx(10.0));
+  CHECK(d.t_dissipated == Approx(10 + 20 * std::log(20.0)).epsilon(1e-3));
+  CHECK(dissipation(t, std::vector<double>(t.size(), 1.0)).t_dissipated < 0);
+}

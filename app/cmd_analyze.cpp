@@ -214,7 +214,7 @@ int cmd_analyze(int argc, char** argv) {
                   dir.string().c_str(), h["ke_max"].get<double>(), h["t_ke_max"].get<double>(),
                   h["t95_ke_dissipated"].get<double>(), h["energy_drift_over_ke_max"].get<double>());
       const auto& o = h["deformation"];
-      if (!o["zero_crossings"].empty()) {
+      if (o.contains("zero_crossings") && !o["zero_crossings"].empty()) {
         std::printf("  D(t) zero crossings:");
         for (const auto& z : o["zero_crossings"]) std::printf(" %.1f", z.get<double>());
         std::printf("\n  extrema (t, a/b):");

@@ -3,6 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <fstream>
+#include <functional>
+
 using namespace sphdrop;
 using config::json;
 
@@ -89,4 +92,16 @@ TEST_CASE("the JSON Schema is generated from the same table", "[config]") {
   count(s);
   CHECK(leaves == config::parameters().size());
   CHECK(config::markdown_reference().find("`kernel.adke.sensitivity`") != std::string::npos);
+}
+
+TEST_CASE("the README's configuration reference is generated from the schema", "[config][docs]") {
+  std::ifstream in(std::string(SPHDROP_SOURCE_DIR) + "/README.md");
+  REQUIRE(in);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string begin = "<!-- BEGIN CONFIG REFERENCE -->\n", end = "<!-- END CONFIG REFERENCE -->";
+  const auto a = text.find(begin), b = text.find(end);
+  REQUIRE(a != std::string::npos);
+  REQUIRE(b != std::string::npos);
+  INFO("run scripts/update-readme.sh after changing core/config/schema.cpp");
+  CHECK(text.substr(a + begin.size(), b - a - begin.size()) == config::markdown_reference());
 }

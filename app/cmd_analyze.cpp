@@ -128,6 +128,8 @@ json final_state(const RunConfig& cfg, const fs::path& dir, double bin) {
     }
   }
   const double virial = sim.pair_virial(core);
+  const double spacing_core = 1.0 / std::sqrt(profile.core_density / (p.m[0] > 0 ? p.m[0] : 1.0));
+  const auto pairs = analysis::pairing(x, y, core, spacing_core, 0.5);
   const double p_virial = (kinetic + 0.5 * virial) / (2.0 * area);
   eos_p /= std::max(n_core, 1);
   rho_core /= std::max(n_core, 1);
@@ -153,6 +155,10 @@ json final_state(const RunConfig& cfg, const fs::path& dir, double bin) {
                {"pressure_virial", p_virial},
                {"pressure_eos", eos_p},
                {"h_mean", h_core / std::max(n_core, 1)}};
+  j["pairing"] = {{"core_median_nearest", pairs.median_nearest},
+                  {"core_mean_spacing", spacing_core},
+                  {"core_paired_fraction", pairs.paired_fraction},
+                  {"threshold", "nearest neighbour closer than 0.5 x the mean spacing"}};
   j["surface_tension"] = {{"laplace_virial", R * p_virial}, {"laplace_eos", R * eos_p}};
   j["h_outer_over_h_core"] = (h_outer / std::max(n_outer, 1)) / (h_core / std::max(n_core, 1));
   try {
@@ -236,6 +242,11 @@ int cmd_analyze(int argc, char** argv) {
                     f["surface_tension"]["laplace_virial"].get<double>(),
                     f["surface_tension"]["laplace_eos"].get<double>(),
                     f["h_outer_over_h_core"].get<double>());
+        std::printf("  bulk pairing: %.1f %% of core particles have a neighbour closer than half "
+                    "the mean spacing %.3f (median nearest %.3f)\n",
+                    100 * f["pairing"]["core_paired_fraction"].get<double>(),
+                    f["pairing"]["core_mean_spacing"].get<double>(),
+                    f["pairing"]["core_median_nearest"].get<double>());
       }
       std::printf("  -> %s\n", (dir / "analysis.json").string().c_str());
     }

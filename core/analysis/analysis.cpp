@@ -116,6 +116,51 @@ RingStructure ring_structure(const std::vector<double>& x, const std::vector<dou
   return rs;
 }
 
+Pairing pairing(const std::vector<double>& x, const std::vector<double>& y,
+                const std::vector<unsigned char>& use, double spacing, double threshold) {
+  Pairing out;
+  const std::size_t n = x.size();
+  if (n < 2) return out;
+  // uniform grid with about one particle per cell; search rings until the nearest is certain
+  double xmin = x[0], xmax = x[0], ymin = y[0], ymax = y[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    xmin = std::min(xmin, x[i]), xmax = std::max(xmax, x[i]);
+    ymin = std::min(ymin, y[i]), ymax = std::max(ymax, y[i]);
+  }
+  const double cell = std::max(std::sqrt((xmax - xmin) * (ymax - ymin) / n), 1e-12);
+  const long nx = static_cast<long>((xmax - xmin) / cell) + 1, ny = static_cast<long>((ymax - ymin) / cell) + 1;
+  std::vector<std::vector<std::size_t>> grid(static_cast<std::size_t>(nx * ny));
+  auto cx = [&](double v) { return std::min(nx - 1, static_cast<long>((v - xmin) / cell)); };
+  auto cy = [&](double v) { return std::min(ny - 1, static_cast<long>((v - ymin) / cell)); };
+  for (std::size_t i = 0; i < n; ++i) grid[cy(y[i]) * nx + cx(x[i])].push_back(i);
+  std::vector<double> nearest;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!use[i]) continue;
+    double best = 1e308;
+    const long ix = cx(x[i]), iy = cy(y[i]);
+    for (long ring = 0; ring <= std::max(nx, ny); ++ring) {
+      if (best < (ring - 1) * cell) break;  // nothing in this ring can be closer
+      for (long jy = iy - ring; jy <= iy + ring; ++jy)
+        for (long jx = ix - ring; jx <= ix + ring; ++jx) {
+          if (std::max(std::labs(jx - ix), std::labs(jy - iy)) != ring) continue;
+          if (jx < 0 || jy < 0 || jx >= nx || jy >= ny) continue;
+          for (std::size_t j : grid[jy * nx + jx])
+            if (j != i) best = std::min(best, std::hypot(x[i] - x[j], y[i] - y[j]));
+        }
+    }
+    nearest.push_back(best);
+  }
+  out.particles = nearest.size();
+  if (nearest.empty()) return out;
+  std::vector<double> sorted = nearest;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  out.median_nearest = sorted[sorted.size() / 2];
+  std::size_t paired = 0;
+  for (double d : nearest) paired += d < threshold * spacing;
+  out.paired_fraction = static_cast<double>(paired) / nearest.size();
+  return out;
+}
+
 Shape shape(const std::vector<double>& x, const std::vector<double>& y,
             const std::vector<double>& mass) {
   Shape s;

@@ -34,6 +34,18 @@ struct RingStructure {
 RingStructure ring_structure(const std::vector<double>& x, const std::vector<double>& y,
                              double bin, double inner_fraction = 0.6, double contrast = 0.6);
 
+/// Particle pairing (the tensile instability of SPH with a fixed kernel, Melean et al. 2004):
+/// nearest-neighbour distances of the particles selected by `use`, and the fraction of them
+/// whose nearest neighbour is closer than `threshold` times `spacing` (the mean spacing
+/// 1/sqrt(number density) of the region).
+struct Pairing {
+  double median_nearest = 0;
+  double paired_fraction = 0;
+  std::size_t particles = 0;
+};
+Pairing pairing(const std::vector<double>& x, const std::vector<double>& y,
+                const std::vector<unsigned char>& use, double spacing, double threshold = 0.5);
+
 /// Shape from the second moments about the centre of mass.
 struct Shape {
   double cx = 0, cy = 0;

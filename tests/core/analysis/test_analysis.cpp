@@ -103,3 +103,33 @@ TEST_CASE("dissipation time of a kinetic-energy history", "[analysis]") {
   CHECK(d.t_dissipated == Approx(10 + 20 * std::log(20.0)).epsilon(1e-3));
   CHECK(dissipation(t, std::vector<double>(t.size(), 1.0)).t_dissipated < 0);
 }
+
+TEST_CASE("pairing: a lattice has none, a lattice of close pairs is all paired", "[analysis]") {
+  Cloud lattice, pairs;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) {
+      lattice.x.push_back(i * 0.75);
+      lattice.y.push_back(j * 0.75);
+      pairs.x.push_back(i * 1.5);
+      pairs.y.push_back(j * 1.5);
+      pairs.x.push_back(i * 1.5 + 0.2);  // a partner 0.2 away
+      pairs.y.push_back(j * 1.5);
+    }
+  const std::vector<unsigned char> all_l(lattice.x.size(), 1), all_p(pairs.x.size(), 1);
+  const Pairing pl = pairing(lattice.x, lattice.y, all_l, 0.75);
+  CHECK(pl.median_nearest == Approx(0.75));
+  CHECK(pl.paired_fraction == 0.0);
+  // pairs 0.2 apart on a 1.5 grid: two particles per 1.5^2, mean spacing 1.5/sqrt(2)
+  const Pairing pp = pairing(pairs.x, pairs.y, all_p, 1.5 / std::sqrt(2.0));
+  CHECK(pp.median_nearest == Approx(0.2));
+  CHECK(pp.paired_fraction == 1.0);
+  // half of the lattice sites get a close partner
+  Cloud mixed = lattice;
+  for (std::size_t i = 0; i < lattice.x.size(); i += 2) {
+    mixed.x.push_back(lattice.x[i] + 0.1);
+    mixed.y.push_back(lattice.y[i]);
+  }
+  const std::vector<unsigned char> all_m(mixed.x.size(), 1);
+  const Pairing pm = pairing(mixed.x, mixed.y, all_m, 0.75 / std::sqrt(1.5));
+  CHECK(pm.paired_fraction == Approx(400.0 / 600.0));
+}

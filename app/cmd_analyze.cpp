@@ -71,7 +71,7 @@ json history(const analysis::Table& energy) {
   for (double v : D) d_max = std::max(d_max, std::fabs(v));
   json o;
   o["max_abs_deformation"] = d_max;
-  if (d_max < 1e-6) {  // a symmetric drop: D is round-off noise, nothing oscillates
+  if (d_max < 1e-2) {  // a drop formation: D is noise or slight symmetry breaking, no oscillation
     j["deformation"] = o;
     return j;
   }

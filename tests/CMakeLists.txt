@@ -10,7 +10,10 @@ function(sphdrop_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:sphdrop_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${T_LIBS})
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${T_LABELS}"
+  # one OpenMP thread unless a test asks for more: CTest runs tests side by side, and spinning
+  # OpenMP barriers on an oversubscribed machine are very slow
+  catch_discover_tests(${name} TEST_PREFIX "${name}: "
+    PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "OMP_NUM_THREADS=1"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()
 

@@ -63,7 +63,7 @@ TEST_CASE("cross-field rules", "[config]") {
   CHECK(pointers({{"initial", {{"lattice", {2000, 2000, 2000}}}}, {"dimension", 3}}).size() == 1);
 }
 
-TEST_CASE("--set overrides parse JSON values and reject unknown keys", "[config]") {
+TEST_CASE("key overrides (--set) parse JSON values and reject unknown keys", "[config]") {
   json doc = json::object();
   config::apply_override(doc, "time.steps=2000");
   config::apply_override(doc, "kernel.adke.k=0.6");

@@ -1,3 +1,15 @@
-# jobs module: see issue notes; placeholder target until it lands
-add_library(sphdrop_jobs INTERFACE)
-target_link_libraries(sphdrop_jobs INTERFACE sphdrop_core)
+# jobs: the durable job queue (JobStore, SQLite implementation), artifact directories, the worker
+# pool that runs simulations, and JobService (submission rules) used by server/.
+find_package(SQLite3 REQUIRED)
+
+add_library(sphdrop_jobs
+  job.cpp
+  log.cpp
+  sqlite_job_store.cpp
+  artifacts.cpp
+  worker_pool.cpp
+  job_service.cpp
+  real_runner.cpp
+)
+target_link_libraries(sphdrop_jobs PUBLIC sphdrop_core PRIVATE SQLite::SQLite3)
+add_library(sphdrop::jobs ALIAS sphdrop_jobs)

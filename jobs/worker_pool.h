@@ -1,0 +1,84 @@
+// The worker pool: `workers` threads (never HTTP threads) that claim jobs from the JobStore and
+// run each with run_simulation in its artifact directory. While a job runs its worker renews
+// the lease and stores progress every `heartbeat_ms`, and stops the run (should_stop, polled
+// every step) on cancel, on the wall-time limit, on shutdown, or when the lease was lost.
+#pragma once
+
+#include "core/run/run_driver.h"
+#include "jobs/artifacts.h"
+#include "jobs/job_store.h"
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace sphdrop::jobs {
+
+/// Runs one simulation; the service uses run_simulation (default_runner()), tests may inject.
+using Runner = std::function<RunResult(const RunConfig&, const std::filesystem::path&,
+                                       const RunHooks&)>;
+/// sphdrop::run_simulation (defined in real_runner.cpp).
+Runner default_runner();
+/// Makes the frame sink of one job; may return null (no frames).
+using FrameSinkFactory = std::function<std::unique_ptr<FrameSink>(const RunConfig&)>;
+
+struct WorkerOptions {
+  int workers = 1;
+  int threads_per_job = 1;        // RunHooks::threads
+  double max_wall_seconds = 0;    // per job, summed over attempts; 0 = unlimited
+  Millis lease_ms = 60'000;       // a worker silent this long is presumed dead
+  Millis heartbeat_ms = 500;      // progress to the store, cancel check
+  Millis idle_poll_ms = 1000;     // claim attempts when nothing woke the pool
+  Millis reap_every_ms = 10'000;  // requeue_expired
+  std::string node = "local";     // prefix of worker names (host:pid:boot)
+};
+
+class WorkerPool {
+ public:
+  WorkerPool(JobStore& store, const ArtifactStore& artifacts, Runner runner,
+             FrameSinkFactory frames, WorkerOptions options);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  void start();
+  /// A job was submitted: an idle worker claims it now instead of at its next poll.
+  void wake();
+  /// Fast path for DELETE: the local worker running `id` stops at its next step.
+  void cancel(const std::string& id);
+  /// Stops claiming, stops the running jobs at their next step and gives them back to the
+  /// queue (accepted, resumable from their checkpoint), then joins the threads. Idempotent.
+  void shutdown();
+
+  int configured() const { return options_.workers; }
+  int alive() const { return alive_.load(); }  // threads inside their loop
+  int busy() const { return busy_.load(); }    // threads running a job
+  const WorkerOptions& options() const { return options_; }
+
+ private:
+  void loop(int index);
+  void run_job(const std::string& worker, const JobRecord& job);
+
+  JobStore& store_;
+  const ArtifactStore& artifacts_;
+  Runner runner_;
+  FrameSinkFactory frames_;
+  WorkerOptions options_;
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stopping_ = false;
+  std::uint64_t wakeups_ = 0;
+  std::atomic<bool> stop_runs_{false};
+  std::map<std::string, std::shared_ptr<std::atomic<bool>>> active_;  // job id -> cancel flag
+  std::vector<std::thread> threads_;
+  std::atomic<int> alive_{0}, busy_{0};
+};
+
+}  // namespace sphdrop::jobs

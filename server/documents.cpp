@@ -1,0 +1,472 @@
+#include "server/documents.h"
+
+#include "core/config/schema.h"
+
+#include <cctype>
+#include <cstdio>
+#include <map>
+
+namespace sphdrop::server {
+
+using jobs::JobRecord;
+using jobs::JobStatus;
+
+namespace {
+
+json link(const std::string& href, const std::string& rel, const std::string& type,
+          const std::string& title = "") {
+  json l = {{"href", href}, {"rel", rel}, {"type", type}};
+  if (!title.empty()) l["title"] = title;
+  return l;
+}
+
+const char* kJson = "application/json";
+const char* kOpenApiType = "application/vnd.oai.openapi+json;version=3.1";
+
+// Titles of the run configuration's top-level groups (the keys themselves and everything
+// inside them come from the schema).
+const std::map<std::string, std::string>& group_titles() {
+  static const std::map<std::string, std::string> t = {
+      {"dimension", "Spatial dimension"},
+      {"fluid", "van der Waals fluid: EOS constants, viscosities, heat conductivity"},
+      {"initial", "Initial state: lattice, temperature, deformation, or a previous job"},
+      {"kernel", "Kernels: pilot smoothing length, adaptive kernel estimation, cohesion range"},
+      {"physics", "Form of the energy equation"},
+      {"time", "Time step, number of steps, integrator"},
+      {"output", "Energy log, snapshots, frames and checkpoints"},
+  };
+  return t;
+}
+
+}  // namespace
+
+std::string encode_path(const std::string& name) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : name) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
+      out += static_cast<char>(c);
+    } else {
+      out += '%';
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
+}
+
+std::string encode_query(const std::string& value) {
+  std::string s = encode_path(value);
+  std::string out;
+  for (char c : s) out += c == '/' ? std::string("%2F") : std::string(1, c);
+  return out;
+}
+
+json landing_page(const std::string& base) {
+  return {
+      {"title", "sphdrop"},
+      {"description",
+       "SPH simulations of van der Waals liquid drops (Sigalotti, Daza & Donoso 2006) as an "
+       "OGC API - Processes service: submit a run configuration, poll the job, download the "
+       "energy log, particle snapshots and frames."},
+      {"links",
+       json::array({link(base + "/", "self", kJson, "this document"),
+                    link(base + "/openapi.json", "service-desc", kOpenApiType, "API definition"),
+                    link(base + "/conformance", std::string(ogc::kRel) + "conformance", kJson,
+                         "conformance classes"),
+                    link(base + "/processes", std::string(ogc::kRel) + "processes", kJson,
+                         "processes"),
+                    link(base + "/jobs", std::string(ogc::kRel) + "job-list", kJson, "jobs"),
+                    link(base + "/service-info", "describedby", kJson,
+                         "service information and limits"),
+                    link(base + "/health", "status", kJson, "liveness")})},
+  };
+}
+
+json conformance() {
+  json list = json::array();
+  for (const char* c : {"core", "ogc-process-description", "json", "oas30", "job-list", "dismiss"})
+    list.push_back(std::string(ogc::kConf) + c);
+  return {{"conformsTo", list}};
+}
+
+json process_summary(const std::string& base) {
+  const std::string self = base + "/processes/" + jobs::JobService::kProcessId;
+  return {{"id", jobs::JobService::kProcessId},
+          {"version", "1.0.0"},
+          {"title", "SPH liquid drop"},
+          {"description",
+           "Runs one 2-D or 3-D smoothed-particle-hydrodynamics simulation of a van der Waals "
+           "liquid drop (ADKE kernels, cohesive pressure, viscosity, heat conduction)."},
+          {"keywords", json::array({"SPH", "van der Waals", "liquid drop", "simulation"})},
+          {"jobControlOptions", json::array({"async-execute", "dismiss"})},
+          {"outputTransmission", json::array({"reference"})},
+          {"links", json::array({link(self, "self", kJson, "process description"),
+                                 link(self + "/execution", std::string(ogc::kRel) + "execute",
+                                      kJson, "execute (POST)")})}};
+}
+
+json process_list(const std::string& base) {
+  return {{"processes", json::array({process_summary(base)})},
+          {"links", json::array({link(base + "/processes", "self", kJson)})}};
+}
+
+json process_description(const std::string& base) {
+  json d = process_summary(base);
+  const json schema = config::json_schema();
+  json inputs = json::object();
+  for (auto it = schema["properties"].begin(); it != schema["properties"].end(); ++it) {
+    const auto title = group_titles().find(it.key());
+    json in = {{"title", title != group_titles().end() ? title->second : it.key()},
+               {"minOccurs", 0},
+               {"maxOccurs", 1},
+               {"schema", *it}};
+    if (it->contains("description")) in["description"] = (*it)["description"];
+    inputs[it.key()] = in;
+  }
+  d["inputs"] = inputs;
+  auto file_output = [](const char* title, const char* media) {
+    return json{{"title", title},
+                {"schema", {{"type", "string"}, {"contentMediaType", media}}}};
+  };
+  d["outputs"] = {
+      {"energy_log", file_output("Energy log (energy.csv), one row per diagnostic step", "text/csv")},
+      {"snapshots", file_output("Particle snapshots: particles.pvd time series of .vtp files",
+                                "application/xml")},
+      {"frames", file_output("Rendered frames (frames/frame_NNNNN.png)", "image/png")},
+      {"run", file_output("run.json: normalised configuration, units, versions",
+                          "application/json")},
+      {"checkpoint", file_output("Final state (checkpoint.bin); continue with initial.from_job",
+                                 "application/octet-stream")},
+  };
+  // The whole run configuration as one JSON Schema, for clients that validate the body.
+  d["x-inputs-schema"] = schema;
+  return d;
+}
+
+json status_info(const JobRecord& j, const std::string& base) {
+  const std::string self = base + "/jobs/" + j.id;
+  json s = {{"jobID", j.id},
+            {"processID", j.process_id},
+            {"type", "process"},
+            {"status", jobs::to_string(j.status)},
+            {"message", j.message},
+            {"created", jobs::format_time(j.created)},
+            {"updated", jobs::format_time(j.updated)},
+            {"progress", j.status == JobStatus::Successful ? 100 : j.progress}};
+  if (j.started) s["started"] = jobs::format_time(*j.started);
+  if (j.finished) s["finished"] = jobs::format_time(*j.finished);
+  if (j.status == JobStatus::Running && j.eta_seconds) {
+    s["eta_seconds"] = static_cast<long>(*j.eta_seconds + 0.5);
+    s["eta_note"] = "estimate from the recent step rate";
+  }
+  s["sim"] = j.sim.is_object() ? j.sim : json::object();
+  s["sim"]["particles"] = j.sim.is_object() && j.sim.contains("particles") ? j.sim["particles"]
+                                                                            : json(j.particles);
+  s["sim"]["total_steps"] = j.steps;
+  s["wall_seconds"] = j.wall_seconds;
+  s["attempts"] = j.attempts;
+  if (j.cancel_requested && j.status == JobStatus::Running) s["cancelling"] = true;
+  s["tags"] = j.tags;
+  if (j.parent_id) s["from_job"] = *j.parent_id;
+  if (j.status == JobStatus::Failed)
+    s["failure"] = {{"kind", j.failure_kind.value_or("internal")},
+                    {"reason", j.failure_reason.value_or(j.message)}};
+  json links = json::array({link(self, "self", kJson, "this job"),
+                            link(self + "/results", std::string(ogc::kRel) + "results", kJson,
+                                 "results"),
+                            link(self + "/outputs", "alternate", kJson, "output files (any state)")});
+  if (j.parent_id)
+    links.push_back(link(base + "/jobs/" + *j.parent_id, "derived-from", kJson, "parent job"));
+  s["links"] = links;
+  return s;
+}
+
+json output_entry(const jobs::OutputEntry& e, const std::string& job_href) {
+  json o = {{"name", e.name},
+            {"kind", e.kind},
+            {"media_type", e.media_type},
+            {"bytes", e.bytes},
+            {"href", job_href + "/outputs/" + encode_path(e.name)}};
+  if (e.step) o["step"] = *e.step;
+  return o;
+}
+
+json results_document(const JobRecord& j, const std::vector<jobs::OutputEntry>& outputs,
+                      const std::string& base) {
+  const std::string job_href = base + "/jobs/" + j.id;
+  json r = json::object();
+  long frames = 0, snapshots = 0;
+  const jobs::OutputEntry* last_snapshot = nullptr;
+  for (const auto& e : outputs) {
+    if (e.kind == "frame") ++frames;
+    if (e.kind == "snapshot") {
+      ++snapshots;
+      last_snapshot = &e;
+    }
+    const std::string href = job_href + "/outputs/" + encode_path(e.name);
+    if (e.name == "energy.csv") r["energy_log"] = {{"href", href}, {"type", e.media_type}};
+    if (e.name == "particles.pvd") r["snapshots"] = {{"href", href}, {"type", e.media_type}};
+    if (e.name == "run.json") r["run"] = {{"href", href}, {"type", e.media_type}};
+    if (e.name == "checkpoint.bin") r["checkpoint"] = {{"href", href}, {"type", e.media_type}};
+  }
+  if (r.contains("snapshots")) r["snapshots"]["count"] = snapshots;
+  if (last_snapshot)
+    r["final_snapshot"] = {{"href", job_href + "/outputs/" + encode_path(last_snapshot->name)},
+                           {"type", last_snapshot->media_type}};
+  r["frames"] = {{"href", job_href + "/outputs?kind=frame"}, {"type", kJson}, {"count", frames}};
+  r["outputs"] = {{"href", job_href + "/outputs"}, {"type", kJson}};
+  return r;
+}
+
+json service_info(const std::string& base, const ServiceFacts& f) {
+  json mapping = json::array();
+  auto row = [&](const char* ours, const char* wes, const char* slurm, const char* inductiva) {
+    mapping.push_back({{"status", ours}, {"wes", wes}, {"slurm", slurm}, {"inductiva", inductiva}});
+  };
+  row("accepted", "QUEUED / INITIALIZING", "PENDING", "In Queue");
+  row("running", "RUNNING (CANCELING while message is \"cancelling\")", "RUNNING",
+      "In Progress / Pending Kill");
+  row("successful", "COMPLETE", "COMPLETED", "Success");
+  row("failed", "EXECUTOR_ERROR (input, numerical, timeout) / SYSTEM_ERROR (resource, internal)",
+      "FAILED / TIMEOUT / OUT_OF_MEMORY / NODE_FAIL", "Failed / Runtime Error / Timed Out");
+  row("dismissed", "CANCELED", "CANCELLED", "Killed");
+  return {
+      {"id", "org.sphdrop.service"},
+      {"name", "sphdrop"},
+      {"type", {{"group", "org.ogc"}, {"artifact", "ogcapi-processes"}, {"version", "1.0"}}},
+      {"description", "SPH liquid-drop simulations as OGC API - Processes jobs"},
+      {"organization", {{"name", "sphdrop"}, {"url", base + "/"}}},
+      {"version", SPHDROP_VERSION},
+      {"core_version", SPHDROP_VERSION},
+      {"limits",
+       {{"max_body_bytes", f.limits.max_body_bytes},
+        {"max_particles_per_job", f.limits.max_particles},
+        {"max_particle_steps_per_job", f.limits.max_particle_steps},
+        {"max_queued_jobs", f.limits.max_queued},
+        {"max_wall_seconds_per_job", f.limits.max_wall_seconds},
+        {"max_concurrent_jobs", f.workers},
+        {"threads_per_job", f.threads_per_job},
+        {"http_threads", f.http_threads},
+        {"request_body", "application/json with Content-Length; chunked (411) and "
+                         "Content-Encoding (415) request bodies are refused"}}},
+      {"queue",
+       {{"accepted", f.queued},
+        {"running", f.running},
+        {"workers", f.workers},
+        {"workers_alive", f.workers_alive},
+        {"workers_busy", f.workers_busy}}},
+      {"auth",
+       {{"required", f.auth_required},
+        {"scheme", "bearer"},
+        {"header", "Authorization: Bearer <token>"},
+        {"open_endpoints", json::array({"/health"})}}},
+      {"idempotency",
+       {{"header", "Idempotency-Key"},
+        {"retention_hours", 24},
+        {"replay", "same key and body: the original job, 201 with Idempotency-Replayed: true"},
+        {"conflict", "same key, different body: 422"}}},
+      {"status_mapping", mapping},
+      {"failure_kinds", json::array({"input", "numerical", "resource", "timeout", "internal"})},
+      {"links", json::array({link(base + "/service-info", "self", kJson),
+                             link(base + "/", "service", kJson, "landing page")})},
+  };
+}
+
+json openapi(const std::string& base, bool auth_required) {
+  auto ref = [](const std::string& name) { return json{{"$ref", "#/components/schemas/" + name}}; };
+  auto json_response = [&](const std::string& desc, const json& schema) {
+    return json{{"description", desc}, {"content", {{kJson, {{"schema", schema}}}}}};
+  };
+  auto problem = [&](const std::string& desc) {
+    return json{{"description", desc},
+                {"content", {{"application/problem+json", {{"schema", ref("exception")}}}}}};
+  };
+  const json job_id = {{"name", "jobID"}, {"in", "path"}, {"required", true},
+                       {"schema", {{"type", "string"}, {"pattern", "^[0-9a-f]{16}$"}}}};
+  const json process_id = {{"name", "processID"}, {"in", "path"}, {"required", true},
+                           {"schema", {{"type", "string"}, {"enum", json::array({"sph-drop"})}}}};
+  json run_schema = config::json_schema();
+  run_schema.erase("$schema");
+
+  json paths = {
+      {"/", {{"get", {{"summary", "Landing page"}, {"operationId", "getLandingPage"},
+                      {"responses", {{"200", json_response("links", {{"type", "object"}})}}}}}}},
+      {"/conformance",
+       {{"get", {{"summary", "Conformance classes"}, {"operationId", "getConformanceClasses"},
+                 {"responses", {{"200", json_response("conformance", {{"type", "object"}})}}}}}}},
+      {"/processes",
+       {{"get", {{"summary", "Process list"}, {"operationId", "getProcesses"},
+                 {"responses", {{"200", json_response("processes", {{"type", "object"}})}}}}}}},
+      {"/processes/{processID}",
+       {{"get",
+         {{"summary", "Process description; inputs are the run-configuration schema"},
+          {"operationId", "getProcessDescription"},
+          {"parameters", json::array({process_id})},
+          {"responses", {{"200", json_response("description", {{"type", "object"}})},
+                         {"404", problem("no-such-process")}}}}}}},
+      {"/processes/{processID}/execution",
+       {{"post",
+         {{"summary", "Submit a job (always asynchronous)"},
+          {"operationId", "execute"},
+          {"parameters",
+           json::array({process_id,
+                        {{"name", "Prefer"}, {"in", "header"}, {"schema", {{"type", "string"}}},
+                         {"description", "respond-async (the only mode; echoed in Preference-Applied)"}},
+                        {{"name", "Idempotency-Key"}, {"in", "header"},
+                         {"schema", {{"type", "string"}, {"maxLength", 255}}}}})},
+          {"requestBody", {{"required", true},
+                           {"content", {{kJson, {{"schema", ref("execute")}}}}}}},
+          {"responses",
+           {{"201", {{"description", "job accepted; Location: /jobs/{jobID}"},
+                     {"headers", {{"Location", {{"schema", {{"type", "string"}}}}}}},
+                     {"content", {{kJson, {{"schema", ref("statusInfo")}}}}}}},
+            {"400", problem("invalid input: every problem in `errors` with a JSON pointer")},
+            {"401", problem("missing or invalid bearer token")},
+            {"404", problem("no-such-process")},
+            {"411", problem("chunked request body")},
+            {"413", problem("request body larger than the limit")},
+            {"415", problem("not application/json, or a Content-Encoding")},
+            {"422", problem("Idempotency-Key reused with a different body")},
+            {"503", problem("queue full; see Retry-After")}}}}}}},
+      {"/jobs",
+       {{"get",
+         {{"summary", "Jobs, newest first, cursor paging"},
+          {"operationId", "getJobs"},
+          {"parameters",
+           json::array({{{"name", "limit"}, {"in", "query"},
+                         {"schema", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1000},
+                                     {"default", 20}}}},
+                        {{"name", "cursor"}, {"in", "query"}, {"schema", {{"type", "string"}}},
+                         {"description", "opaque; from links[rel=next]"}},
+                        {{"name", "status"}, {"in", "query"},
+                         {"schema", {{"type", "array"},
+                                     {"items", {{"type", "string"},
+                                                {"enum", {"accepted", "running", "successful",
+                                                          "failed", "dismissed"}}}}}},
+                         {"style", "form"}, {"explode", false}},
+                        {{"name", "processID"}, {"in", "query"}, {"schema", {{"type", "string"}}}},
+                        {{"name", "type"}, {"in", "query"}, {"schema", {{"type", "string"}}}}})},
+          {"responses", {{"200", json_response("job list", ref("jobList"))},
+                         {"400", problem("bad parameter")}}}}}}},
+      {"/jobs/{jobID}",
+       {{"get", {{"summary", "Job status"}, {"operationId", "getStatus"},
+                 {"parameters", json::array({job_id})},
+                 {"responses", {{"200", json_response("statusInfo", ref("statusInfo"))},
+                                {"404", problem("no-such-job")}}}}},
+        {"delete", {{"summary", "Cancel (dismiss); idempotent, the record is kept"},
+                    {"operationId", "dismiss"},
+                    {"parameters", json::array({job_id})},
+                    {"responses", {{"200", json_response("statusInfo", ref("statusInfo"))},
+                                   {"404", problem("no-such-job")}}}}}}},
+      {"/jobs/{jobID}/results",
+       {{"get", {{"summary", "Links to the results of a successful job"},
+                 {"operationId", "getResult"},
+                 {"parameters", json::array({job_id})},
+                 {"responses", {{"200", json_response("results", {{"type", "object"}})},
+                                {"404", problem("no-such-job or result-not-ready")},
+                                {"410", problem("the job was dismissed")},
+                                {"422", problem("the job failed (input, numerical, timeout)")},
+                                {"500", problem("the job failed (resource, internal)")}}}}}}},
+      {"/jobs/{jobID}/outputs",
+       {{"get", {{"summary", "Output files, in any state"},
+                 {"operationId", "getOutputs"},
+                 {"parameters",
+                  json::array({job_id,
+                               {{"name", "kind"}, {"in", "query"}, {"schema", {{"type", "string"}}}},
+                               {{"name", "limit"}, {"in", "query"}, {"schema", {{"type", "integer"}}}},
+                               {{"name", "cursor"}, {"in", "query"}, {"schema", {{"type", "string"}}}}})},
+                 {"responses", {{"200", json_response("listing", ref("outputList"))},
+                                {"404", problem("no-such-job")}}}}}}},
+      {"/jobs/{jobID}/outputs/{name}",
+       {{"get", {{"summary", "Download one output (streamed; Range supported)"},
+                 {"operationId", "getOutput"},
+                 {"parameters",
+                  json::array({job_id, {{"name", "name"}, {"in", "path"}, {"required", true},
+                                        {"schema", {{"type", "string"}}},
+                                        {"description", "relative name, may contain '/'"}}})},
+                 {"responses", {{"200", {{"description", "the file"}}},
+                                {"206", {{"description", "partial content"}}},
+                                {"400", problem("invalid output name")},
+                                {"404", problem("no-such-job or no such output")},
+                                {"416", problem("range not satisfiable")}}}}}}},
+      {"/health", {{"get", {{"summary", "Liveness (no authentication)"},
+                            {"operationId", "getHealth"},
+                            {"security", json::array()},
+                            {"responses", {{"200", json_response("ok", {{"type", "object"}})},
+                                           {"503", json_response("worker pool or store down",
+                                                                 {{"type", "object"}})}}}}}}},
+      {"/service-info", {{"get", {{"summary", "Versions, limits, queue, status mapping"},
+                                  {"operationId", "getServiceInfo"},
+                                  {"responses", {{"200", json_response("service info",
+                                                                       {{"type", "object"}})}}}}}}},
+      {"/openapi.json", {{"get", {{"summary", "This document"}, {"operationId", "getOpenApi"},
+                                  {"responses", {{"200", {{"description", "OpenAPI 3.1"}}}}}}}}},
+  };
+
+  json schemas = {
+      {"runConfiguration", run_schema},
+      {"execute",
+       {{"type", "object"},
+        {"required", json::array({"inputs"})},
+        {"properties",
+         {{"inputs", ref("runConfiguration")},
+          {"tags", {{"type", "object"}, {"additionalProperties", {{"type", "string"}}}}},
+          {"outputs", {{"type", "object"}, {"description", "accepted and ignored: every output is produced"}}},
+          {"response", {{"type", "string"}, {"enum", json::array({"document"})}}}}},
+        {"additionalProperties", false}}},
+      {"statusInfo",
+       {{"type", "object"},
+        {"required", {"jobID", "status", "type"}},
+        {"properties",
+         {{"jobID", {{"type", "string"}}},
+          {"processID", {{"type", "string"}}},
+          {"type", {{"type", "string"}, {"enum", json::array({"process"})}}},
+          {"status", {{"type", "string"},
+                      {"enum", {"accepted", "running", "successful", "failed", "dismissed"}}}},
+          {"message", {{"type", "string"}}},
+          {"created", {{"type", "string"}, {"format", "date-time"}}},
+          {"started", {{"type", "string"}, {"format", "date-time"}}},
+          {"finished", {{"type", "string"}, {"format", "date-time"}}},
+          {"updated", {{"type", "string"}, {"format", "date-time"}}},
+          {"progress", {{"type", "integer"}, {"minimum", 0}, {"maximum", 100}}},
+          {"eta_seconds", {{"type", "integer"}}},
+          {"sim", {{"type", "object"}}},
+          {"tags", {{"type", "object"}}},
+          {"failure", {{"type", "object"},
+                       {"properties", {{"kind", {{"type", "string"},
+                                                 {"enum", {"input", "numerical", "resource",
+                                                           "timeout", "internal"}}}},
+                                       {"reason", {{"type", "string"}}}}}}},
+          {"links", {{"type", "array"}}}}}}},
+      {"jobList",
+       {{"type", "object"},
+        {"properties", {{"jobs", {{"type", "array"}, {"items", ref("statusInfo")}}},
+                        {"links", {{"type", "array"}}}}}}},
+      {"outputList", {{"type", "object"}, {"properties", {{"outputs", {{"type", "array"}}}}}}},
+      {"exception",
+       {{"type", "object"},
+        {"required", json::array({"type"})},
+        {"properties", {{"type", {{"type", "string"}}},
+                        {"title", {{"type", "string"}}},
+                        {"status", {{"type", "integer"}}},
+                        {"detail", {{"type", "string"}}},
+                        {"instance", {{"type", "string"}}},
+                        {"errors", {{"type", "array"},
+                                    {"items", {{"type", "object"},
+                                               {"properties", {{"pointer", {{"type", "string"}}},
+                                                               {"detail", {{"type", "string"}}}}}}}}}}}}},
+  };
+  json doc = {{"openapi", "3.1.0"},
+              {"info", {{"title", "sphdrop - OGC API - Processes"}, {"version", SPHDROP_VERSION}}},
+              {"servers", json::array({{{"url", base}}})},
+              {"paths", paths},
+              {"components", {{"schemas", schemas}}}};
+  if (auth_required) {
+    doc["components"]["securitySchemes"] = {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}};
+    doc["security"] = json::array({{{"bearer", json::array()}}});
+  }
+  return doc;
+}
+
+}  // namespace sphdrop::server

@@ -1,0 +1,56 @@
+// The HTTP front of the service (cpp-httplib 0.11.4): routes of OGC API - Processes - Part 1,
+// our extras (/jobs/{id}/outputs, /health, /service-info, /openapi.json), problem+json errors,
+// request gating (body limits, chunked and compressed bodies, bearer tokens) and one log line
+// per request. Handlers only touch JobService; simulations never run on HTTP threads.
+#pragma once
+
+#include "jobs/job_service.h"
+#include "server/auth.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace sphdrop::server {
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;        // 0: any free port (see HttpServer::port())
+  int http_threads = 32;  // connections served at once; keep-alive holds one each
+  int keep_alive_seconds = 1;
+  std::string base_url;   // "http://host:port" for links; empty: from the Host header
+  TokenSet tokens;        // empty: no authentication
+};
+
+/// Live facts about the workers, for /health and /service-info.
+struct WorkerFacts {
+  int configured = 1;
+  int threads_per_job = 1;
+  std::function<int()> alive;  // threads inside their loop
+  std::function<int()> busy;   // threads running a job
+};
+
+class HttpServer {
+ public:
+  HttpServer(jobs::JobService& service, ServerOptions options, WorkerFacts workers);
+  ~HttpServer();
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  /// Binds the listening socket; returns the port. Throws std::runtime_error.
+  int bind();
+  /// Serves until stop(); call after bind(), on the thread that should accept.
+  bool listen();
+  /// bind() + listen() on an own thread; returns once the server accepts connections.
+  int start();
+  /// Stops accepting and waits for in-flight requests; safe from any thread, idempotent.
+  /// (0.11.4: stop() is a no-op before listen() set is_running, so it retries until it took.)
+  void stop();
+  int port() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sphdrop::server

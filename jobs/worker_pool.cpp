@@ -17,18 +17,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The service's failure vocabulary (the same words as sphdrop::to_string(FailureKind)).
-const char* failure_name(FailureKind k) {
-  switch (k) {
-    case FailureKind::Input: return "input";
-    case FailureKind::Numerical: return "numerical";
-    case FailureKind::Resource: return "resource";
-    case FailureKind::Timeout: return "timeout";
-    case FailureKind::Internal: return "internal";
-  }
-  return "internal";
-}
-
 enum class StopReason { None, Cancel, Shutdown, Timeout, LeaseLost };
 
 /// What the worker knows of its run between heartbeats.
@@ -288,7 +276,7 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job) {
       return;
     case RunStatus::Failed:
       o.status = JobStatus::Failed;
-      o.failure_kind = failure_name(result.failure_kind);
+      o.failure_kind = to_string(result.failure_kind);
       o.failure_reason = result.message;
       o.message = "failed: " + result.message;
       finish(o, "kind=" + *o.failure_kind + " reason=" + result.message);

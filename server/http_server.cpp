@@ -558,7 +558,7 @@ struct HttpServer::Impl {
     });
     // Fills in a problem document for errors the library produced itself (unknown route,
     // malformed request or Range header, payload limit); never replaces one of ours.
-    http.set_error_handler([](const Request& req, Response& res) {
+    http.set_error_handler(httplib::Server::HandlerWithResponse([](const Request& req, Response& res) {
       if (!res.body.empty() || res.content_provider_) return Handled::Unhandled;
       struct Known { int status; const char* type; const char* title; const char* detail; };
       static const Known known[] = {
@@ -576,7 +576,7 @@ struct HttpServer::Impl {
         }
       send_problem(res, res.status, our_type("error"), "Error", "the request failed", req.path);
       return Handled::Unhandled;
-    });
+    }));
     http.set_logger([](const Request& req, const Response& res) {
       char ms[32] = "-";
       if (t_timed) {

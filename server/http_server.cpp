@@ -461,6 +461,9 @@ struct HttpServer::Impl {
     }
     const std::string media = jobs::media_type_for(file);
     const auto slen = static_cast<ssize_t>(size);
+    // 0.11.4 writes a wrong total ("bytes 0-5/0") into multipart/byteranges parts; a server may
+    // ignore Range, so several ranges get the whole file instead.
+    if (ranges.size() > 1) ranges.clear();
     for (auto& r : ranges) {  // normalise to explicit [first, last] within the file, or 416
       ssize_t first = r.first, last = r.second;
       if (first < 0) {  // suffix "-N": the last N bytes
@@ -559,7 +562,8 @@ struct HttpServer::Impl {
     // Fills in a problem document for errors the library produced itself (unknown route,
     // malformed request or Range header, payload limit); never replaces one of ours.
     http.set_error_handler(httplib::Server::HandlerWithResponse([](const Request& req, Response& res) {
-      if (!res.body.empty() || res.content_provider_) return Handled::Unhandled;
+      if (res.content_provider_) return Handled::Unhandled;
+      if (!res.body.empty()) return Handled::Handled;
       struct Known { int status; const char* type; const char* title; const char* detail; };
       static const Known known[] = {
           {400, "bad-request", "Bad request", "the request could not be parsed"},
@@ -569,13 +573,14 @@ struct HttpServer::Impl {
           {414, "uri-too-long", "URI too long", "the request target is too long"},
           {416, "range-not-satisfiable", "Range not satisfiable", "invalid Range header"},
       };
+      // Handled: the library then sets Content-Length (ranges were cleared on every error path).
       for (const auto& k : known)
         if (k.status == res.status) {
           send_problem(res, k.status, our_type(k.type), k.title, k.detail, req.path);
-          return Handled::Unhandled;
+          return Handled::Handled;
         }
       send_problem(res, res.status, our_type("error"), "Error", "the request failed", req.path);
-      return Handled::Unhandled;
+      return Handled::Handled;
     }));
     http.set_logger([](const Request& req, const Response& res) {
       char ms[32] = "-";

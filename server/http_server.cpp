@@ -208,12 +208,14 @@ struct HttpServer::Impl {
     json body;
     try {
       body = json::parse(req.body);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
+      const auto* pe = dynamic_cast<const json::parse_error*>(&e);
       return send_problem(res, 400, our_type("invalid-json"), "Invalid JSON",
                           "the body is not valid JSON: " + std::string(e.what()), req.path,
                           {{"errors", json::array({{{"pointer", ""},
-                                                    {"detail", "not valid JSON at byte " +
-                                                                   std::to_string(e.byte)}}})}});
+                                                    {"detail", pe ? "not valid JSON at byte " +
+                                                                        std::to_string(pe->byte)
+                                                                  : std::string(e.what())}}})}});
     }
     if (!body.is_object())
       return send_problem(res, 400, our_type("invalid-input"), "Invalid input",

@@ -1,0 +1,242 @@
+// The service as a process (`sphdrop serve`): SIGKILL in the middle of a job, start again on the
+// same data directory, and the job resumes from its checkpoint and ends in exactly the state of
+// an uninterrupted run; SIGTERM drains (exit 0) and leaves the job resumable.
+#include "core/config/run_config.h"
+#include "core/io/checkpoint.h"
+#include "core/run/run_driver.h"
+#include "jobs/sqlite_job_store.h"
+#include "live_service.h"
+
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <sstream>
+
+#ifndef SPHDROP_BIN
+#error "SPHDROP_BIN (path of the sphdrop executable) must be defined"
+#endif
+
+using namespace sphdrop;
+using namespace sphdrop::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// `sphdrop serve` as a child process on a free port.
+class ServerProcess {
+ public:
+  ServerProcess(const fs::path& data, const fs::path& log) : data_(data) {
+    const fs::path port_file = data.parent_path() / "port";
+    fs::remove(port_file);
+    std::vector<std::string> args = {SPHDROP_BIN, "serve", "--data", data.string(), "--port", "0",
+                                     "--port-file", port_file.string(), "--workers", "1",
+                                     "--threads-per-job", "1"};
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    REQUIRE(pid_ > 0);
+    REQUIRE(eventually([&] { return fs::exists(port_file) || !alive(); }, 20));
+    REQUIRE(alive());
+    std::ifstream(port_file) >> port_;
+    REQUIRE(port_ > 0);
+  }
+  ~ServerProcess() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool alive() {
+    if (pid_ <= 0) return false;
+    int st = 0;
+    if (::waitpid(pid_, &st, WNOHANG) == pid_) {
+      pid_ = -1;
+      status_ = st;
+      return false;
+    }
+    return true;
+  }
+  void kill9() {
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, &status_, 0);
+    pid_ = -1;
+  }
+  /// SIGTERM; returns the exit code (-1: did not exit within `seconds`, or died by a signal).
+  int terminate(double seconds) {
+    ::kill(pid_, SIGTERM);
+    if (!eventually([&] { return !alive(); }, seconds, 20)) return -1;
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
+  }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_connection_timeout(5);
+    c.set_read_timeout(10);
+    return c;
+  }
+
+ private:
+  fs::path data_;
+  pid_t pid_ = -1;
+  int status_ = 0;
+  int port_ = 0;
+};
+
+/// energy.csv rows without the wall-clock column (the last one).
+std::vector<std::string> rows_without_wall(const std::string& csv) {
+  std::vector<std::string> out;
+  std::stringstream ss(csv);
+  for (std::string l; std::getline(ss, l);)
+    if (!l.empty()) out.push_back(l.substr(0, l.rfind(',')));
+  return out;
+}
+
+/// Full rows (wall clock included) whose step is <= `max_step`.
+std::vector<std::string> rows_up_to(const std::string& csv, long max_step) {
+  std::vector<std::string> out;
+  std::stringstream ss(csv);
+  std::string l;
+  std::getline(ss, l);  // header
+  while (std::getline(ss, l))
+    if (!l.empty() && std::stol(l.substr(0, l.find(','))) <= max_step) out.push_back(l);
+  return out;
+}
+
+json drop_run(long steps) {
+  return {{"initial", {{"lattice", {16, 16}}}},
+          {"kernel", {{"adke", {{"k", 0.9}, {"sensitivity", 0.6}}}}},
+          {"time", {{"steps", steps}}},
+          {"output", {{"energy_every", 50}, {"snapshot_every", 2000}, {"frame_every", 0},
+                      {"checkpoint_every", 250}}}};
+}
+
+}  // namespace
+
+TEST_CASE("kill -9 during a job: after a restart it resumes and ends exactly like an "
+          "uninterrupted run", "[restart]") {
+  TempDir dir("restart");
+  const long steps = 12000;
+  const json cfg = drop_run(steps);
+
+  // the uninterrupted reference, one thread like the server's worker
+  RunHooks ref_hooks;
+  ref_hooks.threads = 1;
+  const RunResult ref = run_simulation(RunConfig::from_json(cfg), dir.path() / "reference", ref_hooks);
+  REQUIRE(ref.status == RunStatus::Completed);
+
+  const fs::path data = dir.path() / "data", log = dir.path() / "serve.log";
+  std::string id, queued;
+  {
+    ServerProcess first(data, log);
+    auto c = first.client();
+    id = submit(c, cfg);
+    queued = submit(c, {{"initial", {{"lattice", {6, 6}}}}, {"time", {{"steps", 100}}}});
+    REQUIRE(eventually([&] {
+      auto r = c.Get(("/jobs/" + id).c_str());
+      return r && r->status == 200 && json::parse(r->body)["sim"].value("step", 0L) >= 3000;
+    }, 60));
+    first.kill9();
+  }
+  const fs::path job_dir = data / "jobs" / id;
+  const long ck_step = read_checkpoint<2>(job_dir / "checkpoint.bin").step;
+  INFO("checkpoint at kill: step " << ck_step);
+  REQUIRE(ck_step >= 2750);
+  REQUIRE(ck_step < steps);
+  const auto rows_before_kill = rows_up_to(slurp(job_dir / "energy.csv"), ck_step);
+  {
+    jobs::SqliteJobStore store(data / "jobs.db");  // what the dead process left behind
+    CHECK(store.get(id)->status == jobs::JobStatus::Running);
+    CHECK(store.get(queued)->status == jobs::JobStatus::Accepted);
+  }
+
+  ServerProcess second(data, log);
+  auto c = second.client();
+  const json done = wait_status(c, id, {"successful", "failed"}, 90);
+  REQUIRE(done["status"] == "successful");
+  CHECK(done["attempts"] == 2);
+  CHECK(done["sim"]["step"] == steps);
+  CHECK(wait_status(c, queued, {"successful", "failed"}, 30)["status"] == "successful");
+
+  // the same final state, bit for bit
+  const fs::path ref_dir = dir.path() / "reference";
+  CHECK(slurp(job_dir / "checkpoint.bin") == slurp(ref_dir / "checkpoint.bin"));
+  char last_vtp[64];
+  std::snprintf(last_vtp, sizeof last_vtp, "particles/particles_%08ld.vtp", steps);
+  REQUIRE(fs::exists(job_dir / last_vtp));
+  CHECK(slurp(job_dir / last_vtp) == slurp(ref_dir / last_vtp));
+  // the same energy log (apart from wall-clock times), and the rows up to the checkpoint are
+  // the first process's own: the job resumed, it did not start over
+  CHECK(rows_without_wall(slurp(job_dir / "energy.csv")) == rows_without_wall(slurp(ref_dir / "energy.csv")));
+  CHECK(rows_up_to(slurp(job_dir / "energy.csv"), ck_step) == rows_before_kill);
+  CHECK(slurp(log).find("re-queued") != std::string::npos);
+  CHECK(second.terminate(20) == 0);
+}
+
+TEST_CASE("SIGTERM drains: exit 0, the running job back in the queue, resumed at the next start",
+          "[restart]") {
+  TempDir dir("sigterm");
+  const fs::path data = dir.path() / "data", log = dir.path() / "serve.log";
+  const json cfg = drop_run(1000000);
+  std::string id;
+  long step_seen = 0;
+  {
+    ServerProcess server(data, log);
+    auto c = server.client();
+    id = submit(c, cfg);
+    REQUIRE(eventually([&] {
+      auto r = c.Get(("/jobs/" + id).c_str());
+      step_seen = r && r->status == 200 ? json::parse(r->body)["sim"].value("step", 0L) : 0;
+      return step_seen >= 1000;
+    }, 60));
+    const auto t0 = Clock::now();
+    CHECK(server.terminate(20) == 0);
+    const double drain = std::chrono::duration<double>(Clock::now() - t0).count();
+    INFO("drain took " << drain << " s");
+    CHECK(drain < 5.0);
+  }
+  const fs::path job_dir = data / "jobs" / id;
+  const long ck_step = read_checkpoint<2>(job_dir / "checkpoint.bin").step;
+  CHECK(ck_step >= step_seen);  // a checkpoint written when the run stopped
+  {
+    jobs::SqliteJobStore store(data / "jobs.db");
+    const auto j = store.get(id);
+    CHECK(j->status == jobs::JobStatus::Accepted);
+    CHECK(j->attempts == 1);
+    CHECK(j->message.find("shutdown") != std::string::npos);
+    CHECK_FALSE(j->failure_kind);
+  }
+  CHECK(slurp(log).find("SIGTERM: draining") != std::string::npos);
+  const auto rows_before = rows_up_to(slurp(job_dir / "energy.csv"), ck_step);
+
+  ServerProcess again(data, log);
+  auto c = again.client();
+  REQUIRE(eventually([&] {
+    auto r = c.Get(("/jobs/" + id).c_str());
+    if (!r || r->status != 200) return false;
+    const json j = json::parse(r->body);
+    return j["status"] == "running" && j["attempts"] == 2 && j["sim"].value("step", 0L) > ck_step + 200;
+  }, 60));
+  CHECK(rows_up_to(slurp(job_dir / "energy.csv"), ck_step) == rows_before);  // resumed
+  auto d = c.Delete(("/jobs/" + id).c_str());
+  REQUIRE(d);
+  CHECK(json::parse(d->body)["status"] == "dismissed");
+  CHECK(again.terminate(20) == 0);
+}

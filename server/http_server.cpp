@@ -5,6 +5,8 @@
 
 #include <httplib.h>
 
+#include <sys/socket.h>
+
 #include <atomic>
 #include <cctype>
 #include <chrono>
@@ -104,13 +106,25 @@ json pointer_errors(const std::vector<config::Problem>& problems) {
   return errors;
 }
 
+/// httplib::Server with access to its listening socket: 0.11.4 listens with a compiled-in
+/// backlog of 5 (CPPHTTPLIB_LISTEN_BACKLOG), so a burst of pollers overflows it and the kernel
+/// drops SYNs, which clients retry only after 1 s. Linux lets listen() be called again on a
+/// listening socket to enlarge the backlog.
+class Listener : public httplib::Server {
+ public:
+  void widen_backlog(int backlog) {
+    const auto fd = svr_sock_.load();
+    if (fd != INVALID_SOCKET) ::listen(fd, backlog);
+  }
+};
+
 }  // namespace
 
 struct HttpServer::Impl {
   jobs::JobService& svc;
   ServerOptions opt;
   WorkerFacts workers;
-  httplib::Server http;
+  Listener http;
   int port = -1;
   std::thread thread;
   std::atomic<bool> listening{false};
@@ -640,6 +654,7 @@ int HttpServer::bind() {
                            : (i.http.bind_to_port(i.opt.host, i.opt.port) ? i.opt.port : -1);
   if (i.port < 0)
     throw std::runtime_error("cannot listen on " + i.opt.host + ":" + std::to_string(i.opt.port));
+  i.http.widen_backlog(512);
   return i.port;
 }
 

@@ -10,6 +10,7 @@
 #include "core/config/run_config.h"
 #include "core/eos/van_der_waals.h"
 #include "core/neighbors/neighbor_list.h"
+#include "core/pair_loop.h"
 #include "core/particles.h"
 #include "core/physics/adke.h"
 
@@ -68,8 +69,11 @@ class Simulation {
 
  private:
   void evaluate(const std::vector<Vec>& v, const std::vector<double>& U);
-  void compute_densities() { compute_densities_and_cohesion(p_.v); }
-  void compute_densities_and_cohesion(const std::vector<Vec>& v);
+  void compute_densities() { compute_densities_and_cohesion(p_.v, nullptr); }
+  /// Densities, cohesive force and work; with U also T and p of each particle.
+  void compute_densities_and_cohesion(const std::vector<Vec>& v, const std::vector<double>* U);
+  void update_thermo(std::size_t a, const std::vector<double>& U);
+  void record_density_failure();
   void compute_pilot_and_smoothing_lengths();
   void compute_thermo(const std::vector<double>& U);
   void compute_gradients(const std::vector<Vec>& v);
@@ -89,19 +93,15 @@ class Simulation {
   std::optional<NumericalFailure> eval_failure_;
   // scratch, allocated once
   std::vector<Vec> v_pred_, x_start_, v_start_;
-  std::vector<double> U_pred_, U_start_, log_pilot_;
+  std::vector<double> U_pred_, U_start_;
   std::vector<unsigned char> bad_density_;
-  // pairs within h_ab found by the density pass, with their kernel gradient factor F(r, h_ab):
-  // per-thread buffers, addressed per particle (deterministic for any thread count)
-  struct ShortPairs {
-    std::vector<std::uint32_t> index;
-    std::vector<double> factor;
+  PairAccumulator pairs_;
+  /// Pairs within h_ab found by the density pass, per thread, with F(r, h_ab).
+  struct ShortPair {
+    std::uint32_t a, b;
+    double factor;
   };
-  std::vector<ShortPairs> short_buffers_;
-  std::vector<const std::uint32_t*> short_index_;
-  std::vector<const double*> short_factor_;
-  std::vector<std::uint32_t> short_count_;
-  std::vector<std::size_t> short_offset_;
+  std::vector<std::vector<ShortPair>> short_pairs_;
 };
 
 extern template class Simulation<2>;

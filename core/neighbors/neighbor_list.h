@@ -1,6 +1,7 @@
 // Verlet neighbour lists built with a hashed cell grid, for pair ranges that differ per pair.
 //
-// The pair (a, b) needs to be visited while r_ab < R_ab = max(h0, c (h_a + h_b)/2): the pilot
+// A half list: each pair (a, b) is stored once, with b > a, in a's list; pair terms add to both
+// particles (see pair_loop.h). The pair (a, b) needs to be visited while r_ab < R_ab = max(h0, c (h_a + h_b)/2): the pilot
 // kernel h0, and the cohesive kernel H_ab = c h_ab, which is the longest range in use (c >= 1).
 // The list holds every b with r_ab < R_ab + skin at build time. It stays complete while every
 // particle satisfies |x_a - x_a^build| + (c/2) max(0, h_a - h_a^build) < skin/2, since then
@@ -29,26 +30,28 @@ class NeighborList {
   /// pass h = nullptr to check the displacement alone (valid for the pilot kernel h0).
   bool still_valid(const std::vector<Vec>& x, const std::vector<double>* h) const;
 
-  const std::uint32_t* begin(std::size_t a) const { return indices_.data() + offsets_[a]; }
-  const std::uint32_t* end(std::size_t a) const { return indices_.data() + offsets_[a + 1]; }
-  std::size_t pair_count() const { return indices_.size(); }
+  const std::uint32_t* begin(std::size_t a) const { return begin_[a]; }
+  const std::uint32_t* end(std::size_t a) const { return begin_[a] + count_[a]; }
+  std::size_t pair_count() const { return pairs_; }
   long builds() const { return builds_; }
-  bool empty() const { return offsets_.empty(); }
+  bool empty() const { return begin_.empty(); }
 
  private:
-  std::vector<std::uint64_t> offsets_;
-  std::vector<std::uint32_t> indices_;
+  // each thread's particles' lists live in that thread's buffer (no copy into one array)
+  std::vector<std::vector<std::uint32_t>> thread_indices_;
+  std::vector<const std::uint32_t*> begin_;
+  std::vector<std::uint32_t> count_;
+  std::size_t pairs_ = 0;
   std::vector<Vec> x_build_;
   std::vector<double> h_build_;
   double c_ = 2.0, skin_ = 0.0;
   long builds_ = 0;
   // scratch for the hashed grid (kept to avoid reallocation)
   std::vector<std::uint32_t> bucket_of_, bucket_start_, sorted_;
-  std::vector<std::vector<std::uint32_t>> thread_indices_;
   std::vector<std::uint32_t> counts_;
 };
 
-/// The O(N^2) reference: every b != a with r_ab < max(h0, c (h_a + h_b)/2) + skin, sorted.
+/// The O(N^2) reference: every b > a with r_ab < max(h0, c (h_a + h_b)/2) + skin, sorted.
 template <int D>
 std::vector<std::vector<std::uint32_t>> brute_force_neighbors(
     const std::vector<Eigen::Matrix<double, D, 1>>& x, const std::vector<double>& h, double h0,

@@ -16,10 +16,18 @@
 #include "jobs/job.h"
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace sphdrop::jobs {
+
+/// The store cannot be used (I/O error, database locked too long, full disk); every
+/// implementation throws this, and the HTTP layer answers 503.
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct SubmitResult {
   enum class Outcome {

@@ -18,12 +18,6 @@ struct sqlite3;
 
 namespace sphdrop::jobs {
 
-/// A database error (I/O, corruption, full disk): the caller answers 500/503.
-class StoreError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 class SqliteJobStore final : public JobStore {
  public:
   /// Opens (creating) the database and its schema. Throws StoreError.

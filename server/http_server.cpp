@@ -563,15 +563,25 @@ struct HttpServer::Impl {
     });
     http.set_exception_handler([this](const Request& req, Response& res, std::exception_ptr ep) {
       std::string what = "unknown exception";
+      bool store_down = false;
       try {
         if (ep) std::rethrow_exception(ep);
+      } catch (const jobs::StoreError& e) {
+        what = e.what();
+        store_down = true;
       } catch (const std::exception& e) {
         what = e.what();
       } catch (...) {
       }
+      // the detail stays in the log; the client gets a problem document, never e.what()
       jobs::log_line("http", "error in " + req.method + " " + loggable(req.path) + ": " + loggable(what));
       ranges_of(req).clear();
       res.headers.clear();
+      if (store_down) {
+        res.set_header("Retry-After", "10");
+        return send_problem(res, 503, our_type("store-unavailable"), "Service unavailable",
+                            "the job store cannot be used right now; retry later", req.path);
+      }
       send_problem(res, 500, our_type("internal-error"), "Internal server error",
                    "the request failed inside the service; its log has the details", req.path);
     });

@@ -506,6 +506,7 @@ struct HttpServer::Impl {
     res.set_content_provider(
         static_cast<size_t>(size), media,
         [in, buffer](size_t offset, size_t length, httplib::DataSink& sink) {
+          in->clear();
           in->seekg(static_cast<std::streamoff>(offset));
           in->read(buffer->data(), static_cast<std::streamsize>(std::min(length, buffer->size())));
           const auto got = in->gcount();

@@ -100,6 +100,13 @@ std::optional<long long> parse_integer(const std::string& s) {
   return v;
 }
 
+/// RFC 6901 escaping of one reference token.
+std::string pointer_token(const std::string& key) {
+  std::string out;
+  for (char c : key) out += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
+  return out;
+}
+
 json pointer_errors(const std::vector<config::Problem>& problems) {
   json errors = json::array();
   for (const auto& p : problems) errors.push_back({{"pointer", p.pointer}, {"detail", p.detail}});
@@ -245,7 +252,7 @@ struct HttpServer::Impl {
       } else if (k == "subscriber") {
         sr.envelope_problems.push_back({"/subscriber", "callbacks are not supported; poll the job"});
       } else {
-        sr.envelope_problems.push_back({"/" + k, "unknown member"});
+        sr.envelope_problems.push_back({"/" + pointer_token(k), "unknown member"});
       }
     }
     if (req.has_header("Idempotency-Key")) {

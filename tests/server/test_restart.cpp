@@ -133,7 +133,8 @@ json drop_run(long steps) {
 TEST_CASE("kill -9 during a job: after a restart it resumes and ends exactly like an "
           "uninterrupted run", "[restart]") {
   TempDir dir("restart");
-  const long steps = 12000;
+  // long enough that a much faster engine still has most of the run left at the kill
+  const long steps = 24000;
   const json cfg = drop_run(steps);
 
   // the uninterrupted reference, one thread like the server's worker
@@ -151,14 +152,14 @@ TEST_CASE("kill -9 during a job: after a restart it resumes and ends exactly lik
     queued = submit(c, {{"initial", {{"lattice", {6, 6}}}}, {"time", {{"steps", 100}}}});
     REQUIRE(eventually([&] {
       auto r = c.Get(("/jobs/" + id).c_str());
-      return r && r->status == 200 && json::parse(r->body)["sim"].value("step", 0L) >= 3000;
+      return r && r->status == 200 && json::parse(r->body)["sim"].value("step", 0L) >= 2000;
     }, 60));
     first.kill9();
   }
   const fs::path job_dir = data / "jobs" / id;
   const long ck_step = read_checkpoint<2>(job_dir / "checkpoint.bin").step;
   INFO("checkpoint at kill: step " << ck_step);
-  REQUIRE(ck_step >= 2750);
+  REQUIRE(ck_step >= 1750);
   REQUIRE(ck_step < steps);
   const auto rows_before_kill = rows_up_to(slurp(job_dir / "energy.csv"), ck_step);
   {

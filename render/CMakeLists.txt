@@ -1,3 +1,31 @@
-# render module: see issue notes; placeholder target until it lands
-add_library(sphdrop_render INTERFACE)
-target_link_libraries(sphdrop_render INTERFACE sphdrop_core)
+# sphdrop_render: off-screen frames (OSMesa), text (FreeType), PNG (libpng), plots and sheets.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)
+
+set(SPHDROP_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf" CACHE FILEPATH
+  "TrueType font for frame and plot labels (Debian package fonts-dejavu-core)")
+if(NOT EXISTS "${SPHDROP_FONT}")
+  message(FATAL_ERROR "sphdrop_render: font ${SPHDROP_FONT} not found; install fonts-dejavu-core "
+    "(apt-get install fonts-dejavu-core) or set -DSPHDROP_FONT=/path/to/font.ttf")
+endif()
+
+add_library(sphdrop_render
+  image.cpp
+  png_io.cpp
+  colormap.cpp
+  colormap_data.cpp
+  font.cpp
+  ticks.cpp
+  view_box.cpp
+  renderer.cpp
+  osmesa_renderer.cpp
+  axes.cpp
+  frame_layout.cpp
+  frame_spec.cpp
+  frame_painter.cpp
+)
+target_link_libraries(sphdrop_render PUBLIC sphdrop_core
+  PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype)
+target_compile_definitions(sphdrop_render PRIVATE SPHDROP_FONT_PATH="${SPHDROP_FONT}")
+add_library(sphdrop::render ALIAS sphdrop_render)

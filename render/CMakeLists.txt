@@ -24,6 +24,15 @@ add_library(sphdrop_render
   frame_layout.cpp
   frame_spec.cpp
   frame_painter.cpp
+  frame_state.cpp
+  frame_writer.cpp
+  energy_table.cpp
+  line_plot.cpp
+  run_plots.cpp
+  frame_sink.cpp
+  run_directory.cpp
+  sheet.cpp
+  rerender.cpp
 )
 target_link_libraries(sphdrop_render PUBLIC sphdrop_core
   PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype)

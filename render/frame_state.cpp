@@ -1,0 +1,70 @@
+#include "render/frame_state.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+namespace sphdrop::render {
+
+using nlohmann::json;
+
+std::optional<FrameState> load_frame_state(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  try {
+    const json doc = json::parse(in);
+    FrameState state;
+    state.view = ViewBox::from_array(doc.at("view").get<std::array<double, 4>>());
+    state.first_step = doc.value("first_step", 0L);
+    if (doc.contains("limits"))
+      for (const auto& [name, pair] : doc.at("limits").items())
+        state.limits[name] = pair.get<std::array<double, 2>>();
+    if (!state.view.valid()) throw std::runtime_error("view box needs xmin < xmax, ymin < ymax");
+    return state;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file.string() + ": not a frame state file (" + e.what() +
+                             "); delete it to fit a new view");
+  }
+}
+
+void save_frame_state(const std::filesystem::path& file, const FrameState& state) {
+  json doc;
+  doc["view"] = state.view.as_array();
+  doc["first_step"] = state.first_step;
+  doc["limits"] = json::object();
+  for (const auto& [name, pair] : state.limits) doc["limits"][name] = pair;
+  std::error_code ec;
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
+  auto temporary = file;
+  temporary += ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    out << doc.dump(2) << "\n";
+    if (!out.flush()) throw std::runtime_error(file.string() + ": cannot write");
+  }
+  std::filesystem::rename(temporary, file, ec);
+  if (ec) throw std::runtime_error(file.string() + ": cannot rename into place: " + ec.message());
+}
+
+std::array<double, 2> field_limits(const FrameData& frame, const std::string& field) {
+  const auto it = frame.fields.find(field);
+  if (it == frame.fields.end())
+    throw std::invalid_argument("output.frame.color_by: the frame has no field '" + field + "'");
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double v : it->second)
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  if (!(lo <= hi))
+    throw std::invalid_argument("output.frame.color_by: field '" + field + "' has no finite value");
+  if (hi - lo <= 1e-12 * std::max(1.0, std::fabs(lo))) {
+    const double pad = std::max(0.05 * std::fabs(lo), 1e-6);
+    lo -= pad;
+    hi += pad;
+  }
+  return {lo, hi};
+}
+
+}  // namespace sphdrop::render

@@ -111,9 +111,20 @@ GLuint link(const char* vertex_source) {
   return program;
 }
 
-/// Disc centres in window pixels, split by primitive.
-struct Batches {
-  std::vector<Instance> points, quads;
+/// Disc centres in window pixels in drawing order, cut into runs of one primitive each (so that
+/// overlapping discs are painted in particle order whatever primitive draws them).
+struct Batch {
+  struct Run {
+    bool quads;
+    size_t first, count;
+  };
+  std::vector<Instance> instances;
+  std::vector<Run> runs;
+  void add(const Instance& instance, bool quads) {
+    if (runs.empty() || runs.back().quads != quads) runs.push_back({quads, instances.size(), 0});
+    instances.push_back(instance);
+    ++runs.back().count;
+  }
 };
 
 }  // namespace
@@ -226,8 +237,8 @@ struct OsmesaRenderer::Impl {
     fb_height = height;
   }
 
-  Batches batch(const DiscScene& s, double half) const {
-    Batches b;
+  Batch batch(const DiscScene& s, double half) const {
+    Batch b;
     const PlotMapping& m = s.mapping;
     const PixelRect& p = m.rect;
     const double top = s.height;
@@ -245,7 +256,7 @@ struct OsmesaRenderer::Impl {
       const Instance instance{static_cast<float>(wx), static_cast<float>(wy), {c.r, c.g, c.b, 255}};
       // A point is clipped away as a whole when its centre leaves the canvas.
       const bool centre_inside = wx >= 0 && wx <= s.width && wy >= 0 && wy <= s.height;
-      (points_allowed && centre_inside ? b.points : b.quads).push_back(instance);
+      b.add(instance, !(points_allowed && centre_inside));
     }
     return b;
   }
@@ -329,7 +340,7 @@ Image OsmesaRenderer::draw(const DiscScene& scene) {
   g.ensure_framebuffers(scene.width, scene.height);
   const double radius_px = std::max(scene.radius * scene.mapping.pixels_per_unit_x(), kMinDiscRadiusPx);
   const double half = radius_px + 1.0;  // sprite half-size: the disc plus its anti-aliasing ramp
-  const Batches batches = g.batch(scene, half);
+  const Batch batch = g.batch(scene, half);
 
   glBindFramebuffer(GL_FRAMEBUFFER, g.ms_fbo ? g.ms_fbo : g.fbo);
   glViewport(0, 0, scene.width, scene.height);
@@ -343,16 +354,13 @@ Image OsmesaRenderer::draw(const DiscScene& scene) {
   g.set_coverage_mode();
 
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  const size_t total = batches.points.size() + batches.quads.size();
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(std::max<size_t>(total, 1) * sizeof(Instance)),
-               nullptr, GL_STREAM_DRAW);
-  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(batches.points.size() * sizeof(Instance)),
-                  batches.points.data());
-  glBufferSubData(GL_ARRAY_BUFFER, static_cast<GLintptr>(batches.points.size() * sizeof(Instance)),
-                  static_cast<GLsizeiptr>(batches.quads.size() * sizeof(Instance)), batches.quads.data());
+  glBufferData(GL_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(std::max<size_t>(batch.instances.size(), 1) * sizeof(Instance)),
+               batch.instances.data(), GL_STREAM_DRAW);
   const auto r = static_cast<float>(radius_px), h = static_cast<float>(half);
-  g.draw_batch(g.point_program, g.point_vao, 0, batches.points.size(), false, scene, r, h);
-  g.draw_batch(g.quad_program, g.quad_vao, batches.points.size(), batches.quads.size(), true, scene, r, h);
+  for (const Batch::Run& run : batch.runs)
+    g.draw_batch(run.quads ? g.quad_program : g.point_program, run.quads ? g.quad_vao : g.point_vao,
+                 run.first, run.count, run.quads, scene, r, h);
   glDisable(GL_SCISSOR_TEST);
   check_gl("disc drawing");
   return g.read_back(scene.width, scene.height);

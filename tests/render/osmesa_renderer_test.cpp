@@ -1,0 +1,216 @@
+// The OSMesa disc renderer: position, radius, colour, clipping, the multisampled and the
+// single-sample paths, point sprites against instanced quads, discs beyond the 255 px sprite
+// cap, and two renderers drawing at once in different threads.
+#include "render/osmesa_renderer.h"
+
+#include "support.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <thread>
+
+using namespace sphdrop::render;
+using sphdrop::test::ink;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// 200 x 160 canvas; the view [0, 16] x [0, 14] maps onto the 160 x 140 rectangle at (20, 10):
+/// 10 pixels per data unit, so data (x, y) lands at pixel (20 + 10 x, 10 + 10 (14 - y)).
+DiscScene known_scene() {
+  DiscScene s;
+  s.width = 200;
+  s.height = 160;
+  s.mapping = {{0, 16, 0, 14}, {20, 10, 160, 140}};
+  s.background = kWhite;
+  s.radius = 2.0;
+  s.x = {5.0};
+  s.y = {10.0};
+  s.colours = {{200, 30, 60}};
+  return s;
+}
+
+DiscScene many_discs(int n, unsigned seed) {
+  DiscScene s;
+  s.width = 320;
+  s.height = 240;
+  s.mapping = {{-10, 10, -7.5, 7.5}, {0, 0, 320, 240}};
+  s.radius = 0.25;
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> x(-11, 11), y(-8, 8);
+  std::uniform_int_distribution<int> c(0, 255);
+  for (int i = 0; i < n; ++i) {
+    s.x.push_back(x(random));
+    s.y.push_back(y(random));
+    s.colours.push_back({static_cast<std::uint8_t>(c(random)), static_cast<std::uint8_t>(c(random)),
+                         static_cast<std::uint8_t>(c(random))});
+  }
+  return s;
+}
+
+bool softpipe() {
+  const char* driver = std::getenv("GALLIUM_DRIVER");
+  return driver && std::string(driver) == "softpipe";
+}
+
+}  // namespace
+
+TEST_CASE("a disc lands at its pixel with its radius and colour", "[disc]") {
+  const int max_samples = GENERATE(4, 1);
+  OsmesaRenderer renderer({max_samples, OsmesaOptions::Primitive::Automatic});
+  INFO(renderer.description());
+  if (max_samples == 1 || softpipe()) CHECK(renderer.samples() == 1);
+  const DiscScene scene = known_scene();
+  const Image image = renderer.draw(scene);
+  REQUIRE(image.width() == 200);
+  REQUIRE(image.height() == 160);
+  const Rgb disc{200, 30, 60};
+  // Centre (70, 50) in continuous pixel coordinates; radius 20 px.
+  CHECK(image.at(70, 50) == disc);
+  CHECK(image.at(70 + 17, 50) == disc);
+  CHECK(image.at(70, 50 - 17) == disc);
+  CHECK(image.at(70 + 22, 50) == kWhite);
+  CHECK(image.at(70, 50 + 22) == kWhite);
+  const auto stats = ink(image, {0, 0, 200, 160}, kWhite);
+  CHECK(stats.cx == Approx(70.0).margin(0.15));
+  CHECK(stats.cy == Approx(50.0).margin(0.15));  // not 110: rows are flipped
+  // Coverage-weighted area, in units of the ink's own weight (the colour is not black).
+  const double full = ink(image, {70, 50, 1, 1}, kWhite).weight;
+  CHECK(stats.weight / full == Approx(kPi * 20 * 20).epsilon(0.01));
+  CHECK(sphdrop::test::run_length_row(image, 50, disc, kWhite) == Approx(40).margin(1));
+  CHECK(sphdrop::test::run_length_column(image, 70, disc, kWhite) == Approx(40).margin(1));
+}
+
+TEST_CASE("anti-aliased edges: partial coverage only in a one-pixel ring", "[disc]") {
+  const int max_samples = GENERATE(4, 1);
+  OsmesaRenderer renderer({max_samples, OsmesaOptions::Primitive::Automatic});
+  DiscScene scene = known_scene();
+  scene.colours = {kBlack};
+  const Image image = renderer.draw(scene);
+  int partial = 0;
+  for (int y = 0; y < 160; ++y)
+    for (int x = 0; x < 200; ++x) {
+      const Rgb c = image.at(x, y);
+      if (c == kBlack || c == kWhite) continue;
+      ++partial;
+      const double d = std::hypot(x + 0.5 - 70.0, y + 0.5 - 50.0);
+      CHECK(std::fabs(d - 20.0) < 1.0);
+    }
+  CHECK(partial > 60);  // the circumference is about 126 px
+}
+
+TEST_CASE("discs are clipped to the plot rectangle", "[disc]") {
+  OsmesaRenderer renderer;
+  DiscScene scene = known_scene();
+  scene.x = {0.0};  // centred on the left edge of the plot, pixel column 20
+  scene.y = {7.0};  // row 80
+  scene.colours = {kBlack};
+  const Image image = renderer.draw(scene);
+  CHECK(image.at(19, 80) == kWhite);
+  CHECK(image.at(5, 80) == kWhite);
+  CHECK(image.at(20, 80) == kBlack);
+  CHECK(image.at(35, 80) == kBlack);
+}
+
+TEST_CASE("a disc centred off the canvas still shows its visible part", "[disc]") {
+  OsmesaRenderer renderer;
+  DiscScene scene;
+  scene.width = scene.height = 100;
+  scene.mapping = {{0, 100, 0, 100}, {0, 0, 100, 100}};
+  scene.radius = 15;
+  scene.x = {-5};
+  scene.y = {50};
+  scene.colours = {kBlack};
+  const Image image = renderer.draw(scene);
+  CHECK(image.at(0, 50) == kBlack);
+  CHECK(image.at(8, 50) == kBlack);
+  CHECK(image.at(11, 50) == kWhite);
+}
+
+TEST_CASE("discs wider than the 255 px sprite cap are drawn as quads at full size", "[disc]") {
+  OsmesaRenderer renderer;
+  REQUIRE(renderer.max_point_size() <= 1000.0f);
+  DiscScene scene;
+  scene.width = scene.height = 800;
+  scene.mapping = {{0, 800, 0, 800}, {0, 0, 800, 800}};
+  scene.radius = 300;  // 600 px across
+  scene.x = {400};
+  scene.y = {400};
+  scene.colours = {kBlack};
+  const Image image = renderer.draw(scene);
+  CHECK(sphdrop::test::run_length_row(image, 400, kBlack, kWhite) == Approx(600).margin(1));
+  CHECK(sphdrop::test::run_length_column(image, 400, kBlack, kWhite) == Approx(600).margin(1));
+  CHECK(ink(image, {0, 0, 800, 800}, kWhite).weight == Approx(kPi * 300 * 300).epsilon(0.005));
+}
+
+TEST_CASE("point sprites and instanced quads give the same picture", "[disc]") {
+  const DiscScene scene = many_discs(400, 7);
+  OsmesaRenderer sprites({4, OsmesaOptions::Primitive::Automatic});
+  OsmesaRenderer quads({4, OsmesaOptions::Primitive::Quads});
+  const Image a = sprites.draw(scene), b = quads.draw(scene);
+  const auto d = sphdrop::test::difference(a, b);
+  CHECK(d.pixels == 0);
+  CHECK(d.max_channel == 0);
+  CHECK(ink(a, {0, 0, a.width(), a.height()}, kWhite).count > 2000);
+}
+
+TEST_CASE("sub-pixel discs stay visible", "[disc]") {
+  OsmesaRenderer renderer;
+  DiscScene scene = known_scene();
+  scene.radius = 0.001;  // 0.01 px
+  scene.colours = {kBlack};
+  const Image image = renderer.draw(scene);
+  const auto stats = ink(image, {0, 0, 200, 160}, kWhite);
+  CHECK(stats.weight > 0.3);
+  CHECK(stats.cx == Approx(70.0).margin(1.0));
+  CHECK(stats.cy == Approx(50.0).margin(1.0));
+}
+
+TEST_CASE("two renderers in two threads give the bytes of one at a time", "[disc][threads]") {
+  const DiscScene scene = many_discs(3000, 11);
+  Image sequential;
+  {
+    OsmesaRenderer renderer;
+    sequential = renderer.draw(scene);
+  }
+  Image results[2][3];
+  auto work = [&](int k) {
+    OsmesaRenderer renderer;
+    for (auto& result : results[k]) result = renderer.draw(scene);
+  };
+  std::thread first(work, 0), second(work, 1);
+  first.join();
+  second.join();
+  for (auto& per_thread : results)
+    for (auto& result : per_thread) {
+      CHECK(result.bytes().size() == sequential.bytes().size());
+      CHECK(sphdrop::test::difference(result, sequential).pixels == 0);
+      CHECK(result.bytes() == sequential.bytes());  // after the readable checks: byte identity
+    }
+}
+
+TEST_CASE("bad scenes are rejected with the reason", "[disc]") {
+  OsmesaRenderer renderer;
+  DiscScene scene = known_scene();
+  scene.y.push_back(1.0);
+  CHECK_THROWS_WITH(renderer.draw(scene), Catch::Contains("1 x positions but 2 y positions"));
+  scene = known_scene();
+  scene.width = 0;
+  CHECK_THROWS_WITH(renderer.draw(scene), Catch::Contains("canvas 0x160"));
+  scene = known_scene();
+  scene.colours = {kBlack, kBlack};
+  CHECK_THROWS_WITH(renderer.draw(scene), Catch::Contains("2 colours for 1 discs"));
+  scene = known_scene();
+  scene.radius = 0;
+  CHECK_THROWS_WITH(renderer.draw(scene), Catch::Contains("radius"));
+  scene = known_scene();
+  scene.mapping.rect = {100, 10, 160, 140};
+  CHECK_THROWS_WITH(renderer.draw(scene), Catch::Contains("plot rectangle outside the canvas"));
+  scene = known_scene();
+  scene.x = {NAN};  // skipped, not an error
+  CHECK(ink(renderer.draw(scene), {0, 0, 200, 160}, kWhite).count == 0);
+}

@@ -60,6 +60,8 @@ EnergyTable EnergyTable::parse(std::istream& in, const std::string& source) {
     const auto cells = split(line);
     std::vector<double> values(cells.size());
     bool ok = cells.size() == table.names_.size();
+    // An unterminated last line with an empty cell is a row still being written.
+    if (!complete && std::find(cells.begin(), cells.end(), std::string()) != cells.end()) break;
     for (size_t i = 0; ok && i < cells.size(); ++i) ok = parse_number(cells[i], values[i]);
     if (!ok) {
       if (!complete) break;  // a row being written right now

@@ -137,9 +137,10 @@ SheetPlan plan_fig2(const SheetRequest& request) {
 }  // namespace
 
 std::string kernel_caption(const config::json& c) {
-  return "D = " + short_number(config_number(c, "/kernel/dilation")) +
-         ", k = " + short_number(config_number(c, "/kernel/adke/k")) +
-         ", \u03B5 = " + short_number(config_number(c, "/kernel/adke/sensitivity"));
+  const double dilation = config_number(c, "/kernel/dilation");
+  const double k = config_number(c, "/kernel/adke/k");
+  const double eps = config_number(c, "/kernel/adke/sensitivity");
+  return "D = " + short_number(dilation) + ", k = " + short_number(k) + ", \u03B5 = " + short_number(eps);
 }
 
 SheetPlan plan_sheet(const SheetRequest& request) {

@@ -5,7 +5,25 @@ target_compile_definitions(sphdrop_render_test_support PRIVATE
   SPHDROP_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 
 set(render_tests
+  image
+  png_io
+  colormap
+  font
+  ticks
+  view_box
   osmesa_renderer
+  frame_layout
+  frame_spec
+  frame_painter
+  frame_state
+  frame_writer
+  frame_sink
+  energy_table
+  line_plot
+  run_plots
+  run_directory
+  sheet
+  rerender
 )
 foreach(name IN LISTS render_tests)
   sphdrop_add_test(render_${name}_test SOURCES ${name}_test.cpp

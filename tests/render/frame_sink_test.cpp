@@ -1,0 +1,60 @@
+// The run driver's hook: frames named by step / frame_every into OUT/frames, plots at finish.
+#include "render/frame_sink.h"
+
+#include "render/png_io.h"
+#include "support.h"
+
+#include <catch2/catch.hpp>
+
+using namespace sphdrop;
+
+namespace {
+RunConfig config_with(std::initializer_list<const char*> assignments) {
+  config::json doc = config::defaults();
+  for (const char* a : assignments) config::apply_override(doc, a);
+  return RunConfig::from_json(doc);
+}
+}  // namespace
+
+TEST_CASE("frame index: step / frame_every, rounded up; 0 without a grid", "[sink]") {
+  CHECK(render::frame_index(0, 1000) == 0);
+  CHECK(render::frame_index(5000, 1000) == 5);
+  CHECK(render::frame_index(130500, 1000) == 131);
+  CHECK(render::frame_index(777, 0) == 0);
+}
+
+TEST_CASE("the sink writes frames and, at the end, energy.png and shape.png", "[sink]") {
+  const auto out = test::scratch_dir("sink_run");
+  test::write_synthetic_run(out, config::json::object(), 1, 0.0);  // for energy.csv
+  const RunConfig config = config_with({"output.frame_every=200", "output.frame.width=240",
+                                        "output.frame.height=240"});
+  auto sink = render::make_frame_sink(config);
+  REQUIRE(sink);
+  for (long step : {0L, 200L, 400L, 530L})
+    sink->frame(test::synthetic_drop(12, 1.0 + step / 1000.0, step * 0.005, step), out);
+  sink->finish(out);
+  for (const char* name : {"frame_00000.png", "frame_00001.png", "frame_00002.png", "frame_00003.png"}) {
+    INFO(name);
+    CHECK(std::filesystem::exists(out / "frames" / name));
+  }
+  CHECK(render::read_png(out / "frames" / "frame_00003.png").text.at("Step") == "530");
+  CHECK(std::filesystem::exists(out / "frames" / "view.json"));
+  const auto energy = render::read_png(out / "energy.png");
+  const auto shape = render::read_png(out / "shape.png");
+  CHECK(energy.image.width() == 1000);
+  CHECK(shape.image.width() == 1000);
+  CHECK(energy.text.at("Title") == "energy");
+}
+
+TEST_CASE("no sink when frames are off; bad options fail at creation", "[sink]") {
+  CHECK(render::make_frame_sink(config_with({"output.frames=false"})) == nullptr);
+  RunConfig config = config_with({});
+  config.output.frame.colormap = "jet";  // as if the schema were bypassed
+  CHECK_THROWS_WITH(render::make_frame_sink(config), Catch::StartsWith("output.frame.colormap"));
+}
+
+TEST_CASE("finish names a missing energy.csv", "[sink]") {
+  const auto out = test::scratch_dir("sink_no_csv");
+  auto sink = render::make_frame_sink(config_with({}));
+  CHECK_THROWS_WITH(sink->finish(out), Catch::Contains("energy.csv"));
+}

@@ -52,8 +52,12 @@ void save_frame_state(const std::filesystem::path& file, const FrameState& state
 
 std::array<double, 2> field_limits(const FrameData& frame, const std::string& field) {
   const auto it = frame.fields.find(field);
-  if (it == frame.fields.end())
-    throw std::invalid_argument("output.frame.color_by: the frame has no field '" + field + "'");
+  if (it == frame.fields.end()) {
+    std::string have;
+    for (const auto& [name, values] : frame.fields) have += (have.empty() ? "" : ", ") + name;
+    throw std::invalid_argument("output.frame.color_by: the frame has no field '" + field +
+                                "' (it has " + (have.empty() ? "none" : have) + ")");
+  }
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (double v : it->second)
     if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);

@@ -35,3 +35,50 @@ add_test(NAME render_osmesa_renderer_softpipe
   COMMAND render_osmesa_renderer_test "a disc lands at its pixel with its radius and colour")
 set_tests_properties(render_osmesa_renderer_softpipe PROPERTIES
   ENVIRONMENT "GALLIUM_DRIVER=softpipe" LABELS render)
+
+# The commands (sphdrop sheet / plot / render) end to end on synthetic run folders: exit codes
+# and one-line errors naming the problem. Only where the executable is part of the build.
+if(TARGET sphdrop)
+  add_executable(render_make_synthetic_run make_synthetic_run.cpp)
+  target_link_libraries(render_make_synthetic_run PRIVATE sphdrop_render_test_support)
+  set(cli_dir ${CMAKE_CURRENT_BINARY_DIR}/tmp/cli)
+  add_test(NAME render_cli_setup COMMAND ${CMAKE_COMMAND} -E rm -rf ${cli_dir})
+  add_test(NAME render_cli_runs COMMAND render_make_synthetic_run ${cli_dir} 4)
+  set_tests_properties(render_cli_setup PROPERTIES FIXTURES_SETUP render_cli_clean LABELS render)
+  set_tests_properties(render_cli_runs PROPERTIES FIXTURES_SETUP render_cli
+    FIXTURES_REQUIRED render_cli_clean LABELS render)
+  # sphdrop_cli_test(NAME "ARGS" REGEX): runs `sphdrop ARGS`, its output plus "rc=N" must match.
+  function(sphdrop_cli_test name args regex)
+    add_test(NAME render_cli_${name}
+      COMMAND sh -c "\"$<TARGET_FILE:sphdrop>\" ${args} 2>&1; echo rc=$?")
+    set_tests_properties(render_cli_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}"
+      FIXTURES_REQUIRED render_cli LABELS render)
+  endfunction()
+  set(r ${cli_dir})
+  sphdrop_cli_test(render_help "render --help" "usage: sphdrop render.*rc=0")
+  sphdrop_cli_test(sheet_help "sheet --help" "usage: sphdrop sheet.*rc=0")
+  sphdrop_cli_test(plot_help "plot --help" "usage: sphdrop plot.*rc=0")
+  sphdrop_cli_test(render_field "render ${r}/run1 --set output.frame.style=field --set output.frame.width=300 --set output.frame.height=300 && ls ${r}/run1/frames"
+    "5 frames in.*frame_00004.png.*view.json")
+  sphdrop_cli_test(render_bad_colormap "render ${r}/run0 --set output.frame.colormap=jet"
+    "^sphdrop render: invalid option: /output/frame/colormap: [^\n]*\nrc=2\n$")
+  sphdrop_cli_test(render_bad_width "render ${r}/run0 --set output.frame.width=100000"
+    "^sphdrop render: invalid option: /output/frame/width: [^\n]*\nrc=2\n$")
+  sphdrop_cli_test(render_not_frame_key "render ${r}/run0 --set kernel.adke.k=2"
+    "/kernel/adke/k: --set: only output.frame.*rc=2")
+  sphdrop_cli_test(render_missing_field "render ${r}/run0 --set output.frame.style=field --set output.frame.color_by=pressure"
+    "^sphdrop render: output.frame.color_by: [^\n]*pressure[^\n]*\nrc=2\n$")
+  sphdrop_cli_test(render_no_run "render ${r}/nothing" "^sphdrop render: [^\n]*nothing: not a run folder[^\n]*\nrc=1\n$")
+  sphdrop_cli_test(render_bad_option "render ${r}/run0 --frobnicate" "unknown option --frobnicate.*rc=2")
+  sphdrop_cli_test(sheet_fig1 "sheet ${r}/run0 ${r}/run1 ${r}/run2 ${r}/run3 --panel 200 --out ${r}/fig1.png"
+    "fig1.png\nrc=0")
+  sphdrop_cli_test(sheet_fig2 "sheet ${r}/run2 --layout fig2 --times 0,20,45 --panel 200 --out ${r}/fig2.png"
+    "fig2.png\nrc=0")
+  sphdrop_cli_test(sheet_fig2_two_runs "sheet ${r}/run0 ${r}/run1 --layout fig2 --out ${r}/x.png"
+    "^sphdrop sheet: --layout fig2: takes one run folder, got 2\nrc=2\n$")
+  sphdrop_cli_test(sheet_bad_times "sheet ${r}/run0 --layout fig2 --times 1,x --out ${r}/x.png"
+    "^sphdrop sheet: --times: 'x' is not a time[^\n]*\nrc=2\n$")
+  sphdrop_cli_test(sheet_no_out "sheet ${r}/run0" "--out FILE.png is required.*rc=2")
+  sphdrop_cli_test(plot_run "plot ${r}/run3" "run3/energy.png\n[^\n]*run3/shape.png\nrc=0")
+  sphdrop_cli_test(plot_no_csv "plot ${r}/nothing" "^sphdrop plot: [^\n]*energy.csv: cannot open[^\n]*\nrc=1\n$")
+endif()

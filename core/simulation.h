@@ -10,6 +10,7 @@
 #include "core/config/run_config.h"
 #include "core/eos/van_der_waals.h"
 #include "core/neighbors/neighbor_list.h"
+#include "core/pair_loop.h"
 #include "core/particles.h"
 #include "core/physics/adke.h"
 
@@ -68,7 +69,12 @@ class Simulation {
 
  private:
   void evaluate(const std::vector<Vec>& v, const std::vector<double>& U);
-  void compute_densities();
+  void compute_densities() { compute_densities_and_cohesion(p_.v, nullptr); }
+  /// Densities, cohesive force and work; with U also T and p of each particle.
+  void compute_densities_and_cohesion(const std::vector<Vec>& v, const std::vector<double>* U);
+  void update_thermo(std::size_t a, const std::vector<double>& U);
+  void record_density_failure();
+  void compute_pilot_and_smoothing_lengths();
   void compute_thermo(const std::vector<double>& U);
   void compute_gradients(const std::vector<Vec>& v);
   void compute_rates(const std::vector<Vec>& v);
@@ -89,6 +95,13 @@ class Simulation {
   std::vector<Vec> v_pred_, x_start_, v_start_;
   std::vector<double> U_pred_, U_start_, log_pilot_;
   std::vector<unsigned char> bad_density_;
+  PairAccumulator pairs_;
+  /// Pairs within h_ab found by the density pass, per thread, with F(r, h_ab).
+  struct ShortPair {
+    std::uint32_t a, b;
+    double factor;
+  };
+  std::vector<std::vector<ShortPair>> short_pairs_;
 };
 
 extern template class Simulation<2>;

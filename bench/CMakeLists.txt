@@ -1,3 +1,8 @@
 # ---- engine benchmark (core) ----
 add_executable(bench_engine bench_engine.cpp)
 target_link_libraries(bench_engine PRIVATE sphdrop_core)
+
+# ---- render benchmark (render module; issue 4) ----
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE sphdrop_render)
+# ---- end render benchmark ----

@@ -2,8 +2,11 @@
 
 #include "render/line_plot.h"
 #include "render/png_io.h"
+#include "render/ticks.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 namespace sphdrop::render {
 namespace {
@@ -28,9 +31,26 @@ AxesStyle style_for(int fs) {
   return s;
 }
 
-void title_band(Image& image, Font& font, const Frame& f, const std::string& title) {
+void title_band(Image& image, Font& font, const Frame& f, const std::string& title,
+                const std::string& right = "") {
   if (!title.empty())
     font.draw(image, title, f.fs, f.inner.x, f.inner.y - f.fs / 2, {0.0, 1.0}, kBlack);
+  if (!right.empty())
+    font.draw(image, right, f.fs, f.inner.right(), f.inner.y - f.fs / 2, {1.0, 1.0}, kBlack);
+}
+
+/// "total drift 9.0e-07": (E_last - E_first) / |E_first| over the finite values.
+std::string drift_label(const std::vector<double>& total) {
+  double first = NAN, last = NAN;
+  for (double e : total)
+    if (std::isfinite(e)) {
+      if (std::isnan(first)) first = e;
+      last = e;
+    }
+  if (!std::isfinite(first) || first == 0.0) return "";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "total drift %.1e", (last - first) / std::fabs(first));
+  return typographic_minus(buffer);
 }
 
 }  // namespace
@@ -55,7 +75,8 @@ Image energy_plot(const EnergyTable& table, Font& font, PlotSize size, const std
   lower.y = fit_axis({&lower.series[0].y}, true, "kinetic energy");
   draw_panel(image, font, upper, style_for(f.fs));
   draw_panel(image, font, lower, style_for(f.fs));
-  title_band(image, font, f, title.empty() ? "energy" : "energy \u2014 " + title);
+  title_band(image, font, f, title.empty() ? "energy" : "energy \u2014 " + title,
+             drift_label(table.column("e_total")));
   return image;
 }
 

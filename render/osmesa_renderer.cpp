@@ -245,6 +245,7 @@ struct OsmesaRenderer::Impl {
     const bool points_allowed =
         options.primitive == OsmesaOptions::Primitive::Automatic && 2.0 * half <= max_point;
     const bool single = s.colours.size() == 1;
+    b.instances.reserve(s.x.size());
     for (size_t i = 0; i < s.x.size(); ++i) {
       const double wx = m.px(s.x[i]), wy = top - m.py(s.y[i]);  // window: y up
       if (!std::isfinite(wx) || !std::isfinite(wy)) continue;

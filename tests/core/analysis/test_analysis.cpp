@@ -1,0 +1,135 @@
+// sphdrop analyze's measurements on synthetic inputs with known answers.
+#include "core/analysis/analysis.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace sphdrop::analysis;
+
+namespace {
+constexpr double pi = 3.14159265358979323846;
+
+struct Cloud {
+  std::vector<double> x, y, m;
+};
+
+// uniform points in the ellipse x^2/a^2 + y^2/b^2 < 1, centred at (cx, cy)
+Cloud uniform_ellipse(double a, double b, std::size_t n, double cx = 0, double cy = 0) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Cloud c;
+  while (c.x.size() < n) {
+    const double px = u(rng), py = u(rng);
+    if (px * px + py * py >= 1) continue;
+    c.x.push_back(cx + a * px);
+    c.y.push_back(cy + b * py);
+    c.m.push_back(1.0);
+  }
+  return c;
+}
+}  // namespace
+
+TEST_CASE("a uniform disc: radius, flat profile, sharp edge", "[analysis]") {
+  const double R = 12.0;
+  const Cloud c = uniform_ellipse(R, R, 200000, 3.0, -2.0);
+  const Shape s = shape(c.x, c.y, c.m);
+  CHECK(s.cx == Approx(3.0).margin(0.05));
+  CHECK(s.radius == Approx(R).epsilon(0.005));
+  CHECK(s.aspect_ratio == Approx(1.0).margin(0.01));
+  const RadialProfile p = radial_profile(c.x, c.y, c.m, 0.2);
+  const double n = 200000 / (pi * R * R);
+  CHECK(p.core_density == Approx(n).epsilon(0.01));
+  // a step at R: the 90 % and 10 % points are within about a bin of R
+  CHECK(p.r90 == Approx(R).margin(0.3));
+  CHECK(p.r10 == Approx(R).margin(0.3));
+  CHECK(p.width() < 0.4);
+}
+
+TEST_CASE("a known ellipse: aspect ratio and deformation", "[analysis]") {
+  const Cloud c = uniform_ellipse(4.0, 12.0, 100000);  // b along y: prolate in y
+  const Shape s = shape(c.x, c.y, c.m);
+  CHECK(s.aspect_ratio == Approx(3.0).epsilon(0.01));
+  // I_yy/I_xx = 9: D = (9 - 1)/(9 + 1)
+  CHECK(s.deformation == Approx(0.8).epsilon(0.01));
+}
+
+TEST_CASE("concentric rings are counted", "[analysis]") {
+  Cloud c;
+  const double radii[] = {8.0, 9.0, 10.0, 11.0};
+  for (double r : radii)
+    for (int k = 0; k < 200; ++k) {
+      c.x.push_back(r * std::cos(2 * pi * k / 200));
+      c.y.push_back(r * std::sin(2 * pi * k / 200));
+    }
+  const RingStructure rs = ring_structure(c.x, c.y, 0.1, 0.6);
+  CHECK(rs.rings == 4);
+  CHECK(rs.outer_radius == Approx(11.0).margin(0.1));
+  // a uniform disc has no ring structure beyond noise: at most the edge
+  const Cloud disc = uniform_ellipse(11.0, 11.0, 20000);
+  CHECK(ring_structure(disc.x, disc.y, 0.1, 0.6).rings <= 2);
+}
+
+TEST_CASE("a damped sine D(t): crossings, extrema, period and decay", "[analysis]") {
+  const double omega = 2 * pi / 110.0, gamma = 0.004, A = 0.8;
+  std::vector<double> t, D;
+  for (double s = 0; s <= 400; s += 0.1) {
+    t.push_back(s);
+    D.push_back(A * std::exp(-gamma * s) * std::cos(omega * s));
+  }
+  const Oscillation o = oscillation(t, D);
+  REQUIRE(o.zero_crossings.size() >= 6);
+  for (std::size_t k = 0; k < o.zero_crossings.size(); ++k)
+    CHECK(o.zero_crossings[k] == Approx((0.5 + k) * pi / omega).epsilon(1e-4));
+  CHECK(o.period == Approx(110.0).epsilon(1e-4));
+  REQUIRE(o.extrema.size() >= 3);
+  // extrema of e^{-gt} cos(wt) sit where tan(wt) = -g/w, slightly before k pi / w
+  const double shift = std::atan(gamma / omega) / omega;
+  CHECK(o.extrema[0][0] == Approx(pi / omega - shift).epsilon(1e-3));
+  CHECK(o.extrema[0][1] < 0);
+  CHECK(o.decay_rate == Approx(gamma).epsilon(0.01));
+}
+
+TEST_CASE("dissipation time of a kinetic-energy history", "[analysis]") {
+  std::vector<double> t, ke;
+  for (double s = 0; s <= 200; s += 0.5) {
+    t.push_back(s);
+    ke.push_back(s < 10 ? s : 10 * std::exp(-(s - 10) / 20.0));  // peak 10 at t = 10
+  }
+  const Dissipation d = dissipation(t, ke, 0.05);
+  CHECK(d.ke_max == Approx(10.0));
+  CHECK(d.t_ke_max == Approx(10.0));
+  CHECK(d.t_dissipated == Approx(10 + 20 * std::log(20.0)).epsilon(1e-3));
+  CHECK(dissipation(t, std::vector<double>(t.size(), 1.0)).t_dissipated < 0);
+}
+
+TEST_CASE("pairing: a lattice has none, a lattice of close pairs is all paired", "[analysis]") {
+  Cloud lattice, pairs;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) {
+      lattice.x.push_back(i * 0.75);
+      lattice.y.push_back(j * 0.75);
+      pairs.x.push_back(i * 1.5);
+      pairs.y.push_back(j * 1.5);
+      pairs.x.push_back(i * 1.5 + 0.2);  // a partner 0.2 away
+      pairs.y.push_back(j * 1.5);
+    }
+  const std::vector<unsigned char> all_l(lattice.x.size(), 1), all_p(pairs.x.size(), 1);
+  const Pairing pl = pairing(lattice.x, lattice.y, all_l, 0.75);
+  CHECK(pl.median_nearest == Approx(0.75));
+  CHECK(pl.paired_fraction == 0.0);
+  // pairs 0.2 apart on a 1.5 grid: two particles per 1.5^2, mean spacing 1.5/sqrt(2)
+  const Pairing pp = pairing(pairs.x, pairs.y, all_p, 1.5 / std::sqrt(2.0));
+  CHECK(pp.median_nearest == Approx(0.2));
+  CHECK(pp.paired_fraction == 1.0);
+  // half of the lattice sites get a close partner
+  Cloud mixed = lattice;
+  for (std::size_t i = 0; i < lattice.x.size(); i += 2) {
+    mixed.x.push_back(lattice.x[i] + 0.1);
+    mixed.y.push_back(lattice.y[i]);
+  }
+  const std::vector<unsigned char> all_m(mixed.x.size(), 1);
+  const Pairing pm = pairing(mixed.x, mixed.y, all_m, 0.75 / std::sqrt(1.5));
+  CHECK(pm.paired_fraction == Approx(400.0 / 600.0));
+}

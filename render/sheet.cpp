@@ -140,7 +140,9 @@ std::string kernel_caption(const config::json& c) {
   const double dilation = config_number(c, "/kernel/dilation");
   const double k = config_number(c, "/kernel/adke/k");
   const double eps = config_number(c, "/kernel/adke/sensitivity");
-  return "D = " + short_number(dilation) + ", k = " + short_number(k) + ", \u03B5 = " + short_number(eps);
+  const auto sign = c.value(config::json::json_pointer("/kernel/adke/sign"), std::string("literal"));
+  return "D = " + short_number(dilation) + ", k = " + short_number(k) + ", \u03B5 = " +
+         short_number(eps) + (sign == "inverted" && eps > 0 ? " (inverted sign)" : "");
 }
 
 SheetPlan plan_sheet(const SheetRequest& request) {

@@ -19,6 +19,9 @@ config::json kernel(double d, double k, double eps) {
 TEST_CASE("captions read D, k and epsilon from the configuration", "[sheet]") {
   CHECK(kernel_caption(config::normalise(kernel(3, 0.9, 0.6))) == "D = 3, k = 0.9, \u03B5 = 0.6");
   CHECK(kernel_caption(config::normalise(kernel(2.25, 1, 0))) == "D = 2.25, k = 1, \u03B5 = 0");
+  auto inverted = kernel(3, 0.9, 0.6);
+  inverted["kernel"]["adke"]["sign"] = "inverted";
+  CHECK(kernel_caption(config::normalise(inverted)) == "D = 3, k = 0.9, \u03B5 = 0.6 (inverted sign)");
   CHECK_THROWS_WITH(kernel_caption(config::json::object()), Catch::Contains("/kernel/dilation"));
 }
 

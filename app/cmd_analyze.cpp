@@ -102,7 +102,8 @@ json final_state(const RunConfig& cfg, const fs::path& dir, double bin) {
     y[a] = p.x[a][1];
   }
   const auto profile = analysis::radial_profile(x, y, p.m, bin);
-  const auto rings = analysis::ring_structure(x, y, bin);
+  const auto rings = analysis::ring_structure(x, y, bin, cfg.initial.spacing);
+  const auto coarse = analysis::radial_profile(x, y, p.m, cfg.initial.spacing);
   const auto sh = analysis::shape(x, y, p.m);
   const Diagnostics d = measure(sim);
   // core region r < R/2 (R: equivalent radius), and the outer ring r > R - spacing
@@ -148,7 +149,11 @@ json final_state(const RunConfig& cfg, const fs::path& dir, double bin) {
                   {"r90", profile.r90},
                   {"r10", profile.r10},
                   {"width_90_10", profile.width()}};
-  j["rings"] = {{"count", rings.rings}, {"radii", rings.radii}};
+  j["rings"] = {{"count", rings.rings}, {"radii", rings.radii}, {"thickness", rings.thickness}};
+  j["profile_coarse"] = {{"bin", cfg.initial.spacing},
+                         {"r90", coarse.r90},
+                         {"r10", coarse.r10},
+                         {"width_90_10", coarse.width()}};
   j["core"] = {{"particles", n_core},
                {"rho_mean", rho_core},
                {"T_mean", T_core},
@@ -231,11 +236,12 @@ int cmd_analyze(int argc, char** argv) {
       }
       if (out.contains("final_state")) {
         const auto& f = out["final_state"];
-        std::printf("  final t = %.1f: R_eq %.3f, outer ring %.3f, a/b %.4f, rings %d, "
-                    "interface 90->10 %.3f\n",
+        std::printf("  final t = %.1f: R_eq %.3f, outer ring %.3f, a/b %.4f; surface rings %d "
+                    "(layer %.2f); interface 90->10 %.2f (bins of one spacing)\n",
                     f["time"].get<double>(), f["radius_equivalent"].get<double>(),
                     f["radius_outer_ring"].get<double>(), f["aspect_ratio"].get<double>(),
-                    f["rings"]["count"].get<int>(), f["profile"]["width_90_10"].get<double>());
+                    f["rings"]["count"].get<int>(), f["rings"]["thickness"].get<double>(),
+                    f["profile_coarse"]["width_90_10"].get<double>());
         std::printf("  core rho %.4f, T %.4f; surface tension (Laplace) virial %.3f, EOS %.3f; "
                     "h_outer/h_core %.3f\n",
                     f["core"]["rho_mean"].get<double>(), f["core"]["T_mean"].get<double>(),

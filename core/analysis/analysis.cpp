@@ -84,35 +84,49 @@ RadialProfile radial_profile(const std::vector<double>& x, const std::vector<dou
 }
 
 RingStructure ring_structure(const std::vector<double>& x, const std::vector<double>& y,
-                             double bin, double inner_fraction, double contrast) {
+                             double bin, double spacing, double contrast) {
   RingStructure rs;
   if (x.empty()) return rs;
   const auto r = radii(x, y, centre_of_mass(x, y, nullptr));
   const double r_max = *std::max_element(r.begin(), r.end());
   const std::size_t bins = static_cast<std::size_t>(r_max / bin) + 3;
-  std::vector<double> hist(bins, 0.0), smooth(bins, 0.0);
+  std::vector<double> hist(bins, 0.0);
   for (double ri : r) hist[static_cast<std::size_t>(ri / bin)] += 1.0;
-  for (std::size_t k = 0; k < bins; ++k) {  // 1-2-1 smoothing
-    const double left = k > 0 ? hist[k - 1] : 0, right = k + 1 < bins ? hist[k + 1] : 0;
-    smooth[k] = 0.25 * left + 0.5 * hist[k] + 0.25 * right;
-  }
-  const std::size_t first = static_cast<std::size_t>(inner_fraction * r_max / bin);
-  // a peak counts when the profile dips below contrast * peak on both sides before the next
-  // peak (or the end): separated rings, not noise on a plateau
-  std::vector<std::size_t> peaks;
-  for (std::size_t k = std::max<std::size_t>(first, 1); k + 1 < bins; ++k)
+  const std::vector<double>& smooth = hist;  // raw counts: rings are a few bins wide
+  std::vector<std::size_t> peaks;  // local maxima, innermost first
+  for (std::size_t k = 1; k + 1 < bins; ++k)
     if (smooth[k] > 0 && smooth[k] >= smooth[k - 1] && smooth[k] > smooth[k + 1]) peaks.push_back(k);
+  if (peaks.empty()) return rs;
+  // particles in a peak: the histogram between the dips on either side
+  auto dip_between = [&](std::size_t lo, std::size_t hi, std::size_t& at) {
+    at = lo;
+    for (std::size_t j = lo; j <= hi; ++j)
+      if (smooth[j] < smooth[at]) at = j;
+    return smooth[at];
+  };
   std::vector<std::size_t> rings;
-  for (std::size_t i = 0; i < peaks.size(); ++i) {
+  std::size_t outer_edge = bins - 1;
+  for (std::size_t i = peaks.size(); i-- > 0;) {
     const std::size_t k = peaks[i];
-    const std::size_t next = i + 1 < peaks.size() ? peaks[i + 1] : bins - 1;
-    double dip = smooth[k];
-    for (std::size_t j = k; j <= next; ++j) dip = std::min(dip, smooth[j]);
-    if (dip < contrast * smooth[k]) rings.push_back(k);
+    std::size_t inner_at = 0;
+    const double inner_dip = i > 0 ? dip_between(peaks[i - 1], k, inner_at) : 0.0;
+    if (i == 0) inner_at = 0;
+    double count = 0;
+    for (std::size_t j = inner_at; j <= outer_edge; ++j) count += hist[j];
+    const double full_ring = 0.5 * 2.0 * 3.14159265358979323846 * ((k + 0.5) * bin) / spacing;
+    if (count < full_ring || (i > 0 && inner_dip >= contrast * smooth[k])) {
+      if (count >= full_ring && rings.empty()) rings.push_back(k);  // an unseparated outer ring
+      break;
+    }
+    rings.push_back(k);
+    outer_edge = inner_at;
   }
   rs.rings = static_cast<int>(rings.size());
-  for (std::size_t k : rings) rs.radii.push_back((k + 0.5) * bin);
-  rs.outer_radius = rs.radii.empty() ? 0 : rs.radii.back();
+  for (auto it = rings.rbegin(); it != rings.rend(); ++it) rs.radii.push_back((*it + 0.5) * bin);
+  if (!rs.radii.empty()) {
+    rs.outer_radius = rs.radii.back();
+    rs.thickness = rs.radii.back() - rs.radii.front() + spacing;
+  }
   return rs;
 }
 

@@ -24,15 +24,18 @@ struct RadialProfile {
 RadialProfile radial_profile(const std::vector<double>& x, const std::vector<double>& y,
                              const std::vector<double>& mass, double bin);
 
-/// Concentric particle rings near the surface: peaks of the histogram of particle radii
-/// (fine bins, lightly smoothed) in the outer part of the drop (r > inner_fraction R_max).
+/// Concentric particle rings (the paper's "outermost concentric circles"): in the histogram of
+/// particle radii (bins of `bin`), peaks are followed from the outermost one inwards while each
+/// is a full ring (at least half of 2 pi r / spacing particles) cleanly separated from the
+/// next one inside (the histogram between them dips below `contrast` times the peak).
 struct RingStructure {
-  int rings = 0;                // peaks separated by dips below `contrast` of the peak height
-  std::vector<double> radii;    // peak positions, outermost last
-  double outer_radius = 0;      // outermost peak
+  int rings = 0;                // consecutive surface rings
+  std::vector<double> radii;    // their radii, outermost last
+  double outer_radius = 0;      // outermost ring
+  double thickness = 0;         // outermost - innermost ring radius + spacing (0 if no ring)
 };
 RingStructure ring_structure(const std::vector<double>& x, const std::vector<double>& y,
-                             double bin, double inner_fraction = 0.6, double contrast = 0.6);
+                             double bin, double spacing, double contrast = 0.5);
 
 /// Particle pairing (the tensile instability of SPH with a fixed kernel, Melean et al. 2004):
 /// nearest-neighbour distances of the particles selected by `use`, and the fraction of them

@@ -55,20 +55,35 @@ TEST_CASE("a known ellipse: aspect ratio and deformation", "[analysis]") {
   CHECK(s.deformation == Approx(0.8).epsilon(0.01));
 }
 
-TEST_CASE("concentric rings are counted", "[analysis]") {
-  Cloud c;
+TEST_CASE("concentric surface rings are counted from the outside in", "[analysis]") {
+  // a disordered core of radius 7 and four full rings at 8, 9, 10, 11 (spacing ~0.75)
+  Cloud c = uniform_ellipse(7.0, 7.0, 270);
   const double radii[] = {8.0, 9.0, 10.0, 11.0};
-  for (double r : radii)
-    for (int k = 0; k < 200; ++k) {
-      c.x.push_back(r * std::cos(2 * pi * k / 200));
-      c.y.push_back(r * std::sin(2 * pi * k / 200));
+  for (double r : radii) {
+    const int n = static_cast<int>(2 * pi * r / 0.75);
+    for (int k = 0; k < n; ++k) {
+      c.x.push_back(r * std::cos(2 * pi * k / n));
+      c.y.push_back(r * std::sin(2 * pi * k / n));
     }
-  const RingStructure rs = ring_structure(c.x, c.y, 0.1, 0.6);
+  }
+  const RingStructure rs = ring_structure(c.x, c.y, 0.1875, 0.75);
   CHECK(rs.rings == 4);
   CHECK(rs.outer_radius == Approx(11.0).margin(0.1));
-  // a uniform disc has no ring structure beyond noise: at most the edge
-  const Cloud disc = uniform_ellipse(11.0, 11.0, 20000);
-  CHECK(ring_structure(disc.x, disc.y, 0.1, 0.6).rings <= 2);
+  CHECK(rs.thickness == Approx(3.75).margin(0.2));
+  // one ring around a disordered disc
+  Cloud one = uniform_ellipse(10.3, 10.3, 600);
+  for (int k = 0; k < 92; ++k) {
+    one.x.push_back(11.0 * std::cos(2 * pi * k / 92));
+    one.y.push_back(11.0 * std::sin(2 * pi * k / 92));
+  }
+  CHECK(ring_structure(one.x, one.y, 0.1875, 0.75).rings == 1);
+  // a half-empty ring is not a ring
+  Cloud partial = uniform_ellipse(10.3, 10.3, 600);
+  for (int k = 0; k < 20; ++k) {
+    partial.x.push_back(11.0 * std::cos(2 * pi * k / 92));
+    partial.y.push_back(11.0 * std::sin(2 * pi * k / 92));
+  }
+  CHECK(ring_structure(partial.x, partial.y, 0.1875, 0.75).rings == 0);
 }
 
 TEST_CASE("a damped sine D(t): crossings, extrema, period and decay", "[analysis]") {

@@ -8,6 +8,7 @@ add_library(sphdrop_core
   io/energy_log.cpp
   diagnostics.cpp
   scenarios.cpp
+  deformation.cpp
   run/run_driver.cpp
   analysis/analysis.cpp
   simulation.cpp

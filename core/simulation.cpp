@@ -157,7 +157,7 @@ void Simulation<D>::record_density_failure() {
       std::ostringstream why;
       why << "density " << p_.rho[a] << " reached the van der Waals limit 1/b = "
           << 1.0 / eos_.b;
-      eval_failure_.emplace(step_ + 1, p_.id[a], why.str());
+      eval_failure_.emplace(in_step_ ? step_ + 1 : step_, p_.id[a], why.str());
       return;
     }
 }
@@ -325,10 +325,12 @@ void Simulation<D>::step_midpoint() {
 template <int D>
 void Simulation<D>::step() {
   eval_failure_.reset();
+  in_step_ = true;
   if (params_.integrator == Integrator::Midpoint)
     step_midpoint();
   else
     step_kick_drift_kick();
+  in_step_ = false;
   ++step_;
   time_ += params_.dt;
   if (eval_failure_) throw *eval_failure_;

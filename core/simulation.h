@@ -97,6 +97,7 @@ class Simulation {
   double g_ = 1.0;
   std::size_t pairs_h_ = 0, pairs_H_ = 0;
   std::optional<NumericalFailure> eval_failure_;
+  bool in_step_ = false;  // failures found while stepping belong to step_ + 1
   // scratch, allocated once
   std::vector<Vec> v_pred_, x_start_, v_start_;
   std::vector<double> U_pred_, U_start_;

@@ -3,7 +3,8 @@
 #   1. figure 1: the four formation runs (130,000 steps each) and the literal vs inverted ADKE
 #      sign for (D, k, eps) = (3, 0.9, 0.6);
 #   2. figure 2: equilibrium drops for eta = 0.012, 0.12, 1.2, 12 (ADKE 0.9/0.6), each released
-#      from a/b = 3 (eq. 16) and followed to t = 250; a dt-halving check of the eta = 0.012 run;
+#      from a/b = 3 (eq. 16 in 60 increments with relaxation; the one-go mapping is run too and
+#      fails at the van der Waals limit, as documented) and followed to t = 250; a dt-halving check of the eta = 0.012 run;
 #      the eta = 0, kappa = 0 runs with ADKE and with the fixed kernel (numerical dissipation);
 #   3. sphdrop analyze on every run, the figure sheets and the energy/shape plots.
 # Runs JOBS simulations at a time on one thread each (default: the number of cores).
@@ -51,12 +52,17 @@ osc-eta0.12 $osc --set initial.from_checkpoint=$OUT/drop-eta0.12/checkpoint.bin 
 osc-eta1.2 $osc --set initial.from_checkpoint=$OUT/drop-eta1.2/checkpoint.bin --set fluid.shear_viscosity=1.2
 osc-eta12 $osc --set initial.from_checkpoint=$OUT/drop-eta12/checkpoint.bin --set fluid.shear_viscosity=12
 osc-inviscid-adke $osc --set initial.from_checkpoint=$OUT/drop-eta0.012/checkpoint.bin --set fluid.shear_viscosity=0 --set fluid.bulk_viscosity=0 --set fluid.conductivity=0
+osc-eta0.012-impulse $osc --set initial.from_checkpoint=$OUT/drop-eta0.012/checkpoint.bin --set initial.deformation=impulse
+osc-eta0.012-instant $osc --set initial.from_checkpoint=$OUT/drop-eta0.012/checkpoint.bin --set initial.deformation=instant --set time.steps=100
 osc-inviscid-fixed $osc --set initial.from_checkpoint=$OUT/fig1-fixed/checkpoint.bin --set fluid.shear_viscosity=0 --set fluid.bulk_viscosity=0 --set fluid.conductivity=0 --set kernel.adke.k=1 --set kernel.adke.sensitivity=0
 LIST
 
 echo "reproduce: stage 3/3: analysis, sheets and plots"
 for d in "$OUT"/*/; do
-  [ -f "$d/energy.csv" ] && "$BIN" analyze "$d" --quiet || true
+  [ -f "$d/energy.csv" ] || continue
+  "$BIN" analyze "$d" --quiet || true
+  [ -f "$d/energy.png" ] || "$BIN" plot "$d" >/dev/null || true
+  [ -d "$d/frames" ] || "$BIN" render "$d" >/dev/null || true
 done
 "$BIN" sheet "$OUT/fig1-fixed" "$OUT/fig1-adke-d3" "$OUT/fig1-adke-d4" "$OUT/fig1-adke-d5" \
   --layout fig1 --out "$OUT/figure1.png" || echo "reproduce: figure-1 sheet not made"

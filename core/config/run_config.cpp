@@ -26,7 +26,8 @@ RunConfig RunConfig::from_json(const config::json& input) {
   if (!in["from_job"].is_null()) c.initial.from_job = in["from_job"];
   c.initial.aspect_ratio = in["aspect_ratio"];
   c.initial.deformation = in["deformation"] == "incremental" ? DeformationMethod::Incremental
-                                                              : DeformationMethod::Instant;
+                          : in["deformation"] == "impulse"   ? DeformationMethod::Impulse
+                                                             : DeformationMethod::Instant;
   c.initial.deformation_increments = in["deformation_increments"];
   c.initial.deformation_relax_steps = in["deformation_relax_steps"];
 

@@ -12,7 +12,7 @@ namespace sphdrop {
 
 enum class EnergyForm { Symmetric, Asymmetric };
 enum class Integrator { KickDriftKick, Midpoint };
-enum class DeformationMethod { Instant, Incremental };
+enum class DeformationMethod { Instant, Incremental, Impulse };
 
 /// Constants of the model: fluid, kernel and time stepping; what a Simulation needs.
 struct PhysicsParams {

@@ -100,13 +100,16 @@ std::vector<Param> build_table() {
       number("initial.aspect_ratio", 1.0, 1.0, 20.0,
              "Elliptic deformation a/b of eq. 16 applied at start (x/(1+e), y(1+e), "
              "(1+e)^2 = a/b) after moving to the centre of mass and setting v = 0. 1 = none."),
-      choice("initial.deformation", "instant", {"instant", "incremental"},
-             "How the eq. 16 strain is applied: `instant` maps the positions in one go (as "
-             "printed); `incremental` applies it in `deformation_increments` equal log-strain "
-             "steps, each followed by `deformation_relax_steps` steps of dynamics and v = 0."),
-      integer("initial.deformation_increments", 30, 1, 10000,
+      choice("initial.deformation", "instant", {"instant", "incremental", "impulse"},
+             "How the drop reaches a/b = `aspect_ratio`: `instant` maps the positions by eq. 16 "
+             "in one go (as printed); `incremental` applies eq. 16 in `deformation_increments` "
+             "equal log-strain steps, each followed by `deformation_relax_steps` steps of "
+             "dynamics and v = 0; `impulse` gives the drop the pure-strain velocity "
+             "v = alpha (-x, y), alpha found so that its first maximum elongation is a/b, and "
+             "releases it at rest from there (see docs/validation.md)."),
+      integer("initial.deformation_increments", 60, 1, 10000,
               "Number of strain increments of the `incremental` deformation."),
-      integer("initial.deformation_relax_steps", 20, 0, 100000,
+      integer("initial.deformation_relax_steps", 40, 0, 100000,
               "Time steps of relaxation after each strain increment (`incremental`)."),
       // kernel
       number("kernel.dilation", 3.0, 0.0, 20.0, "D in h0 = D * spacing (pilot smoothing length).",

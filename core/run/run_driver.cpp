@@ -1,5 +1,6 @@
 #include "core/run/run_driver.h"
 
+#include "core/deformation.h"
 #include "core/diagnostics.h"
 #include "core/io/checkpoint.h"
 #include "core/io/energy_log.h"
@@ -208,6 +209,10 @@ class Runner {
 
   /// Eq. 16 about the centre of mass, v = 0, each particle keeps its temperature (C15).
   void deform() {
+    if (cfg_.initial.deformation == DeformationMethod::Impulse) {
+      deformation_ = release_by_impulse(*sim_, cfg_.initial.aspect_ratio).to_json();
+      return;
+    }
     const double s_total = elongation_factor(cfg_.initial.aspect_ratio);
     const bool incremental = cfg_.initial.deformation == DeformationMethod::Incremental;
     const int increments = incremental ? cfg_.initial.deformation_increments : 1;
@@ -225,6 +230,8 @@ class Runner {
       move_to_rest_frame(sim_->mutable_particles());
       sim_->set_temperatures(T);
     }
+    deformation_ = {{"method", incremental ? "incremental" : "instant"},
+                    {"aspect_ratio_reached", measure(*sim_).aspect_ratio}};
   }
 
   void resume_from(const fs::path& ckpt) {
@@ -353,6 +360,7 @@ class Runner {
                       {"h_max", d.h_max},
                       {"neighbor_builds", sim_->neighbor_builds()}};
     }
+    if (!deformation_.is_null()) j["deformation"] = deformation_;
     if (result) {
       j["summary"]["wall_seconds"] = result->wall_seconds;
       j["summary"]["message"] = result->message;
@@ -368,6 +376,7 @@ class Runner {
   std::vector<io::PvdEntry> pvd_;
   Clock::time_point start_;
   double e0_ = 0.0;
+  config::json deformation_;  // how the initial elongation was reached (fresh runs only)
   long last_snapshot_ = -1, last_frame_ = -1, first_step_ = -1;
 };
 

@@ -161,22 +161,17 @@ TEST_CASE("submit, poll until successful, download energy.csv, a .vtp and a fram
     }
   CHECK(snapshots >= 4);
 
-  // Frames come from the render module's sink; where the build has none, there are no frames.
-  const bool renders = render::make_frame_sink(RunConfig::from_json(small_run())) != nullptr;
+  // frames come from the render module's sink, which every build has
+  REQUIRE(render::make_frame_sink(RunConfig::from_json(small_run())) != nullptr);
   auto frames = c.Get(("/jobs/" + id + "/outputs?kind=frame").c_str());
   REQUIRE(frames);
   const json frame_list = json::parse(frames->body)["outputs"];
-  if (renders) {
-    REQUIRE(frame_list.size() >= 1);
-    auto png = c.Get(path_of(frame_list[0]["href"], svc).c_str());
-    REQUIRE(png);
-    CHECK(png->status == 200);
-    CHECK(png->get_header_value("Content-Type") == "image/png");
-    CHECK(png->body.substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
-  } else {
-    CHECK(frame_list.empty());
-    WARN("render/frame_sink.h provides no sink in this build: frame download not exercised");
-  }
+  REQUIRE(frame_list.size() >= 1);
+  auto png = c.Get(path_of(frame_list[0]["href"], svc).c_str());
+  REQUIRE(png);
+  CHECK(png->status == 200);
+  CHECK(png->get_header_value("Content-Type") == "image/png");
+  CHECK(png->body.substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
 }
 
 TEST_CASE("a running job serves its energy log and outputs, then a cancel stops it", "[http]") {

@@ -5,7 +5,7 @@ FROM debian:bookworm AS build
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libeigen3-dev libosmesa6-dev libpng-dev \
-      nlohmann-json3-dev libcpp-httplib-dev libsqlite3-dev libfreetype-dev catch2 \
+      nlohmann-json3-dev libcpp-httplib-dev libsqlite3-dev libfreetype-dev fonts-dejavu-core \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY CMakeLists.txt ./

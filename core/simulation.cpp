@@ -49,7 +49,7 @@ void Simulation<D>::compute_pilot_and_smoothing_lengths() {
   pairs_.accumulate<1>(
       n,
       [&](int t, int nt, double* out) {
-        const ThreadRange range(n, t, nt);
+        const ThreadRange range = list_.balanced_range(t, nt);
         for (std::size_t a = range.lo; a < range.hi; ++a)
           for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {
             const std::uint32_t b = *it;
@@ -94,7 +94,7 @@ void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v,
     std::vector<ShortPair>& shorts = short_pairs_[t];
     shorts.clear();
     std::size_t within_H = 0;
-    const ThreadRange range(n, t, nt);
+    const ThreadRange range = list_.balanced_range(t, nt);
     for (std::size_t a = range.lo; a < range.hi; ++a) {
       double* oa = out + a * W;
       for (const std::uint32_t* it = list_.begin(a); it != list_.end(a); ++it) {

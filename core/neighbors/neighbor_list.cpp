@@ -118,6 +118,24 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
   }
   pairs_ = 0;
   for (int t = 0; t < threads; ++t) pairs_ += thread_indices_[t].size();
+  cumulative_.resize(n + 1);
+  cumulative_[0] = 0;
+  for (std::size_t a = 0; a < n; ++a) cumulative_[a + 1] = cumulative_[a] + count_[a];
+}
+
+template <int D>
+ThreadRange NeighborList<D>::balanced_range(int t, int nt) const {
+  const std::size_t n = count_.size();
+  auto boundary = [&](int k) -> std::size_t {
+    if (k <= 0) return 0;
+    if (k >= nt) return n;
+    const std::uint64_t target = cumulative_[n] * static_cast<std::uint64_t>(k) / nt;
+    return std::lower_bound(cumulative_.begin(), cumulative_.end(), target) - cumulative_.begin();
+  };
+  ThreadRange r(n, t, nt);
+  r.lo = std::min(boundary(t), n);
+  r.hi = std::min(boundary(t + 1), n);
+  return r;
 }
 
 template <int D>

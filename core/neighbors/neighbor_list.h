@@ -10,6 +10,8 @@
 // on the rebuild schedule (checkpoint/resume is bit-identical) nor on the thread count.
 #pragma once
 
+#include "core/pair_loop.h"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -33,6 +35,9 @@ class NeighborList {
   const std::uint32_t* begin(std::size_t a) const { return begin_[a]; }
   const std::uint32_t* end(std::size_t a) const { return begin_[a] + count_[a]; }
   std::size_t pair_count() const { return pairs_; }
+  /// The share [lo, hi) of first particles for thread t of nt with about equal numbers of
+  /// listed pairs (half lists give the low indices more pairs than the high ones).
+  ThreadRange balanced_range(int t, int nt) const;
   long builds() const { return builds_; }
   bool empty() const { return begin_.empty(); }
 
@@ -41,6 +46,7 @@ class NeighborList {
   std::vector<std::vector<std::uint32_t>> thread_indices_;
   std::vector<const std::uint32_t*> begin_;
   std::vector<std::uint32_t> count_;
+  std::vector<std::uint64_t> cumulative_;  // pairs listed before particle a
   std::size_t pairs_ = 0;
   std::vector<Vec> x_build_;
   std::vector<double> h_build_;

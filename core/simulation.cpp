@@ -91,7 +91,7 @@ void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v,
   if (static_cast<int>(short_pairs_.size()) < max_threads) short_pairs_.resize(max_threads);
   std::size_t pairs_H = 0;
   pairs_.accumulate<W>(n, [&](int t, int nt, double* out) {
-    std::vector<ShortPair>& shorts = short_pairs_[t];
+    std::vector<ShortPair>& shorts = short_pairs_[t].value;
     shorts.clear();
     std::size_t within_H = 0;
     const ThreadRange range = list_.balanced_range(t, nt);
@@ -137,7 +137,7 @@ void Simulation<D>::compute_densities_and_cohesion(const std::vector<Vec>& v,
     if (U) update_thermo(a, *U);
   });
   std::size_t pairs_h = 0;
-  for (int t = 0; t < max_threads; ++t) pairs_h += short_pairs_[t].size();
+  for (int t = 0; t < max_threads; ++t) pairs_h += short_pairs_[t].value.size();
   pairs_h_ = pairs_h;
   pairs_H_ = pairs_H;
 }
@@ -178,7 +178,7 @@ void Simulation<D>::compute_gradients(const std::vector<Vec>& v) {
   const auto& T = p_.T;
   constexpr int W = D * D + D;  // slots: G (row-major), grad T
   pairs_.accumulate<W>(n, [&](int t, int, double* out) {
-    for (const ShortPair& sp : short_pairs_[t]) {
+    for (const ShortPair& sp : short_pairs_[t].value) {
       const std::uint32_t a = sp.a, b = sp.b;
       const Vec grad_w = sp.factor * (x[a] - x[b]);  // grad_a W_ab = -grad_b W_ba
       const Vec v_ba = v[b] - v[a];
@@ -220,7 +220,7 @@ void Simulation<D>::compute_rates(const std::vector<Vec>& v) {
   const bool symmetric = params_.energy_form == EnergyForm::Symmetric;
   constexpr int W = D + 1;  // slots: acceleration (D), dU/dt
   pairs_.accumulate<W>(n, [&](int t, int, double* out) {
-    for (const ShortPair& sp : short_pairs_[t]) {
+    for (const ShortPair& sp : short_pairs_[t].value) {
       const std::uint32_t a = sp.a, b = sp.b;
       const Vec grad_w = sp.factor * (x[a] - x[b]);
       // (S_a/rho_a^2 + S_b/rho_b^2) grad_a W_ab: m_b times it on a, minus m_a times it on b

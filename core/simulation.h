@@ -108,7 +108,7 @@ class Simulation {
     std::uint32_t a, b;
     double factor;
   };
-  std::vector<std::vector<ShortPair>> short_pairs_;
+  std::vector<PerThread<std::vector<ShortPair>>> short_pairs_;
 };
 
 extern template class Simulation<2>;

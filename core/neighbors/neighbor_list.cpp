@@ -70,7 +70,7 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
 #pragma omp single
     threads = nt;
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    auto& out = thread_indices_[t];
+    auto& out = thread_indices_[t].value;
     // visits every b > a within reach of a, in bucket order
     auto for_candidates = [&](std::size_t a, auto&& take) {
       long long base[D];
@@ -117,7 +117,7 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
     }
   }
   pairs_ = 0;
-  for (int t = 0; t < threads; ++t) pairs_ += thread_indices_[t].size();
+  for (int t = 0; t < threads; ++t) pairs_ += thread_indices_[t].value.size();
   cumulative_.resize(n + 1);
   cumulative_[0] = 0;
   for (std::size_t a = 0; a < n; ++a) cumulative_[a + 1] = cumulative_[a] + count_[a];

@@ -43,7 +43,7 @@ class NeighborList {
 
  private:
   // each thread's particles' lists live in that thread's buffer (no copy into one array)
-  std::vector<std::vector<std::uint32_t>> thread_indices_;
+  std::vector<PerThread<std::vector<std::uint32_t>>> thread_indices_;
   std::vector<const std::uint32_t*> begin_;
   std::vector<std::uint32_t> count_;
   std::vector<std::uint64_t> cumulative_;  // pairs listed before particle a

@@ -36,7 +36,7 @@ RunConfig model(int dimension, int side) {
 
 template <int D>
 void measure_case(const char* label, const RunConfig& cfg, int steps) {
-  for (int threads : {2, 1}) {
+  for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     Simulation<D> sim(cfg.physics, make_lattice<D>(cfg.initial));
     sim.set_uniform_temperature(cfg.initial.temperature);

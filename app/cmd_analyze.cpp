@@ -6,6 +6,7 @@
 #include "core/diagnostics.h"
 #include "core/eos/van_der_waals.h"
 #include "core/io/checkpoint.h"
+#include "core/io/vtp.h"
 #include "core/simulation.h"
 
 #include <cmath>
@@ -177,6 +178,27 @@ json final_state(const RunConfig& cfg, const fs::path& dir, double bin) {
   return j;
 }
 
+/// V22: boundary particles' tangential motion relative to the homogeneous flow while the
+/// released drop is still elongated along y (from the first snapshot to the one nearest
+/// 0.4 x the first zero crossing of D).
+json surface_migration(const fs::path& dir, double first_zero) {
+  const auto entries = io::read_pvd(dir / "particles.pvd");
+  if (entries.size() < 2 || !(first_zero > 0)) return nullptr;
+  const double probe = 0.4 * first_zero;
+  std::size_t best = 1;
+  for (std::size_t i = 1; i < entries.size(); ++i)
+    if (std::fabs(entries[i].time - probe) < std::fabs(entries[best].time - probe)) best = i;
+  const FrameData a = io::to_frame(io::read_vtp(dir / entries[0].file));
+  const FrameData b = io::to_frame(io::read_vtp(dir / entries[best].file));
+  const auto m = analysis::tangential_migration(a.x, a.y, b.x, b.y);
+  return {{"from_time", a.time},
+          {"to_time", b.time},
+          {"boundary_particles", m.particles},
+          {"mean_abs_sin_phi_before", m.mean_abs_sin_before},
+          {"mean_abs_sin_phi_after", m.mean_abs_sin_after},
+          {"shift_towards_y_tips", m.shift}};
+}
+
 }  // namespace
 
 int cmd_analyze(int argc, char** argv) {
@@ -216,6 +238,11 @@ int cmd_analyze(int argc, char** argv) {
     out["run"] = dir.string();
     out["kernel"] = cfg.normalised["kernel"];
     out["history"] = history(analysis::read_csv((dir / "energy.csv").string()));
+    const auto& zeros = out["history"]["deformation"];
+    if (zeros.contains("zero_crossings") && !zeros["zero_crossings"].empty() &&
+        fs::exists(dir / "particles.pvd"))
+      out["history"]["surface_migration"] =
+          surface_migration(dir, zeros["zero_crossings"][0].get<double>());
     if (cfg.physics.dimension == 2 && fs::exists(dir / "checkpoint.bin"))
       out["final_state"] = final_state(cfg, dir, bin);
     std::ofstream(dir / "analysis.json") << out.dump(2) << "\n";
@@ -233,6 +260,15 @@ int cmd_analyze(int argc, char** argv) {
           std::printf(" (%.1f, %.3f)", e["time"].get<double>(), e["aspect_ratio"].get<double>());
         std::printf("\n  period %.2f, decay rate %.4g\n", o["period"].get<double>(),
                     o["decay_rate"].get<double>());
+        const auto& mig = h["surface_migration"];
+        if (mig.is_object())
+          std::printf("  boundary particles, t = %.1f -> %.1f: mean |sin phi| %.4f -> %.4f "
+                      "(%+.4f: %s the y tips)\n",
+                      mig["from_time"].get<double>(), mig["to_time"].get<double>(),
+                      mig["mean_abs_sin_phi_before"].get<double>(),
+                      mig["mean_abs_sin_phi_after"].get<double>(),
+                      mig["shift_towards_y_tips"].get<double>(),
+                      mig["shift_towards_y_tips"].get<double>() > 0 ? "towards" : "away from");
       }
       if (out.contains("final_state")) {
         const auto& f = out["final_state"];

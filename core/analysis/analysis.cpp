@@ -175,6 +175,51 @@ Pairing pairing(const std::vector<double>& x, const std::vector<double>& y,
   return out;
 }
 
+namespace {
+
+struct EllipticFrame {
+  double cx, cy, A, B;
+};
+
+EllipticFrame elliptic_frame(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::vector<double> ones(x.size(), 1.0);
+  const Shape s = shape(x, y, ones);
+  const double n = static_cast<double>(x.size());
+  // a uniform ellipse of semi-axes A, B has I_xx / N = A^2 / 4
+  return {s.cx, s.cy, 2.0 * std::sqrt(s.ixx / n), 2.0 * std::sqrt(s.iyy / n)};
+}
+
+}  // namespace
+
+TangentialMigration tangential_migration(const std::vector<double>& x0,
+                                         const std::vector<double>& y0,
+                                         const std::vector<double>& x1,
+                                         const std::vector<double>& y1,
+                                         double boundary_fraction) {
+  TangentialMigration out;
+  const std::size_t n = std::min(x0.size(), x1.size());
+  if (n < 10) return out;
+  const EllipticFrame f0 = elliptic_frame(x0, y0), f1 = elliptic_frame(x1, y1);
+  std::vector<double> radius(n);
+  for (std::size_t i = 0; i < n; ++i)
+    radius[i] = std::hypot((x0[i] - f0.cx) / f0.A, (y0[i] - f0.cy) / f0.B);
+  std::vector<double> sorted = radius;
+  const std::size_t cut = static_cast<std::size_t>((1.0 - boundary_fraction) * (n - 1));
+  std::nth_element(sorted.begin(), sorted.begin() + cut, sorted.end());
+  const double threshold = sorted[cut];
+  double before = 0, after = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (radius[i] < threshold) continue;
+    before += std::fabs(std::sin(std::atan2((y0[i] - f0.cy) / f0.B, (x0[i] - f0.cx) / f0.A)));
+    after += std::fabs(std::sin(std::atan2((y1[i] - f1.cy) / f1.B, (x1[i] - f1.cx) / f1.A)));
+    ++out.particles;
+  }
+  out.mean_abs_sin_before = before / out.particles;
+  out.mean_abs_sin_after = after / out.particles;
+  out.shift = out.mean_abs_sin_after - out.mean_abs_sin_before;
+  return out;
+}
+
 Shape shape(const std::vector<double>& x, const std::vector<double>& y,
             const std::vector<double>& mass) {
   Shape s;

@@ -49,6 +49,23 @@ struct Pairing {
 Pairing pairing(const std::vector<double>& x, const std::vector<double>& y,
                 const std::vector<unsigned char>& use, double spacing, double threshold = 0.5);
 
+/// Tangential migration of boundary particles relative to the homogeneous (affine) flow. In
+/// each state's own elliptic coordinates u = (x - x_c)/A, v = (y - y_c)/B (A, B from the second
+/// moments of a uniform ellipse, axes along x and y), a particle carried by a homogeneous
+/// deformation keeps its angle phi = atan2(v, u). Boundary particles are the outer
+/// `boundary_fraction` of the first state by elliptic radius; `shift` is the change of their
+/// mean |sin phi|: positive when they moved towards the ends of the first state's y-axis.
+struct TangentialMigration {
+  double shift = 0;
+  double mean_abs_sin_before = 0, mean_abs_sin_after = 0;
+  std::size_t particles = 0;
+};
+TangentialMigration tangential_migration(const std::vector<double>& x0,
+                                         const std::vector<double>& y0,
+                                         const std::vector<double>& x1,
+                                         const std::vector<double>& y1,
+                                         double boundary_fraction = 0.12);
+
 /// Shape from the second moments about the centre of mass.
 struct Shape {
   double cx = 0, cy = 0;

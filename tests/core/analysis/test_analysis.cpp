@@ -148,3 +148,31 @@ TEST_CASE("pairing: a lattice has none, a lattice of close pairs is all paired",
   const Pairing pm = pairing(mixed.x, mixed.y, all_m, 0.75 / std::sqrt(1.5));
   CHECK(pm.paired_fraction == Approx(400.0 / 600.0));
 }
+
+TEST_CASE("tangential migration: zero for an affine flow, positive towards the y tips", "[analysis]") {
+  const Cloud disc = uniform_ellipse(12.0, 12.0, 20000);
+  // homogeneous stretch of the disc into an ellipse: no migration
+  Cloud stretched = disc;
+  for (std::size_t i = 0; i < disc.x.size(); ++i) {
+    stretched.x[i] = disc.x[i] / 1.7 + 3.0;
+    stretched.y[i] = disc.y[i] * 1.7 - 1.0;
+  }
+  const TangentialMigration none = tangential_migration(disc.x, disc.y, stretched.x, stretched.y);
+  CHECK(none.particles > 2000);
+  CHECK(std::abs(none.shift) < 1e-3);
+  // boundary particles slide along the rim towards y = +-R: |sin phi| grows
+  Cloud slid = disc;
+  for (std::size_t i = 0; i < disc.x.size(); ++i) {
+    const double r = std::hypot(disc.x[i], disc.y[i]);
+    if (r < 10.5) continue;
+    double phi = std::atan2(disc.y[i], disc.x[i]);
+    const double tip = disc.y[i] >= 0 ? pi / 2 : -pi / 2;
+    phi += 0.2 * (tip - phi > pi ? tip - phi - 2 * pi : tip - phi < -pi ? tip - phi + 2 * pi : tip - phi);
+    slid.x[i] = r * std::cos(phi);
+    slid.y[i] = r * std::sin(phi);
+  }
+  const TangentialMigration towards = tangential_migration(disc.x, disc.y, slid.x, slid.y);
+  CHECK(towards.shift > 0.03);
+  const TangentialMigration back = tangential_migration(slid.x, slid.y, disc.x, disc.y);
+  CHECK(back.shift < -0.03);
+}

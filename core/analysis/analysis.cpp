@@ -92,29 +92,28 @@ RingStructure ring_structure(const std::vector<double>& x, const std::vector<dou
   const std::size_t bins = static_cast<std::size_t>(r_max / bin) + 3;
   std::vector<double> hist(bins, 0.0);
   for (double ri : r) hist[static_cast<std::size_t>(ri / bin)] += 1.0;
-  const std::vector<double>& smooth = hist;  // raw counts: rings are a few bins wide
+  // raw counts, not smoothed: rings are only a few bins wide
   std::vector<std::size_t> peaks;  // local maxima, innermost first
   for (std::size_t k = 1; k + 1 < bins; ++k)
-    if (smooth[k] > 0 && smooth[k] >= smooth[k - 1] && smooth[k] > smooth[k + 1]) peaks.push_back(k);
+    if (hist[k] > 0 && hist[k] >= hist[k - 1] && hist[k] > hist[k + 1]) peaks.push_back(k);
   if (peaks.empty()) return rs;
   // particles in a peak: the histogram between the dips on either side
   auto dip_between = [&](std::size_t lo, std::size_t hi, std::size_t& at) {
     at = lo;
     for (std::size_t j = lo; j <= hi; ++j)
-      if (smooth[j] < smooth[at]) at = j;
-    return smooth[at];
+      if (hist[j] < hist[at]) at = j;
+    return hist[at];
   };
   std::vector<std::size_t> rings;
   std::size_t outer_edge = bins - 1;
   for (std::size_t i = peaks.size(); i-- > 0;) {
     const std::size_t k = peaks[i];
-    std::size_t inner_at = 0;
+    std::size_t inner_at = 0;  // the innermost peak counts down to r = 0
     const double inner_dip = i > 0 ? dip_between(peaks[i - 1], k, inner_at) : 0.0;
-    if (i == 0) inner_at = 0;
     double count = 0;
     for (std::size_t j = inner_at; j <= outer_edge; ++j) count += hist[j];
     const double full_ring = 0.5 * 2.0 * 3.14159265358979323846 * ((k + 0.5) * bin) / spacing;
-    if (count < full_ring || (i > 0 && inner_dip >= contrast * smooth[k])) {
+    if (count < full_ring || (i > 0 && inner_dip >= contrast * hist[k])) {
       if (count >= full_ring && rings.empty()) rings.push_back(k);  // an unseparated outer ring
       break;
     }

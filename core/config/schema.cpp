@@ -20,12 +20,11 @@ Param make(std::string path, Kind kind, json def, std::string desc) {
 }
 
 Param number(std::string path, double def, double min, double max, std::string desc,
-             bool exclusive_min = false, std::string unit = "") {
+             bool exclusive_min = false) {
   Param p = make(std::move(path), Kind::Number, def, std::move(desc));
   p.min = min;
   p.max = max;
   p.exclusive_min = exclusive_min;
-  p.unit = std::move(unit);
   return p;
 }
 
@@ -69,7 +68,6 @@ Param optional_numbers(std::string path, int items, std::string desc) {
 }
 
 std::vector<Param> build_table() {
-  constexpr double inf = 1e308;
   return {
       integer("dimension", 2, 2, 3, "Spatial dimension: 2 (the paper) or 3."),
       // fluid
@@ -166,7 +164,6 @@ std::vector<Param> build_table() {
       number("output.frame.particle_radius", 0.0, 0.0, 1e3,
              "Disc radius in data units; 0 = 0.4 * spacing."),
   };
-  (void)inf;
 }
 
 std::vector<std::string> split_path(const std::string& path) {

@@ -35,7 +35,6 @@ struct Param {
   std::vector<std::string> choices;  // Enum
   int min_items = 0;                 // arrays
   int max_items = 0;
-  std::string unit;                  // free text, for documentation
 };
 
 /// One validation problem: a JSON pointer into the configuration ("/kernel/adke/k") and why.

@@ -128,6 +128,7 @@ class Runner {
       resume_from(ckpt);
     else
       start_fresh();
+    first_step_ = sim_->step_count();
     write_run_json("running", nullptr);
     log_ = std::make_unique<io::EnergyLog>(out_ / "energy.csv",
                                            resuming ? sim_->step_count() : -1);
@@ -136,7 +137,6 @@ class Runner {
       write_snapshot();
       write_frame();
     }
-    const long first_step = sim_->step_count();
     RunResult result;
     try {
       while (sim_->step_count() < cfg_.steps) {
@@ -159,7 +159,7 @@ class Runner {
     result.wall_seconds = seconds();
     if (result.status == RunStatus::Completed) {
       const Diagnostics d = measure(*sim_);
-      const double rate = (sim_->step_count() - first_step) * double(sim_->particles().size()) /
+      const double rate = (sim_->step_count() - first_step_) * double(sim_->particles().size()) /
                           std::max(result.wall_seconds, 1e-9);
       char line[512];
       std::snprintf(line, sizeof line,
@@ -279,15 +279,10 @@ class Runner {
       pr.energy_rel_drift = relative_drift(d);
       pr.particles = static_cast<long>(sim_->particles().size());
       pr.wall_seconds = seconds();
-      const long done = d.step - steps_at_start();
+      const long done = d.step - first_step_;
       pr.steps_per_second = pr.wall_seconds > 0 ? done / pr.wall_seconds : 0;
       hooks_.on_progress(pr);
     }
-  }
-
-  long steps_at_start() {
-    if (first_step_ < 0) first_step_ = sim_->step_count();
-    return first_step_;
   }
 
   void write_snapshot() {
@@ -377,8 +372,17 @@ class Runner {
   Clock::time_point start_;
   double e0_ = 0.0;
   config::json deformation_;  // how the initial elongation was reached (fresh runs only)
-  long last_snapshot_ = -1, last_frame_ = -1, first_step_ = -1;
+  long last_snapshot_ = -1, last_frame_ = -1;
+  long first_step_ = 0;  // where this process's part of the run began (resume point)
 };
+
+RunResult failed(FailureKind kind, std::string message) {
+  RunResult r;
+  r.status = RunStatus::Failed;
+  r.failure_kind = kind;
+  r.message = std::move(message);
+  return r;
+}
 
 }  // namespace
 
@@ -393,29 +397,17 @@ RunResult run_simulation(const RunConfig& config, const fs::path& out_dir, const
     else
       result = Runner<2>(config, out_dir, hooks).run();
   } catch (const RunFailure& e) {
-    result.status = RunStatus::Failed;
-    result.failure_kind = e.kind;
-    result.message = e.what();
+    result = failed(e.kind, e.what());
   } catch (const NumericalFailure& e) {
-    result.status = RunStatus::Failed;
-    result.failure_kind = FailureKind::Numerical;
-    result.message = e.what();
+    result = failed(FailureKind::Numerical, e.what());
   } catch (const config::ConfigError& e) {
-    result.status = RunStatus::Failed;
-    result.failure_kind = FailureKind::Input;
-    result.message = e.what();
+    result = failed(FailureKind::Input, e.what());
   } catch (const std::bad_alloc&) {
-    result.status = RunStatus::Failed;
-    result.failure_kind = FailureKind::Resource;
-    result.message = "out of memory";
+    result = failed(FailureKind::Resource, "out of memory");
   } catch (const fs::filesystem_error& e) {
-    result.status = RunStatus::Failed;
-    result.failure_kind = FailureKind::Resource;
-    result.message = e.what();
+    result = failed(FailureKind::Resource, e.what());
   } catch (const std::exception& e) {
-    result.status = RunStatus::Failed;
-    result.failure_kind = FailureKind::Internal;
-    result.message = e.what();
+    result = failed(FailureKind::Internal, e.what());
   }
   if (result.status == RunStatus::Failed) {
     result.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -37,8 +37,7 @@ else()
   target_compile_options(sphdrop_options INTERFACE $<$<CONFIG:Release>:-O3>)
 endif()
 target_include_directories(sphdrop_options INTERFACE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(sphdrop_options INTERFACE SPHDROP_VERSION="${PROJECT_VERSION}"
-  SPHDROP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(sphdrop_options INTERFACE SPHDROP_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(core)
 add_subdirectory(render)

@@ -10,6 +10,8 @@ function(sphdrop_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:sphdrop_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${T_LIBS})
+  # the checkout's path only where tests need it (keeps other objects path-independent)
+  target_compile_definitions(${name} PRIVATE SPHDROP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # one OpenMP thread unless a test asks for more: CTest runs tests side by side, and spinning
   # OpenMP barriers on an oversubscribed machine are very slow
   catch_discover_tests(${name} TEST_PREFIX "${name}: "

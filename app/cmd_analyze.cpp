@@ -119,7 +119,7 @@ json final_state(const RunConfig& cfg, const fs::path& dir, double bin) {
       core[a] = 1;
       ++n_core;
       kinetic += p.m[a] * p.v[a].squaredNorm();
-      eos_p += p.p[a] + sim.eos().cohesive_pressure(p.rho_bar[a]);
+      eos_p += p.p[a] + van_der_waals(sim.params()).cohesive_pressure(p.rho_bar[a]);
       rho_core += p.rho[a];
       h_core += p.h[a];
       T_core += p.T[a];
@@ -168,7 +168,7 @@ json final_state(const RunConfig& cfg, const fs::path& dir, double bin) {
   j["surface_tension"] = {{"laplace_virial", R * p_virial}, {"laplace_eos", R * eos_p}};
   j["h_outer_over_h_core"] = (h_outer / std::max(n_outer, 1)) / (h_core / std::max(n_core, 1));
   try {
-    const auto coex = coexistence(sim.eos(), T_core);
+    const auto coex = coexistence(van_der_waals(sim.params()), T_core);
     j["coexistence"] = {{"T", T_core},
                         {"rho_liquid", coex.rho_liquid},
                         {"bulk_over_rho_liquid", rho_core / coex.rho_liquid}};

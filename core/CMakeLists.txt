@@ -11,6 +11,7 @@ add_library(sphdrop_core
   deformation.cpp
   run/run_driver.cpp
   analysis/analysis.cpp
+  right_hand_side.cpp
   simulation.cpp
 )
 target_link_libraries(sphdrop_core PUBLIC sphdrop_options Eigen3::Eigen nlohmann_json::nlohmann_json

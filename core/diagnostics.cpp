@@ -4,13 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace sphdrop {
 
 template <int D>
 Diagnostics measure(const Simulation<D>& sim) {
   const auto& p = sim.particles();
-  const VanDerWaals& eos = sim.eos();
+  const auto [heat_capacity, attraction] = std::visit(
+      [](const auto& eos) { return std::pair{eos.heat_capacity(), eos.attraction()}; }, sim.eos());
   const std::size_t n = p.size();
   Diagnostics d;
   d.step = sim.step_count();
@@ -24,8 +26,8 @@ Diagnostics measure(const Simulation<D>& sim) {
   for (std::size_t a = 0; a < n; ++a) {
     const double m = p.m[a];
     d.e_kinetic += 0.5 * m * p.v[a].squaredNorm();
-    d.e_thermal += m * eos.heat_capacity() * p.T[a];
-    d.e_cohesive -= eos.a * m * p.rho_bar[a];
+    d.e_thermal += m * heat_capacity * p.T[a];
+    d.e_cohesive -= attraction * m * p.rho_bar[a];
     d.e_total += m * (0.5 * p.v[a].squaredNorm() + p.U[a]);
     momentum += m * p.v[a];
     com += m * p.x[a];

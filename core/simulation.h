@@ -2,18 +2,16 @@
 // Condens. Matter Phys. 9 (2006) 359; equations reconstructed in docs/physics.md). All per-run
 // state lives here: several simulations can run side by side in one process.
 //
-// Each right-hand-side evaluation does, in order: pilot density with h0; ADKE smoothing lengths;
-// neighbour-list check (rebuild if needed); SPH and cohesive densities; temperature and
-// pressure; velocity and temperature gradients; stress and heat flux; accelerations and dU/dt.
+// The physics of a right-hand-side evaluation is in RightHandSide (right_hand_side.h: pair
+// terms of core/physics/ with the chosen kernel and equation of state); this class holds the
+// particles, the clock and the time integrators, and checks the state's health.
 #pragma once
 
-#include "core/config/run_config.h"
-#include "core/eos/van_der_waals.h"
-#include "core/neighbors/neighbor_list.h"
-#include "core/pair_loop.h"
 #include "core/particles.h"
-#include "core/physics/adke.h"
+#include "core/physics_params.h"
+#include "core/right_hand_side.h"
 
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -37,6 +35,8 @@ class Simulation {
 
   Simulation(const PhysicsParams& params, Particles<D> particles, double time = 0.0,
              long step = 0);
+  Simulation(Simulation&&) noexcept = default;
+  Simulation& operator=(Simulation&&) noexcept = default;
 
   /// Sets U_a = (xi/2) k T0 - a rho_bar_a with rho_bar from the first evaluation, then
   /// evaluates the rates (paper sec. 3.1 initial state).
@@ -52,16 +52,16 @@ class Simulation {
   const Particles<D>& particles() const { return p_; }
   Particles<D>& mutable_particles() { return p_; }
   const PhysicsParams& params() const { return params_; }
-  const VanDerWaals& eos() const { return eos_; }
+  const EquationOfState& eos() const { return params_.eos; }
   double time() const { return time_; }
   long step_count() const { return step_; }
   void set_clock(double time, long step) { time_ = time, step_ = step; }
-  double geometric_mean_pilot() const { return g_; }
-  long neighbor_builds() const { return list_.builds(); }
-  std::size_t neighbor_pairs() const { return list_.pair_count(); }
+  double geometric_mean_pilot() const { return rhs_->geometric_mean_pilot(); }
+  long neighbor_builds() const { return rhs_->neighbor_builds(); }
+  std::size_t neighbor_pairs() const { return rhs_->neighbor_pairs(); }
   /// Pair evaluations of the last right-hand side (pairs within h_ab and within H_ab).
-  std::size_t pairs_within_h() const { return pairs_h_; }
-  std::size_t pairs_within_H() const { return pairs_H_; }
+  std::size_t pairs_within_h() const { return rhs_->pairs_within_h(); }
+  std::size_t pairs_within_H() const { return rhs_->pairs_within_H(); }
 
   /// Virial of the pair forces over a region: sum over a with in_region[a] of
   /// sum_b r_ab . F_ab, with F_ab the force of b on a (stress and cohesion). With the kinetic
@@ -69,46 +69,29 @@ class Simulation {
   /// evaluation (after refresh() or step()).
   double pair_virial(const std::vector<unsigned char>& in_region) const;
 
-  /// The first problem in the current state (non-finite values, negative T, rho >= 1/b,
-  /// collapsed h), as a NumericalFailure ready to throw; empty when healthy.
+  /// The first problem in the current state (non-finite values, negative T, rho at the EOS's
+  /// density limit, collapsed h), as a NumericalFailure ready to throw; empty when healthy.
   std::optional<NumericalFailure> check_health() const;
 
  private:
   void evaluate(const std::vector<Vec>& v, const std::vector<double>& U);
-  void compute_densities() { compute_densities_and_cohesion(p_.v, nullptr); }
-  /// Densities, cohesive force and work; with U also T and p of each particle.
-  void compute_densities_and_cohesion(const std::vector<Vec>& v, const std::vector<double>* U);
-  void update_thermo(std::size_t a, const std::vector<double>& U);
-  void record_density_failure();
-  void compute_pilot_and_smoothing_lengths();
+  void compute_densities() { rhs_->densities(p_, p_.v, nullptr); }
   void compute_thermo(const std::vector<double>& U);
-  void compute_gradients(const std::vector<Vec>& v);
-  void compute_rates(const std::vector<Vec>& v);
+  void record_density_failure();
+  double density_limit() const;
   void step_kick_drift_kick();
   void step_midpoint();
 
   PhysicsParams params_;
-  VanDerWaals eos_;
-  AdaptiveKernel adke_;
   Particles<D> p_;
-  NeighborList<D> list_;
+  std::unique_ptr<RightHandSide<D>> rhs_;
   double time_ = 0.0;
   long step_ = 0;
-  double g_ = 1.0;
-  std::size_t pairs_h_ = 0, pairs_H_ = 0;
   std::optional<NumericalFailure> eval_failure_;
   bool in_step_ = false;  // failures found while stepping belong to step_ + 1
   // scratch, allocated once
   std::vector<Vec> v_pred_, x_start_, v_start_;
   std::vector<double> U_pred_, U_start_;
-  std::vector<unsigned char> bad_density_;
-  PairAccumulator pairs_;
-  /// Pairs within h_ab found by the density pass, per thread, with F(r, h_ab).
-  struct ShortPair {
-    std::uint32_t a, b;
-    double factor;
-  };
-  std::vector<PerThread<std::vector<ShortPair>>> short_pairs_;
 };
 
 extern template class Simulation<2>;

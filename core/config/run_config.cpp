@@ -9,10 +9,9 @@ RunConfig RunConfig::from_json(const config::json& input) {
   auto& ph = c.physics;
   ph.dimension = j["dimension"];
   const auto& f = j["fluid"];
-  ph.a = f["a"];
-  ph.b = f["b"];
-  ph.k_B = f["k_B"];
-  ph.dof = f["dof"];
+  ph.eos = make_equation_of_state(f["eos"].get<std::string>(), [&](const std::string& key) {
+    return f.at(key).get<double>();
+  });
   ph.shear_viscosity = f["shear_viscosity"];
   ph.bulk_viscosity = f["bulk_viscosity"];
   ph.conductivity = f["conductivity"];
@@ -32,6 +31,7 @@ RunConfig RunConfig::from_json(const config::json& input) {
   c.initial.deformation_relax_steps = in["deformation_relax_steps"];
 
   const auto& k = j["kernel"];
+  ph.kernel = k["type"].get<std::string>();
   ph.h0 = k["dilation"].get<double>() * c.initial.spacing;
   ph.adke_k = k["adke"]["k"];
   ph.adke_eps = k["adke"]["sensitivity"];

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/config/schema.h"
+#include "core/physics_params.h"
 
 #include <array>
 #include <optional>
@@ -10,25 +11,7 @@
 
 namespace sphdrop {
 
-enum class EnergyForm { Symmetric, Asymmetric };
-enum class Integrator { KickDriftKick, Midpoint };
 enum class DeformationMethod { Instant, Incremental, Impulse };
-
-/// Constants of the model: fluid, kernel and time stepping; what a Simulation needs.
-struct PhysicsParams {
-  int dimension = 2;
-  double a = 2.0, b = 0.5, k_B = 1.0;
-  int dof = 2;
-  double shear_viscosity = 1.0, bulk_viscosity = 0.1, conductivity = 5.0;
-  double h0 = 2.25;              // pilot smoothing length D * spacing
-  double adke_k = 1.0, adke_eps = 0.0;
-  bool adke_inverted = false;    // lambda = k (rho_hat/g)^(+eps) instead of ^(-eps)
-  double cohesion_range = 2.0;   // H/h
-  double neighbor_skin = 0.225;  // absolute length
-  EnergyForm energy_form = EnergyForm::Symmetric;
-  Integrator integrator = Integrator::KickDriftKick;
-  double dt = 0.005;
-};
 
 struct FrameOptions {
   int width = 800, height = 800;

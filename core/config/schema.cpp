@@ -1,5 +1,8 @@
 #include "core/config/schema.h"
 
+#include "core/eos/equation_of_state.h"
+#include "core/kernels/kernels.h"
+
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -71,6 +74,9 @@ std::vector<Param> build_table() {
   return {
       integer("dimension", 2, 2, 3, "Spatial dimension: 2 (the paper) or 3."),
       // fluid
+      choice("fluid.eos", equation_of_state_names().front(), equation_of_state_names(),
+             "Equation of state: `van_der_waals` (paper eqs. 7-8, split into the repulsive "
+             "pressure and the cohesive force as in Nugent & Posch 2000), constants below."),
       number("fluid.a", 2.0, 0.0, 1e3, "van der Waals attraction constant a/m^2 (paper: 2).",
              true),
       number("fluid.b", 0.5, 0.0, 1e3,
@@ -110,6 +116,9 @@ std::vector<Param> build_table() {
       integer("initial.deformation_relax_steps", 40, 0, 100000,
               "Time steps of relaxation after each strain increment (`incremental`)."),
       // kernel
+      choice("kernel.type", kernel_names().front(), kernel_names(),
+             "Smoothing kernel, h its support radius: `lucy` (Lucy 1977, the paper's quartic) "
+             "or `wendland_c2` (Wendland 1995; Dehnen & Aly 2012: no pairing instability)."),
       number("kernel.dilation", 3.0, 0.0, 20.0, "D in h0 = D * spacing (pilot smoothing length).",
              true),
       number("kernel.adke.k", 1.0, 0.0, 10.0, "ADKE scale factor k in lambda = k (rho_hat/g)^-eps.",

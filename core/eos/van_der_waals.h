@@ -6,23 +6,38 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
+#include <string>
 
 namespace sphdrop {
 
 struct VanDerWaals {
+  static constexpr const char* name = "van_der_waals";
   double a = 2.0, b = 0.5, k_B = 1.0;
   int dof = 2;
 
+  /// From the `fluid.*` constants of a configuration (fluid.a, fluid.b, fluid.k_B, fluid.dof).
+  static VanDerWaals from_constants(const std::function<double(const std::string&)>& constant) {
+    return {constant("a"), constant("b"), constant("k_B"), static_cast<int>(constant("dof"))};
+  }
+
+  // ---- what the engine uses (the interface every equation of state provides) ----
+  /// Coefficient a of the cohesive pressure -a rho_bar^2 (the long-range force, cohesion.h).
+  double attraction() const { return a; }
+  /// The density the EOS cannot reach (a run fails there).
+  double density_limit() const { return 1.0 / b; }
   double heat_capacity() const { return 0.5 * dof * k_B; }  // c_v = (xi/2) k
   double repulsive_pressure(double rho, double T) const { return rho * k_B * T / (1.0 - b * rho); }
+  double temperature(double U, double rho_bar) const { return (U + a * rho_bar) / heat_capacity(); }
+  double internal_energy(double T, double rho_bar) const {
+    return heat_capacity() * T - a * rho_bar;
+  }
+
+  // ---- thermodynamics of the homogeneous fluid (validation, analysis) ----
   double cohesive_pressure(double rho_bar) const { return -a * rho_bar * rho_bar; }
   /// The full vdW pressure at one density (p + p_co with rho_bar = rho).
   double pressure(double rho, double T) const {
     return repulsive_pressure(rho, T) + cohesive_pressure(rho);
-  }
-  double temperature(double U, double rho_bar) const { return (U + a * rho_bar) / heat_capacity(); }
-  double internal_energy(double T, double rho_bar) const {
-    return heat_capacity() * T - a * rho_bar;
   }
   /// (dp/drho)_T of the full vdW pressure.
   double dp_drho(double rho, double T) const {

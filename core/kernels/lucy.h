@@ -1,9 +1,11 @@
-// Lucy's quartic kernel with support radius h (L. B. Lucy, AJ 82 (1977) 1013):
+// Lucy's quartic kernel with support radius h (L. B. Lucy, AJ 82 (1977) 1013), the paper's:
 //   W(r, h) = C_d / h^d * (1 + 3q)(1 - q)^3,  q = r/h < 1, else 0,
 //   C_2 = 5/pi, C_3 = 105/(16 pi)  (so that the integral of W over space is 1).
 //   dW/dr = -12 C_d / h^(d+1) * q (1 - q)^2,
 //   grad_a W_ab = F(r) (x_a - x_b) with F = (1/r) dW/dr = -12 C_d / h^(d+2) (1 - q)^2,
-// which is finite at r = 0: no division by r anywhere.
+//   dW/dh = -C_d / h^(d+1) * (1 - q)^2 [d (1 + 3q)(1 - q) - 12 q^2]  (= -(d W + r dW/dr) / h),
+// which is finite at r = 0: no division by r anywhere. Lucy pairs particles under tension
+// (the tensile instability; its Fourier transform changes sign, Dehnen & Aly 2012).
 #pragma once
 
 #include <cmath>
@@ -13,6 +15,8 @@ namespace sphdrop {
 template <int D>
 struct LucyKernel {
   static_assert(D == 2 || D == 3, "Lucy kernel is provided for 2-D and 3-D");
+  static constexpr const char* name = "lucy";
+  static constexpr int dimension = D;
   static constexpr double pi = 3.14159265358979323846;
   static constexpr double norm = D == 2 ? 5.0 / pi : 105.0 / (16.0 * pi);
 
@@ -42,6 +46,15 @@ struct LucyKernel {
     if (q >= 1.0) return 0.0;
     const double s = 1.0 - q;
     return -12.0 * norm * inv_pow_d(inv_h) * inv_h * inv_h * s * s;
+  }
+
+  /// dW/dh at fixed r.
+  static double h_derivative(double r, double h) { return h_derivative_inv(r, 1.0 / h); }
+  static double h_derivative_inv(double r, double inv_h) {
+    const double q = r * inv_h;
+    if (q >= 1.0) return 0.0;
+    const double s = 1.0 - q;
+    return -norm * inv_pow_d(inv_h) * inv_h * s * s * (D * (1.0 + 3.0 * q) * s - 12.0 * q * q);
   }
 
   /// W and F together for r inside the support (q < 1), sharing q, 1 - q and the normalisation.

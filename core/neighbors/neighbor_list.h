@@ -1,7 +1,7 @@
 // Verlet neighbour lists built with a hashed cell grid, for pair ranges that differ per pair.
 //
 // A half list: each pair (a, b) is stored once, with b > a, in a's list; pair terms add to both
-// particles (see pair_loop.h). The pair (a, b) needs to be visited while r_ab < R_ab = max(h0, c (h_a + h_b)/2): the pilot
+// particles (see core/pair_loop.h). The pair (a, b) needs to be visited while r_ab < R_ab = max(h0, c (h_a + h_b)/2): the pilot
 // kernel h0, and the cohesive kernel H_ab = c h_ab, which is the longest range in use (c >= 1).
 // The list holds every b with r_ab < R_ab + skin at build time. It stays complete while every
 // particle satisfies |x_a - x_a^build| + (c/2) max(0, h_a - h_a^build) < skin/2, since then
@@ -10,7 +10,7 @@
 // on the rebuild schedule (checkpoint/resume is bit-identical) nor on the thread count.
 #pragma once
 
-#include "core/pair_loop.h"
+#include "core/parallel.h"
 
 #include <Eigen/Core>
 

@@ -7,18 +7,34 @@
 // eq. (10) lost its coefficient; a (not 2a) is the one that conserves energy (spec A6).
 #pragma once
 
-#include <Eigen/Core>
+#include "core/pair_loop.h"
+#include "core/physics/rates.h"
 
 namespace sphdrop {
 
-struct CohesivePair {
-  double force_factor;  // multiplies (x_a - x_b) in dv_a/dt
-  double work_factor;   // multiplies (v_b - v_a).(x_a - x_b) in dU_a/dt
-};
+template <int D>
+struct CohesiveForce {
+  using Out = Rates<D>;
+  using Vec = typename PairSample<D>::Vec;
+  static constexpr PairRange range = PairRange::Cohesive;
+  double a;  // the EOS's attraction
+  const double* m;
+  const Vec* v;
 
-/// F_H = (1/r) dW/dr at the cohesive range, m_b the neighbour's mass.
-inline CohesivePair cohesive_pair(double a, double m_b, double F_H) {
-  return {2.0 * a * m_b * F_H, a * m_b * F_H};
-}
+  void operator()(const PairSample<D>& s, Out& out_a, Out& out_b) const {
+    // force 2a m_b F_H dx on a and its reaction on b; work a m F_H v_ba.dx on both
+    const double force_a = 2.0 * a * m[s.b] * s.F, force_b = 2.0 * a * m[s.a] * s.F;
+    const double work_a = a * m[s.b] * s.F, work_b = a * m[s.a] * s.F;
+    const double v_dx = (v[s.b] - v[s.a]).dot(s.dx);
+    out_a.dUdt += work_a * v_dx;
+    out_b.dUdt += work_b * v_dx;
+    for (int d = 0; d < D; ++d) {
+      out_a.acc[d] += force_a * s.dx[d];
+      out_b.acc[d] -= force_b * s.dx[d];
+    }
+  }
+  /// The force of b on a (m_a times b's part of dv_a/dt).
+  Vec force_on_a(const PairSample<D>& s) const { return (2.0 * a * m[s.a] * m[s.b] * s.F) * s.dx; }
+};
 
 }  // namespace sphdrop

@@ -1,4 +1,4 @@
-sphdrop_add_test(test_core_kernels SOURCES kernels/test_lucy.cpp LIBS sphdrop_core LABELS core)
+sphdrop_add_test(test_core_kernels SOURCES kernels/test_kernels.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_eos SOURCES eos/test_van_der_waals.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_neighbors SOURCES neighbors/test_neighbor_list.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_physics SOURCES physics/test_lattice_state.cpp physics/test_pair_forces.cpp

@@ -20,8 +20,8 @@ std::vector<std::string> pointers(const json& input) {
 TEST_CASE("defaults reproduce the paper's formation run", "[config]") {
   const RunConfig c = RunConfig::from_json(json::object());
   CHECK(c.physics.dimension == 2);
-  CHECK(c.physics.a == 2.0);
-  CHECK(c.physics.b == 0.5);
+  CHECK(van_der_waals(c.physics).a == 2.0);
+  CHECK(van_der_waals(c.physics).b == 0.5);
   CHECK(c.physics.h0 == Approx(2.25));
   CHECK(c.physics.dt == 0.005);
   CHECK(c.steps == 130000);

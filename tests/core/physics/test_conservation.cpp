@@ -1,6 +1,7 @@
 // Whole-step invariants: momentum at round-off, energy within the integrator's error, D4
 // symmetry of the square, relabelling invariance, a 3-D lattice drop, blow-up detection.
 #include "core/diagnostics.h"
+#include "core/kernels/kernels.h"
 #include "lattice_fixture.h"
 
 #include <catch2/catch.hpp>
@@ -109,7 +110,7 @@ TEST_CASE("relabelling the particles gives the same motion", "[conservation]") {
 
 TEST_CASE("a 3-D cubic lattice pulls itself together and conserves", "[conservation][3d]") {
   auto params = paper_params(3, 0.9, 0.6);
-  params.dof = 3;
+  van_der_waals(params).dof = 3;
   // spacing 0.85: a cubic lattice of spacing 0.75 has 1/0.75^3 = 2.37 > 1/b particles per
   // unit volume, beyond the van der Waals limit
   params.h0 = 3 * 0.85;
@@ -147,4 +148,19 @@ TEST_CASE("a blow-up stops with the particle, step and reason", "[failure]") {
     CHECK(std::string(e.what()).find("step") != std::string::npos);
   }
   CHECK(failed);
+}
+
+TEST_CASE("every kernel conserves momentum and energy and keeps the square's symmetry",
+          "[conservation][kernel]") {
+  for (const std::string& kernel : kernel_names()) {
+    auto params = paper_params(3, 0.9, 0.6);
+    params.kernel = kernel;
+    auto sim = paper_lattice(params, 12);
+    const Drift d = run_steps(*sim, 200);
+    CAPTURE(kernel);
+    CHECK(d.ke_max > 0.1);
+    CHECK(d.momentum < 1e-11);
+    CHECK(d.energy < 1e-3 * d.ke_max);
+    CHECK(d.symmetry < 1e-9);
+  }
 }

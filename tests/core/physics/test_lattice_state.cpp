@@ -82,3 +82,13 @@ TEST_CASE("initial state: temperature, pressure split and total energy (V6, V7)"
   const long below = std::count_if(p.rho.begin(), p.rho.end(), [](double r) { return r < 1.6521; });
   CHECK(below == 120);
 }
+
+TEST_CASE("the Wendland C2 kernel's lattice density is the lattice's number density", "[lattice]") {
+  // interior of a square lattice of spacing 0.75: 1/0.75^2 = 1.7778 per unit area (m = 1);
+  // a kernel sum reproduces it to about 1 % at h = 3 spacings
+  auto params = paper_params(3.0, 1.0, 0.0);
+  params.kernel = "wendland_c2";
+  auto sim = paper_lattice(params);
+  CHECK(sim->particles().rho[kCentre] == Approx(1 / (0.75 * 0.75)).epsilon(0.01));
+  CHECK(sim->particles().rho[kCorner] < 0.6 * sim->particles().rho[kCentre]);
+}

@@ -62,7 +62,7 @@ TEST_CASE("repulsive pressure pushes a pair apart, cohesion pulls it together", 
   params.h0 = 1.5;
   params.shear_viscosity = params.bulk_viscosity = params.conductivity = 0.0;
   {
-    params.a = 1e-12;  // pressure alone
+    van_der_waals(params).a = 1e-12;  // pressure alone
     Simulation<2> sim(params, cluster<2>({{0, 0, 0}, {1.0, 0, 0}}));
     sim.set_uniform_temperature(1.0);
     CHECK(sim.particles().acc[0][0] < 0.0);
@@ -77,7 +77,7 @@ TEST_CASE("heat conduction matches the Laplacian of a 1-D profile", "[pair][heat
   // T = T0 + alpha x^2 on a lattice at rest: dU/dt = kappa T''/rho = 2 kappa alpha / rho in the
   // interior. No cohesion (a -> 0) and v = 0, so conduction is the only rate.
   PhysicsParams params;
-  params.a = 1e-12;
+  van_der_waals(params).a = 1e-12;
   params.h0 = 3.0 * 0.75;
   params.shear_viscosity = params.bulk_viscosity = 0.0;
   params.conductivity = 5.0;
@@ -108,8 +108,8 @@ TEST_CASE("viscous stress of a uniform shear flow", "[pair][viscosity]") {
   // v = (gamma y, 0): the velocity gradient estimate in the interior is dv_x/dy = gamma, and
   // the asymmetric energy form's heating is S:G/rho = eta gamma^2 / rho (no divergence).
   PhysicsParams params;
-  params.a = 1e-12;
-  params.k_B = 1e-12;  // negligible pressure
+  van_der_waals(params).a = 1e-12;
+  van_der_waals(params).k_B = 1e-12;  // negligible pressure
   params.h0 = 2.25;
   params.shear_viscosity = 1.0;
   params.conductivity = 0.0;

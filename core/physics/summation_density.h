@@ -1,0 +1,49 @@
+// Summation densities (paper eq. 1) with the pair smoothing lengths h_ab = (h_a + h_b)/2 and
+// the cohesive range H_ab = c h_ab (c = 2 in the paper, Nugent & Posch 2000):
+//   SPH density       rho_a     = sum_b m_b W(r_ab, h_ab),
+//   cohesive density  rho_bar_a = sum_b m_b W(r_ab, H_ab),
+// self terms b = a included (total(): m_a W(0, h_a) and m_a W(0, c h_a)).
+#pragma once
+
+#include "core/pair_loop.h"
+
+#include <cstddef>
+
+namespace sphdrop {
+
+struct SmoothedDensitySum {
+  double rho;
+};
+struct CohesiveDensitySum {
+  double rho_bar;
+};
+
+template <int D>
+struct SummationDensity {
+  using Out = SmoothedDensitySum;
+  static constexpr PairRange range = PairRange::Smoothing;
+  const double* m;
+
+  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
+    a.rho += m[s.b] * s.w;
+    b.rho += m[s.a] * s.w;
+  }
+  /// With the self term m_a W(0, h_a) = m_a w0.
+  double total(std::size_t a, double w0, const Out& sum) const { return m[a] * w0 + sum.rho; }
+};
+
+template <int D>
+struct CohesiveDensity {
+  using Out = CohesiveDensitySum;
+  static constexpr PairRange range = PairRange::Cohesive;
+  const double* m;
+
+  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
+    a.rho_bar += m[s.b] * s.w;
+    b.rho_bar += m[s.a] * s.w;
+  }
+  /// With the self term m_a W(0, c h_a) = m_a w0.
+  double total(std::size_t a, double w0, const Out& sum) const { return m[a] * w0 + sum.rho_bar; }
+};
+
+}  // namespace sphdrop

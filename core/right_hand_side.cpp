@@ -1,0 +1,194 @@
+#include "core/right_hand_side.h"
+
+#include "core/kernels/kernels.h"
+#include "core/physics/adke.h"
+#include "core/physics/cohesion.h"
+#include "core/physics/gradients.h"
+#include "core/physics/heat_conduction.h"
+#include "core/physics/pilot_density.h"
+#include "core/physics/summation_density.h"
+#include "core/physics/viscous_stress.h"
+
+#include <cmath>
+
+namespace sphdrop {
+
+namespace {
+
+template <int D, class Kernel, class Eos>
+class PairPhysics final : public RightHandSide<D> {
+ public:
+  using Base = RightHandSide<D>;
+  using typename Base::Mat;
+  using typename Base::Vec;
+
+  PairPhysics(const PhysicsParams& params, const Eos& eos) : Base(params), eos_(eos) {
+    adke_ = AdaptiveKernel{params.h0, params.adke_k, params.adke_eps, params.adke_inverted};
+  }
+
+  void densities(Particles<D>& p, const std::vector<Vec>& v,
+                 const std::vector<double>* U) override {
+    pilot_and_smoothing_lengths(p);
+    const std::size_t n = p.size();
+    const double c = this->params_.cohesion_range;
+    const auto& m = p.m;
+    const auto& h = p.h;
+    if (U) this->bad_density_.resize(n);
+    const SummationDensity<D> density{m.data()};
+    const CohesiveDensity<D> cohesive_density{m.data()};
+    const CohesiveForce<D> cohesion{eos_.attraction(), m.data(), v.data()};
+    using Out = PassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>>;
+    const PassCounts counts = neighbor_pass<Kernel, Out>(
+        this->pairs_, this->list_, PairGeometry<D>{p.x, h, this->params_.h0, c},
+        &this->short_pairs_,
+        [&](std::size_t a, const Out& s) {
+          p.rho[a] = density.total(a, Kernel::value(0.0, h[a]), s);
+          p.rho_bar[a] = cohesive_density.total(a, Kernel::value(0.0, c * h[a]), s);
+          const Rates<D>& r = s;
+          p.dUdt[a] = r.dUdt;
+          for (int d = 0; d < D; ++d) p.acc[a][d] = r.acc[d];
+          if (U) update_thermo(p, a, *U);
+        },
+        cohesive_density, cohesion, density);
+    this->pairs_h_ = counts.pairs_recorded;
+    this->pairs_H_ = counts.pairs_in_range;
+  }
+
+  void thermo(Particles<D>& p, const std::vector<double>& U) override {
+    const std::size_t n = p.size();
+    this->bad_density_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) update_thermo(p, a, U);
+  }
+
+  void stress_and_heat(Particles<D>& p, const std::vector<Vec>& v) override {
+    gradients(p, v);
+    rates(p, v);
+  }
+
+  double pair_virial(const Particles<D>& p,
+                     const std::vector<unsigned char>& in_region) const override {
+    const double c = this->params_.cohesion_range;
+    const CohesiveForce<D> cohesion{eos_.attraction(), p.m.data(), p.v.data()};
+    const StressMomentumFlux<D> stress{p.m.data(), p.v.data(), p.stress_over_rho2.data(), true};
+    double virial = 0.0;
+    PairSample<D> s;
+    for (std::size_t a = 0; a < p.size(); ++a)
+      for (const std::uint32_t* it = this->list_.begin(a); it != this->list_.end(a); ++it) {
+        const std::uint32_t b = *it;
+        const int weight = in_region[a] + in_region[b];
+        if (!weight) continue;
+        const double hab = 0.5 * (p.h[a] + p.h[b]), Hab = c * hab;
+        s.a = static_cast<std::uint32_t>(a);
+        s.b = b;
+        s.dx = p.x[a] - p.x[b];
+        s.r = s.dx.norm();
+        if (s.r >= Hab) continue;
+        s.F = Kernel::gradient_factor(s.r, Hab);
+        Vec force = cohesion.force_on_a(s);
+        if (s.r < hab) {
+          s.F = Kernel::gradient_factor(s.r, hab);
+          force += stress.force_on_a(s);
+        }
+        virial += weight * s.dx.dot(force);
+      }
+    return virial;
+  }
+
+ private:
+  void pilot_and_smoothing_lengths(Particles<D>& p) {
+    const std::size_t n = p.size();
+    const double h0 = this->params_.h0, c = this->params_.cohesion_range;
+    const double skin = this->params_.neighbor_skin;
+    auto& list = this->list_;
+    if (list.empty() || !list.still_valid(p.x, nullptr)) list.build(p.x, p.h, h0, c, skin);
+    const double self_w = Kernel::value_inv(0.0, 1.0 / h0);
+    const PilotDensity<D> pilot{p.m.data()};
+    neighbor_pass<Kernel, PassOutputs<PilotDensitySum>>(
+        this->pairs_, list, PairGeometry<D>{p.x, p.h, h0, c}, nullptr,
+        [&](std::size_t a, const PilotDensitySum& s) { p.rho_pilot[a] = pilot.total(a, self_w, s); },
+        pilot);
+    // geometric mean over all particles (a serial sum: the same for every thread count)
+    double log_sum = 0.0;
+    for (std::size_t a = 0; a < n; ++a) log_sum += std::log(p.rho_pilot[a]);
+    this->g_ = std::exp(log_sum / static_cast<double>(n));
+    const double g = this->g_;
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g);
+    if (!list.still_valid(p.x, &p.h)) list.build(p.x, p.h, h0, c, skin);
+  }
+
+  void update_thermo(Particles<D>& p, std::size_t a, const std::vector<double>& U) {
+    p.T[a] = eos_.temperature(U[a], p.rho_bar[a]);
+    this->bad_density_[a] = !(p.rho[a] < eos_.density_limit());
+    p.p[a] = eos_.repulsive_pressure(p.rho[a], p.T[a]);
+  }
+
+  void gradients(Particles<D>& p, const std::vector<Vec>& v) {
+    const PhysicsParams& params = this->params_;
+    const VelocityGradient<D> velocity_gradient{p.m.data(), v.data()};
+    const TemperatureGradient<D> temperature_gradient{p.m.data(), p.T.data()};
+    using Out = PassOutputs<VelocityGradientSum<D>, TemperatureGradientSum<D>>;
+    listed_pair_pass<Out>(
+        this->pairs_, this->short_pairs_, p.x,
+        [&](std::size_t a, const Out& s) {
+          const double inv_rho = 1.0 / p.rho[a];
+          const VelocityGradientSum<D>& gv = s;
+          const TemperatureGradientSum<D>& gt = s;
+          Mat G;
+          Vec gT;
+          for (int i = 0; i < D; ++i) {
+            for (int j = 0; j < D; ++j) G(i, j) = gv.G[i * D + j] * inv_rho;
+            gT[i] = gt.grad_T[i] * inv_rho;
+          }
+          p.grad_v[a] = G;
+          const Mat S =
+              newtonian_stress<D>(G, p.p[a], params.shear_viscosity, params.bulk_viscosity);
+          p.stress_over_rho2[a] = S * (inv_rho * inv_rho);
+          p.heat_over_rho2[a] =
+              fourier_heat_flux<D>(gT, params.conductivity) * (inv_rho * inv_rho);
+        },
+        velocity_gradient, temperature_gradient);
+  }
+
+  void rates(Particles<D>& p, const std::vector<Vec>& v) {
+    const bool symmetric = this->params_.energy_form == EnergyForm::Symmetric;
+    const StressMomentumFlux<D> stress{p.m.data(), v.data(), p.stress_over_rho2.data(), symmetric};
+    const HeatFlux<D> heat{p.m.data(), p.heat_over_rho2.data()};
+    using Out = PassOutputs<Rates<D>>;
+    listed_pair_pass<Out>(
+        this->pairs_, this->short_pairs_, p.x,
+        [&](std::size_t a, const Out& s) {
+          const Rates<D>& r = s;
+          for (int d = 0; d < D; ++d) p.acc[a][d] += r.acc[d];
+          p.dUdt[a] += r.dUdt;
+          if (!symmetric)
+            p.dUdt[a] += StressMomentumFlux<D>::asymmetric_work(p.rho[a], p.stress_over_rho2[a],
+                                                                p.grad_v[a]);
+        },
+        stress, heat);
+  }
+
+  Eos eos_;
+  AdaptiveKernel adke_;
+};
+
+}  // namespace
+
+template <int D>
+std::unique_ptr<RightHandSide<D>> make_right_hand_side(const PhysicsParams& params) {
+  return with_kernel<D>(params.kernel, [&](auto kernel) {
+    using Kernel = decltype(kernel);
+    return std::visit(
+        [&](const auto& eos) -> std::unique_ptr<RightHandSide<D>> {
+          using Eos = std::decay_t<decltype(eos)>;
+          return std::make_unique<PairPhysics<D, Kernel, Eos>>(params, eos);
+        },
+        params.eos);
+  });
+}
+
+template std::unique_ptr<RightHandSide<2>> make_right_hand_side<2>(const PhysicsParams&);
+template std::unique_ptr<RightHandSide<3>> make_right_hand_side<3>(const PhysicsParams&);
+
+}  // namespace sphdrop

@@ -3,6 +3,7 @@ add_library(sphdrop_core
   config/run_config.cpp
   eos/van_der_waals.cpp
   neighbors/neighbor_list.cpp
+  io/fields.cpp
   io/vtp.cpp
   io/checkpoint.cpp
   io/energy_log.cpp

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <utility>
 
 namespace sphdrop {
@@ -68,20 +69,83 @@ Diagnostics measure(const Simulation<D>& sim) {
   return d;
 }
 
+const std::vector<EnergyTerm>& energy_terms() {
+  static const std::vector<EnergyTerm> terms = {
+      {"e_kinetic", "sum m |v|^2 / 2", &Diagnostics::e_kinetic},
+      {"e_thermal", "sum m (dof/2) k_B T", &Diagnostics::e_thermal},
+      {"e_cohesive", "-a sum m rho_bar (rho_bar: density with the cohesive kernel H = c h)",
+       &Diagnostics::e_cohesive},
+      {"e_total", "e_kinetic + e_thermal + e_cohesive = sum m (|v|^2/2 + U)",
+       &Diagnostics::e_total}};
+  return terms;
+}
+
+nlohmann::json energies_json(const Diagnostics& d) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const EnergyTerm& e : energy_terms()) j[e.name] = d.*e.value;
+  return j;
+}
+
+namespace {
+
+/// One energy.csv column: its name and value.
+struct Column {
+  std::string name;
+  std::function<double(const Diagnostics&)> value;
+};
+
+const std::vector<Column>& columns() {
+  static const std::vector<Column> table = [] {
+    using D = const Diagnostics&;
+    std::vector<Column> c = {{"step", [](D d) { return static_cast<double>(d.step); }},
+                             {"time", [](D d) { return d.time; }}};
+    for (const EnergyTerm& e : energy_terms()) {
+      const auto member = e.value;
+      c.push_back({e.name, [member](D d) { return d.*member; }});
+    }
+    const char* axes = "xyz";
+    for (int i = 0; i < 3; ++i)
+      c.push_back({std::string("momentum_") + axes[i], [i](D d) { return d.momentum[i]; }});
+    for (int i = 0; i < 3; ++i)
+      c.push_back({std::string("com_") + axes[i], [i](D d) { return d.com[i]; }});
+    for (const auto& [name, member] :
+         std::vector<std::pair<const char*, double Diagnostics::*>>{
+             {"aspect_ratio", &Diagnostics::aspect_ratio},
+             {"deformation", &Diagnostics::deformation},
+             {"anisotropy", &Diagnostics::anisotropy},
+             {"radius", &Diagnostics::radius},
+             {"t_mean", &Diagnostics::t_mean},
+             {"t_min", &Diagnostics::t_min},
+             {"t_max", &Diagnostics::t_max},
+             {"rho_mean", &Diagnostics::rho_mean},
+             {"rho_max", &Diagnostics::rho_max},
+             {"h_min", &Diagnostics::h_min},
+             {"h_max", &Diagnostics::h_max},
+             {"h_mean", &Diagnostics::h_mean}}) {
+      const auto m = member;
+      c.push_back({name, [m](D d) { return d.*m; }});
+    }
+    return c;
+  }();
+  return table;
+}
+
+}  // namespace
+
 const std::vector<std::string>& diagnostic_columns() {
-  static const std::vector<std::string> cols = {
-      "step",       "time",       "e_kinetic",  "e_thermal",    "e_cohesive",  "e_total",
-      "momentum_x", "momentum_y", "momentum_z", "com_x",        "com_y",       "com_z",
-      "aspect_ratio", "deformation", "anisotropy", "radius",    "t_mean",      "t_min",
-      "t_max",      "rho_mean",   "rho_max",    "h_min",        "h_max",       "h_mean"};
-  return cols;
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const Column& c : columns()) n.push_back(c.name);
+    return n;
+  }();
+  return names;
 }
 
 std::vector<double> diagnostic_values(const Diagnostics& d) {
-  return {static_cast<double>(d.step), d.time, d.e_kinetic, d.e_thermal, d.e_cohesive,
-          d.e_total, d.momentum[0], d.momentum[1], d.momentum[2], d.com[0], d.com[1], d.com[2],
-          d.aspect_ratio, d.deformation, d.anisotropy, d.radius, d.t_mean, d.t_min, d.t_max,
-          d.rho_mean, d.rho_max, d.h_min, d.h_max, d.h_mean};
+  std::vector<double> v;
+  v.reserve(columns().size());
+  for (const Column& c : columns()) v.push_back(c.value(d));
+  return v;
 }
 
 template Diagnostics measure<2>(const Simulation<2>&);

@@ -9,6 +9,8 @@
 
 #include "core/simulation.h"
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <string>
 #include <vector>
@@ -29,6 +31,17 @@ struct Diagnostics {
 
 template <int D>
 Diagnostics measure(const Simulation<D>& sim);
+
+/// The energies of a run under one set of names and definitions: the energy.csv columns,
+/// run.json's definitions and summary, the job status (Progress::energies).
+struct EnergyTerm {
+  const char* name;
+  const char* definition;
+  double Diagnostics::*value;
+};
+const std::vector<EnergyTerm>& energy_terms();
+/// {name: value} of every energy term.
+nlohmann::json energies_json(const Diagnostics& d);
 
 /// The energy.csv column names, in order (the row also ends with wall_s).
 const std::vector<std::string>& diagnostic_columns();

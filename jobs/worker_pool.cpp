@@ -31,18 +31,16 @@ struct Tracker {
   double rate_wall = 0;
 
   json sim_json() const {
-    return {{"step", latest.step},
-            {"total_steps", latest.total_steps},
-            {"time", latest.time},
-            {"t_end", latest.t_end},
-            {"dt", dt},
-            {"particles", latest.particles},
-            {"e_kin", latest.e_kinetic},
-            {"e_int", latest.e_thermal},
-            {"e_pot", latest.e_cohesive},
-            {"e_tot", latest.e_total},
-            {"energy_rel_drift", latest.energy_rel_drift},
-            {"steps_per_second", rate > 0 ? rate : latest.steps_per_second}};
+    json j = {{"step", latest.step},
+              {"total_steps", latest.total_steps},
+              {"time", latest.time},
+              {"t_end", latest.t_end},
+              {"dt", dt},
+              {"particles", latest.particles},
+              {"energy_rel_drift", latest.energy_rel_drift},
+              {"steps_per_second", rate > 0 ? rate : latest.steps_per_second}};
+    if (latest.energies.is_object()) j.update(latest.energies);  // the energy.csv names
+    return j;
   }
   int percent() const {
     double f = latest.t_end > 0 ? latest.time / latest.t_end

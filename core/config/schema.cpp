@@ -1,6 +1,7 @@
 #include "core/config/schema.h"
 
 #include "core/eos/equation_of_state.h"
+#include "core/io/fields.h"
 #include "core/kernels/kernels.h"
 
 #include <cmath>
@@ -159,10 +160,8 @@ std::vector<Param> build_table() {
       choice("output.frame.style", "paper", {"paper", "field"},
              "`paper`: black discs on white like the paper's figures; `field`: discs coloured by "
              "`color_by` with a colour bar."),
-      choice("output.frame.color_by", "density",
-             {"density", "temperature", "smoothing_length", "speed", "pressure",
-              "cohesive_density"},
-             "Quantity that colours the discs in the `field` style."),
+      choice("output.frame.color_by", io::colour_field_names().front(), io::colour_field_names(),
+             "Particle field that colours the discs in the `field` style."),
       choice("output.frame.colormap", "viridis", {"viridis", "magma", "inferno", "plasma"},
              "Perceptual colour map for the `field` style."),
       optional_numbers("output.frame.limits", 2,

@@ -1,5 +1,7 @@
 #include "core/io/vtp.h"
 
+#include "core/io/fields.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -138,16 +140,21 @@ FrameData to_frame(const Snapshot& s) {
     f.x[i] = s.points[3 * i];
     f.y[i] = s.points[3 * i + 1];
   }
-  for (const auto& a : s.arrays) {
-    if (a.components == 1) {
-      f.fields[a.name] = a.values;
-    } else if (a.name == "velocity" && a.components == 3) {
-      std::vector<double> speed(n);
-      for (size_t i = 0; i < n; ++i)
-        speed[i] = std::sqrt(a.values[3 * i] * a.values[3 * i] +
-                             a.values[3 * i + 1] * a.values[3 * i + 1] +
-                             a.values[3 * i + 2] * a.values[3 * i + 2]);
-      f.fields["speed"] = std::move(speed);
+  for (const auto& a : s.arrays)
+    if (a.components == 1) f.fields[a.name] = a.values;
+  // fields that snapshots do not store: the lengths of vector fields (speed = |velocity|)
+  for (const ParticleField& field : particle_fields()) {
+    if (field.in_snapshots || field.length_of.empty()) continue;
+    for (const auto& a : s.arrays) {
+      if (a.name != field.length_of) continue;
+      const std::size_t k = static_cast<std::size_t>(a.components);
+      std::vector<double> length(n);
+      for (size_t i = 0; i < n; ++i) {
+        double sum = 0.0;
+        for (std::size_t c = 0; c < k; ++c) sum += a.values[k * i + c] * a.values[k * i + c];
+        length[i] = std::sqrt(sum);
+      }
+      f.fields[field.name] = std::move(length);
     }
   }
   return f;

@@ -13,8 +13,8 @@ struct FrameData {
   double time = 0.0;
   int dimension = 2;
   std::vector<double> x, y;  // particle positions (3-D runs: projected onto z = 0)
-  /// Scalar fields by name: "density", "temperature", "smoothing_length", "speed",
-  /// "pressure", "cohesive_density", "pilot_density", "mass".
+  /// Scalar fields by name: every colour field of core/io/fields.h (particle_fields() with
+  /// colour = true: "density", "speed", "temperature", ...); labels and units are there.
   std::map<std::string, std::vector<double>> fields;
   size_t size() const { return x.size(); }
 };

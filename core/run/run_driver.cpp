@@ -4,6 +4,7 @@
 #include "core/diagnostics.h"
 #include "core/io/checkpoint.h"
 #include "core/io/energy_log.h"
+#include "core/io/fields.h"
 #include "core/io/vtp.h"
 #include "core/scenarios.h"
 #include "core/simulation.h"
@@ -50,28 +51,11 @@ io::Snapshot make_snapshot(const Simulation<D>& sim) {
   s.time = sim.time();
   s.dimension = D;
   s.points.assign(3 * n, 0.0);
-  auto vec3 = [&](const std::string& name, const auto& vs) {
-    io::PointArray a{name, 3, std::vector<double>(3 * n, 0.0), false};
-    for (std::size_t i = 0; i < n; ++i)
-      for (int d = 0; d < D; ++d) a.values[3 * i + d] = vs[i][d];
-    s.arrays.push_back(std::move(a));
-  };
-  auto scalar = [&](const std::string& name, const std::vector<double>& v) {
-    s.arrays.push_back({name, 1, v, false});
-  };
   for (std::size_t i = 0; i < n; ++i)
     for (int d = 0; d < D; ++d) s.points[3 * i + d] = p.x[i][d];
-  scalar("density", p.rho);
-  scalar("pilot_density", p.rho_pilot);
-  scalar("cohesive_density", p.rho_bar);
-  scalar("smoothing_length", p.h);
-  vec3("velocity", p.v);
-  scalar("temperature", p.T);
-  scalar("internal_energy", p.U);
-  scalar("pressure", p.p);
-  scalar("mass", p.m);
-  std::vector<double> ids(p.id.begin(), p.id.end());
-  s.arrays.push_back({"id", 1, std::move(ids), true});
+  for (const io::ParticleField& field : io::particle_fields())
+    if (field.in_snapshots)
+      s.arrays.push_back({field.name, field.components, io::field_values(field, p), field.integer});
   return s;
 }
 
@@ -85,20 +69,12 @@ FrameData make_frame(const Simulation<D>& sim) {
   f.dimension = D;
   f.x.resize(n);
   f.y.resize(n);
-  std::vector<double> speed(n);
   for (std::size_t i = 0; i < n; ++i) {
     f.x[i] = p.x[i][0];
     f.y[i] = p.x[i][1];
-    speed[i] = p.v[i].norm();
   }
-  f.fields["density"] = p.rho;
-  f.fields["temperature"] = p.T;
-  f.fields["smoothing_length"] = p.h;
-  f.fields["speed"] = std::move(speed);
-  f.fields["pressure"] = p.p;
-  f.fields["cohesive_density"] = p.rho_bar;
-  f.fields["pilot_density"] = p.rho_pilot;
-  f.fields["mass"] = p.m;
+  for (const io::ParticleField& field : io::particle_fields())
+    if (field.colour) f.fields[field.name] = io::field_values(field, p);
   return f;
 }
 
@@ -276,6 +252,7 @@ class Runner {
       pr.e_thermal = d.e_thermal;
       pr.e_cohesive = d.e_cohesive;
       pr.e_total = d.e_total;
+      pr.energies = energies_json(d);
       pr.energy_rel_drift = relative_drift(d);
       pr.particles = static_cast<long>(sim_->particles().size());
       pr.wall_seconds = seconds();
@@ -332,20 +309,16 @@ class Runner {
     j["status"] = status;
     j["config"] = cfg_.normalised;
     j["definitions"] = {
-        {"e_kinetic", "sum m |v|^2 / 2"},
-        {"e_thermal", "sum m (dof/2) k_B T"},
-        {"e_cohesive", "-a sum m rho_bar (rho_bar: density with the cohesive kernel H = c h)"},
-        {"e_total", "e_kinetic + e_thermal + e_cohesive = sum m (|v|^2/2 + U)"},
         {"aspect_ratio", "sqrt(lambda_max/lambda_min) of the inertia tensor about the centre of mass"},
         {"deformation", "(I_yy - I_xx)/(I_yy + I_xx)"},
         {"radius", "equivalent radius sqrt(2<r^2>) (2-D), sqrt(5<r^2>/3) (3-D)"}};
+    for (const EnergyTerm& e : energy_terms()) j["definitions"][e.name] = e.definition;
     if (sim_) {
       const Diagnostics d = measure(*sim_);
       j["summary"] = {{"particles", sim_->particles().size()},
                       {"step", d.step},
                       {"time", d.time},
                       {"e_total_initial", e0_},
-                      {"e_total", d.e_total},
                       {"energy_rel_drift", relative_drift(d)},
                       {"aspect_ratio", d.aspect_ratio},
                       {"radius", d.radius},
@@ -354,6 +327,7 @@ class Runner {
                       {"h_min", d.h_min},
                       {"h_max", d.h_max},
                       {"neighbor_builds", sim_->neighbor_builds()}};
+      j["summary"].update(energies_json(d));
     }
     if (!deformation_.is_null()) j["deformation"] = deformation_;
     if (result) {

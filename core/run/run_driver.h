@@ -17,6 +17,7 @@ struct Progress {
   long step = 0, total_steps = 0;
   double time = 0.0, t_end = 0.0;
   double e_kinetic = 0, e_thermal = 0, e_cohesive = 0, e_total = 0;
+  config::json energies;        // {name: value} of every energy_terms() entry (diagnostics.h)
   double energy_rel_drift = 0;  // |E - E0| / max(|E0|, tiny)
   long particles = 0;
   double wall_seconds = 0;      // since this process started the run

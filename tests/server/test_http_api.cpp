@@ -90,7 +90,7 @@ TEST_CASE("submit, poll until successful, download energy.csv, a .vtp and a fram
   CHECK(done["sim"]["step"] == 300);
   CHECK(done["sim"]["particles"] == 64);
   CHECK(done["sim"]["t_end"].get<double>() == Approx(1.5));
-  CHECK(done["sim"].contains("e_tot"));
+  CHECK(done["sim"].contains("e_total"));
   CHECK(done.contains("started"));
   CHECK(done.contains("finished"));
   CHECK_FALSE(done.contains("failure"));

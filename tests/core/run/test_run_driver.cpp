@@ -1,5 +1,6 @@
 // The run driver end to end: outputs, failures as results, presets.
 #include "core/config/run_config.h"
+#include "core/diagnostics.h"
 #include "core/io/vtp.h"
 #include "core/run/run_driver.h"
 
@@ -59,6 +60,13 @@ TEST_CASE("a run writes run.json, energy.csv, snapshots and a checkpoint", "[run
     CHECK(std::find(names.begin(), names.end(), want) != names.end());
   const auto run = config::read_json_file((dir / "run.json").string());
   CHECK(run["status"] == "successful");
+  // one energy vocabulary: the energy.csv columns, run.json's definitions and summary
+  for (const EnergyTerm& e : energy_terms()) {
+    CAPTURE(e.name);
+    CHECK(csv[0].find(std::string(",") + e.name + ",") != std::string::npos);
+    CHECK(run["definitions"].contains(e.name));
+    CHECK(run["summary"][e.name].is_number());
+  }
   CHECK(run["config"]["time"]["steps"] == 100);
   CHECK(run["summary"]["step"] == 100);
 }

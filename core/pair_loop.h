@@ -15,6 +15,7 @@
 
 #include "core/neighbors/neighbor_list.h"
 #include "core/parallel.h"
+#include "core/physics_params.h"
 
 #include <omp.h>
 
@@ -109,13 +110,14 @@ inline void apply_terms(const PairSample<D>& s, Out& oa, Out& ob, const Terms&..
 }
 }  // namespace detail
 
-/// Positions and smoothing lengths of a neighbour pass, with the pilot length h0 and
-/// c = H/h.
+/// Positions and smoothing lengths of a neighbour pass, with the pilot length h0 and the
+/// cohesive range.
 template <int D>
 struct PairGeometry {
   const std::vector<Eigen::Matrix<double, D, 1>>& x;
   const std::vector<double>& h;
-  double h0, c;
+  double h0;
+  CohesiveRange cohesive;
 };
 
 /// What a neighbour pass reports besides its sums.
@@ -169,34 +171,51 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
               detail::apply_terms<PairRange::Pilot>(s, out[a], out[b], terms...);
             }
         } else {
-          const double c = cohesive ? geo.c : 1.0;
-          for (std::size_t a = range.lo; a < range.hi; ++a)
-            for (const std::uint32_t* it = list.begin(a); it != list.end(a); ++it) {
-              const std::uint32_t b = *it;
-              const double hab = 0.5 * (h[a] + h[b]), Hab = c * hab;
-              s.dx = x[a] - x[b];
-              const double r2 = s.dx.squaredNorm();
-              if (r2 >= Hab * Hab) continue;
-              ++mine;
-              s.a = static_cast<std::uint32_t>(a);
-              s.b = b;
-              s.r = std::sqrt(r2);
-              const double inv_H = 1.0 / Hab;
-              if constexpr (cohesive) {
-                const auto k = Kernel::value_and_factor_inv(s.r, inv_H);
-                s.w = k.value;
-                s.F = k.factor;
-                detail::apply_terms<PairRange::Cohesive>(s, out[a], out[b], terms...);
-                if (s.r >= hab) continue;
+          // Cohesive terms see the pairs within H_ab, Smoothing terms those within h_ab. With
+          // H_ab = c h_ab (c >= 1) the second set is inside the first: one test, and
+          // 1/h_ab = c/H_ab; with a fixed H either may be the longer.
+          const CohesiveRange& range_H = geo.cohesive;
+          auto visit = [&](auto fixed_H) {
+            constexpr bool fixed = decltype(fixed_H)::value;
+            const double c = cohesive ? range_H.c : 1.0;
+            const double inv_L = fixed ? 1.0 / range_H.length : 0.0;
+            for (std::size_t a = range.lo; a < range.hi; ++a)
+              for (const std::uint32_t* it = list.begin(a); it != list.end(a); ++it) {
+                const std::uint32_t b = *it;
+                const double hab = 0.5 * (h[a] + h[b]);
+                const double Hab = fixed ? range_H.length : c * hab;
+                const double outer = fixed ? std::max(Hab, hab) : Hab;
+                s.dx = x[a] - x[b];
+                const double r2 = s.dx.squaredNorm();
+                if (r2 >= outer * outer) continue;
+                ++mine;
+                s.a = static_cast<std::uint32_t>(a);
+                s.b = b;
+                s.r = std::sqrt(r2);
+                const double inv_H = fixed ? inv_L : 1.0 / Hab;
+                if constexpr (cohesive) {
+                  if (!fixed || s.r < Hab) {
+                    const auto k = Kernel::value_and_factor_inv(s.r, inv_H);
+                    s.w = k.value;
+                    s.F = k.factor;
+                    detail::apply_terms<PairRange::Cohesive>(s, out[a], out[b], terms...);
+                  }
+                }
+                if ((cohesive || fixed) && s.r >= hab) continue;
+                if (smoothing || shorts) {
+                  const double inv_h = fixed ? 1.0 / hab : c * inv_H;  // 1/h_ab = c/H_ab
+                  const auto k = Kernel::value_and_factor_inv(s.r, inv_h);
+                  s.w = k.value;
+                  s.F = k.factor;
+                  detail::apply_terms<PairRange::Smoothing>(s, out[a], out[b], terms...);
+                  if (shorts) shorts->push_back({s.a, b, s.F});
+                }
               }
-              if (smoothing || shorts) {
-                const auto k = Kernel::value_and_factor_inv(s.r, c * inv_H);  // 1/h_ab = c/H_ab
-                s.w = k.value;
-                s.F = k.factor;
-                detail::apply_terms<PairRange::Smoothing>(s, out[a], out[b], terms...);
-                if (shorts) shorts->push_back({s.a, b, s.F});
-              }
-            }
+          };
+          if (range_H.fixed())
+            visit(std::true_type{});
+          else
+            visit(std::false_type{});
         }
         if (shorts) trim_capacity(*shorts);
 #pragma omp atomic

@@ -8,6 +8,16 @@
 
 namespace sphdrop {
 
+/// The range of the cohesive kernel: H_ab = c h_ab (the paper, c = 2), or one fixed length H
+/// for every pair (`kernel.cohesion_length`): then only the repulsive kernel h adapts.
+struct CohesiveRange {
+  double c = 2.0;       // H/h
+  double length = 0.0;  // > 0: fixed H
+  bool fixed() const { return length > 0.0; }
+  double of_pair(double hab) const { return fixed() ? length : c * hab; }
+  double of_particle(double h) const { return fixed() ? length : c * h; }
+};
+
 enum class EnergyForm { Symmetric, Asymmetric };
 enum class Integrator { KickDriftKick, Midpoint };
 
@@ -20,10 +30,13 @@ struct PhysicsParams {
   double adke_k = 1.0, adke_eps = 0.0;
   bool adke_inverted = false;    // lambda = k (rho_hat/g)^(+eps) instead of ^(-eps)
   double cohesion_range = 2.0;   // H/h
+  double cohesion_length = 0.0;  // absolute H for every pair; 0: H_ab = cohesion_range h_ab
   double neighbor_skin = 0.225;  // absolute length
   EnergyForm energy_form = EnergyForm::Symmetric;
   Integrator integrator = Integrator::KickDriftKick;
   double dt = 0.005;
+
+  CohesiveRange cohesive_range() const { return {cohesion_range, cohesion_length}; }
 };
 
 /// The van der Waals constants of `params` (throws std::bad_variant_access for another EOS).

@@ -30,7 +30,7 @@ class PairPhysics final : public RightHandSide<D> {
                  const std::vector<double>* U) override {
     pilot_and_smoothing_lengths(p);
     const std::size_t n = p.size();
-    const double c = this->params_.cohesion_range;
+    const CohesiveRange range_H = this->params_.cohesive_range();
     const auto& m = p.m;
     const auto& h = p.h;
     if (U) this->bad_density_.resize(n);
@@ -39,11 +39,12 @@ class PairPhysics final : public RightHandSide<D> {
     const CohesiveForce<D> cohesion{eos_.attraction(), m.data(), v.data()};
     using Out = PassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>>;
     const PassCounts counts = neighbor_pass<Kernel, Out>(
-        this->pairs_, this->list_, PairGeometry<D>{p.x, h, this->params_.h0, c},
+        this->pairs_, this->list_, PairGeometry<D>{p.x, h, this->params_.h0, range_H},
         &this->short_pairs_,
         [&](std::size_t a, const Out& s) {
           p.rho[a] = density.total(a, Kernel::value(0.0, h[a]), s);
-          p.rho_bar[a] = cohesive_density.total(a, Kernel::value(0.0, c * h[a]), s);
+          p.rho_bar[a] =
+              cohesive_density.total(a, Kernel::value(0.0, range_H.of_particle(h[a])), s);
           const Rates<D>& r = s;
           p.dUdt[a] = r.dUdt;
           for (int d = 0; d < D; ++d) p.acc[a][d] = r.acc[d];
@@ -68,7 +69,7 @@ class PairPhysics final : public RightHandSide<D> {
 
   double pair_virial(const Particles<D>& p,
                      const std::vector<unsigned char>& in_region) const override {
-    const double c = this->params_.cohesion_range;
+    const CohesiveRange range_H = this->params_.cohesive_range();
     const CohesiveForce<D> cohesion{eos_.attraction(), p.m.data(), p.v.data()};
     const StressMomentumFlux<D> stress{p.m.data(), p.v.data(), p.stress_over_rho2.data(), true};
     double virial = 0.0;
@@ -78,14 +79,16 @@ class PairPhysics final : public RightHandSide<D> {
         const std::uint32_t b = *it;
         const int weight = in_region[a] + in_region[b];
         if (!weight) continue;
-        const double hab = 0.5 * (p.h[a] + p.h[b]), Hab = c * hab;
+        const double hab = 0.5 * (p.h[a] + p.h[b]), Hab = range_H.of_pair(hab);
         s.a = static_cast<std::uint32_t>(a);
         s.b = b;
         s.dx = p.x[a] - p.x[b];
         s.r = s.dx.norm();
-        if (s.r >= Hab) continue;
-        s.F = Kernel::gradient_factor(s.r, Hab);
-        Vec force = cohesion.force_on_a(s);
+        Vec force = Vec::Zero();
+        if (s.r < Hab) {
+          s.F = Kernel::gradient_factor(s.r, Hab);
+          force += cohesion.force_on_a(s);
+        }
         if (s.r < hab) {
           s.F = Kernel::gradient_factor(s.r, hab);
           force += stress.force_on_a(s);
@@ -98,14 +101,18 @@ class PairPhysics final : public RightHandSide<D> {
  private:
   void pilot_and_smoothing_lengths(Particles<D>& p) {
     const std::size_t n = p.size();
-    const double h0 = this->params_.h0, c = this->params_.cohesion_range;
-    const double skin = this->params_.neighbor_skin;
+    const double h0 = this->params_.h0, skin = this->params_.neighbor_skin;
+    const CohesiveRange range_H = this->params_.cohesive_range();
+    // the list covers max(h0, H_ab, h_ab): with a fixed H, the longest of h0 and H, and h_ab
+    const double min_reach = range_H.fixed() ? std::max(h0, range_H.length) : h0;
+    const double c = range_H.fixed() ? 1.0 : range_H.c;
     auto& list = this->list_;
-    if (list.empty() || !list.still_valid(p.x, nullptr)) list.build(p.x, p.h, h0, c, skin);
+    if (list.empty() || !list.still_valid(p.x, nullptr))
+      list.build(p.x, p.h, min_reach, c, skin);
     const double self_w = Kernel::value_inv(0.0, 1.0 / h0);
     const PilotDensity<D> pilot{p.m.data()};
     neighbor_pass<Kernel, PassOutputs<PilotDensitySum>>(
-        this->pairs_, list, PairGeometry<D>{p.x, p.h, h0, c}, nullptr,
+        this->pairs_, list, PairGeometry<D>{p.x, p.h, h0, range_H}, nullptr,
         [&](std::size_t a, const PilotDensitySum& s) { p.rho_pilot[a] = pilot.total(a, self_w, s); },
         pilot);
     // geometric mean over all particles (a serial sum: the same for every thread count)
@@ -115,7 +122,7 @@ class PairPhysics final : public RightHandSide<D> {
     const double g = this->g_;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g);
-    if (!list.still_valid(p.x, &p.h)) list.build(p.x, p.h, h0, c, skin);
+    if (!list.still_valid(p.x, &p.h)) list.build(p.x, p.h, min_reach, c, skin);
   }
 
   void update_thermo(Particles<D>& p, std::size_t a, const std::vector<double>& U) {

@@ -37,6 +37,7 @@ RunConfig RunConfig::from_json(const config::json& input) {
   ph.adke_eps = k["adke"]["sensitivity"];
   ph.adke_inverted = k["adke"]["sign"] == "inverted";
   ph.cohesion_range = k["cohesion_range"];
+  ph.cohesion_length = k["cohesion_length"];
   ph.neighbor_skin = k["neighbor_skin"].get<double>() * c.initial.spacing;
   ph.energy_form =
       j["physics"]["energy_form"] == "asymmetric" ? EnergyForm::Asymmetric : EnergyForm::Symmetric;

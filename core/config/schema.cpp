@@ -131,6 +131,12 @@ std::vector<Param> build_table() {
              "lambda = k (rho_hat/g)^(+eps), smaller kernels where the density is low."),
       number("kernel.cohesion_range", 2.0, 1.0, 10.0,
              "H/h, the range of the cohesive kernel relative to h (paper: H = 2h)."),
+      number("kernel.cohesion_length", 0.0, 0.0, 1e3,
+             "Absolute range H of the cohesive kernel, the same for every pair, instead of "
+             "H_ab = cohesion_range * h_ab; 0 = relative (the paper). With it H stays fixed "
+             "while h and the spacing change (convergence at fixed physics); with ADKE only "
+             "the repulsive kernel h adapts, and the cohesive force is exactly -grad of "
+             "-a sum m rho_bar without grad-h terms. Must exceed the spacing."),
       number("kernel.neighbor_skin", 0.3, 0.0, 10.0,
              "Verlet skin added to the neighbour-list radius, in units of spacing; the list is "
              "rebuilt when any particle's motion or kernel growth uses up half of it."),
@@ -331,6 +337,10 @@ void check_cross_fields(const json& doc, const std::string& prefix, std::vector<
   if (view.is_array() && !(view[0].get<double>() < view[1].get<double>() &&
                            view[2].get<double>() < view[3].get<double>()))
     out.push_back({pointer_of(prefix, "output.frame.view"), "needs xmin < xmax and ymin < ymax"});
+  const double length = doc["kernel"]["cohesion_length"].get<double>();
+  if (length > 0 && !(length > doc["initial"]["spacing"].get<double>()))
+    out.push_back({pointer_of(prefix, "kernel.cohesion_length"),
+                   "must exceed initial.spacing (or be 0 for H = cohesion_range * h)"});
   double n = 1;
   for (const auto& side : lattice) n *= side.get<double>();
   if (n > 5e7) out.push_back({pointer_of(prefix, "initial.lattice"), "more than 5e7 particles"});

@@ -5,6 +5,8 @@
 //   using Out = ...;                        // its per-particle output, a struct of doubles
 //   static constexpr PairRange range = ...; // the kernel range it is evaluated at
 //   void operator()(const PairSample<D>&, Out& out_a, Out& out_b) const;
+// and optionally `static constexpr bool uses_gradient` (false: a Pilot term needs W alone) and
+// `uses_h_derivative` (true: it needs dW/dh of the pair, computed only then);
 // and a pass's output is a struct deriving from every term's Out (PassOutputs<...>), so that
 // terms writing the same quantity (the rates dv/dt and dU/dt) add into it.
 //
@@ -77,28 +79,56 @@ class PairAccumulator {
 };
 
 /// The kernel range a pair term is evaluated at: the pilot kernel h0, the cohesive kernel
-/// H_ab = c h_ab, or the smoothing kernel h_ab = (h_a + h_b)/2.
+/// H_ab (c h_ab or a fixed length), or the smoothing kernel h_ab = (h_a + h_b)/2.
 enum class PairRange { Pilot, Cohesive, Smoothing };
 
-/// One pair as the terms see it: b's effect on a (and a's on b). w and F = (1/r) dW/dr are the
-/// kernel's at the term's range, so that grad_a W_ab = F dx. In passes over listed pairs
-/// (ListedPair) r and w are not known and left 0.
+/// One pair as the terms see it: b's effect on a (and a's on b). w, F = (1/r) dW/dr (so that
+/// grad_a W_ab = F dx) and dWdh = dW/dh are the kernel's at the term's range; w is computed
+/// in neighbour passes only, F unless no term uses it, dWdh only when a term asks for it. In
+/// passes over listed pairs r and w are not known and left 0.
 template <int D>
 struct PairSample {
   using Vec = Eigen::Matrix<double, D, 1>;
   std::uint32_t a, b;
   Vec dx;  // x_a - x_b
-  double r, w, F;
+  double r, w, F, dWdh;
 };
 
-/// A pair within h_ab recorded by a neighbour pass for the passes after it, with F(r, h_ab).
+/// A pair recorded by a neighbour pass for the passes after it, with F at the recorded range.
 struct ListedPair {
   std::uint32_t a, b;
   double factor;
 };
 using PairLists = std::vector<PerThread<std::vector<ListedPair>>>;
+using ScalarLists = std::vector<PerThread<std::vector<double>>>;
+
+/// Where a neighbour pass records its pairs within h0 (pilot pass) or h_ab (otherwise): the
+/// pairs with F, and, when `h_derivatives` is given, dW/dh of each in the same order.
+struct PairRecord {
+  PairLists* pairs = nullptr;
+  ScalarLists* h_derivatives = nullptr;
+};
 
 namespace detail {
+template <class T, class = void>
+struct uses_gradient : std::true_type {};
+template <class T>
+struct uses_gradient<T, std::void_t<decltype(T::uses_gradient)>>
+    : std::bool_constant<T::uses_gradient> {};
+template <class T, class = void>
+struct uses_h_derivative : std::false_type {};
+template <class T>
+struct uses_h_derivative<T, std::void_t<decltype(T::uses_h_derivative)>>
+    : std::bool_constant<T::uses_h_derivative> {};
+
+template <PairRange R, class... Terms>
+constexpr bool any_in_range = ((Terms::range == R) || ...);
+template <PairRange R, class... Terms>
+constexpr bool gradient_in_range = ((Terms::range == R && uses_gradient<Terms>::value) || ...);
+template <PairRange R, class... Terms>
+constexpr bool h_derivative_in_range =
+    ((Terms::range == R && uses_h_derivative<Terms>::value) || ...);
+
 template <PairRange R, class Out, int D, class... Terms>
 inline void apply_terms(const PairSample<D>& s, Out& oa, Out& ob, const Terms&... terms) {
   (
@@ -107,6 +137,13 @@ inline void apply_terms(const PairSample<D>& s, Out& oa, Out& ob, const Terms&..
           terms(s, static_cast<typename Terms::Out&>(oa), static_cast<typename Terms::Out&>(ob));
       }(),
       ...);
+}
+
+template <class Lists>
+void prepare(Lists* lists, int threads) {
+  if (!lists) return;
+  if (static_cast<int>(lists->size()) < threads) lists->resize(threads);
+  for (auto& list : *lists) list.value.clear();
 }
 }  // namespace detail
 
@@ -122,41 +159,45 @@ struct PairGeometry {
 
 /// What a neighbour pass reports besides its sums.
 struct PassCounts {
-  std::size_t pairs_in_range = 0;   // pairs within the pass's outer range
-  std::size_t pairs_recorded = 0;   // pairs within h_ab written to the lists
+  std::size_t pairs_in_range = 0;  // pairs within the pass's outer range
+  std::size_t pairs_recorded = 0;  // pairs written to the record
 };
 
 /// One pass over the neighbour list. With Pilot terms it visits the pairs within h0 and gives
-/// them W(r, h0); otherwise the pairs within H_ab (or h_ab when no term is Cohesive), giving
-/// the Cohesive terms W and F at H_ab and, for the pairs within h_ab, the Smoothing terms W and
-/// F at h_ab. With `record` the pairs within h_ab are written to it (per thread) with F(r, h_ab).
+/// them the kernel at h0; otherwise the pairs within H_ab or h_ab, giving the Cohesive terms
+/// the kernel at H_ab and, for the pairs within h_ab, the Smoothing terms the kernel at h_ab.
+/// `record` receives the pairs within h0 (pilot) or h_ab (otherwise), per thread.
 template <class Kernel, class Out, int D, class Finish, class... Terms>
 PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
-                         const PairGeometry<D>& geo, PairLists* record, Finish&& finish,
+                         const PairGeometry<D>& geo, PairRecord record, Finish&& finish,
                          const Terms&... terms) {
-  constexpr bool pilot = ((Terms::range == PairRange::Pilot) || ...);
-  constexpr bool cohesive = ((Terms::range == PairRange::Cohesive) || ...);
-  constexpr bool smoothing = ((Terms::range == PairRange::Smoothing) || ...);
+  using detail::gradient_in_range;
+  using detail::h_derivative_in_range;
+  constexpr bool pilot = detail::any_in_range<PairRange::Pilot, Terms...>;
+  constexpr bool cohesive = detail::any_in_range<PairRange::Cohesive, Terms...>;
+  constexpr bool smoothing = detail::any_in_range<PairRange::Smoothing, Terms...>;
   static_assert(!(pilot && (cohesive || smoothing)), "the pilot kernel has a pass of its own");
   const std::size_t n = geo.x.size();
   const auto& x = geo.x;
   const auto& h = geo.h;
   const int max_threads = omp_get_max_threads();
-  if (record) {
-    if (static_cast<int>(record->size()) < max_threads) record->resize(max_threads);
-    for (auto& pairs : *record) pairs.value.clear();
-  }
-  PassCounts counts;
+  detail::prepare(record.pairs, max_threads);
+  detail::prepare(record.h_derivatives, max_threads);
   std::size_t in_range = 0;
   acc.accumulate<Out>(
       n,
       [&](int t, int nt, Out* out) {
-        std::vector<ListedPair>* shorts = record ? &(*record)[t].value : nullptr;
+        std::vector<ListedPair>* shorts = record.pairs ? &(*record.pairs)[t].value : nullptr;
+        std::vector<double>* dwdh =
+            record.h_derivatives ? &(*record.h_derivatives)[t].value : nullptr;
         std::size_t mine = 0;
         const ThreadRange range = list.balanced_range(t, nt);
         PairSample<D> s;
+        s.F = s.dWdh = 0.0;
         if constexpr (pilot) {
           const double h0_sq = geo.h0 * geo.h0, inv_h0 = 1.0 / geo.h0;
+          const bool gradient = gradient_in_range<PairRange::Pilot, Terms...> || shorts;
+          const bool h_derivative = h_derivative_in_range<PairRange::Pilot, Terms...> || dwdh;
           for (std::size_t a = range.lo; a < range.hi; ++a)
             for (const std::uint32_t* it = list.begin(a); it != list.end(a); ++it) {
               const std::uint32_t b = *it;
@@ -167,14 +208,25 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
               s.a = static_cast<std::uint32_t>(a);
               s.b = b;
               s.r = std::sqrt(r2);
-              s.w = Kernel::value_inv(s.r, inv_h0);
+              if (gradient) {
+                const auto k = Kernel::value_and_factor_inv(s.r, inv_h0);
+                s.w = k.value;
+                s.F = k.factor;
+              } else {
+                s.w = Kernel::value_inv(s.r, inv_h0);
+              }
+              if (h_derivative) s.dWdh = Kernel::h_derivative_inv(s.r, inv_h0);
               detail::apply_terms<PairRange::Pilot>(s, out[a], out[b], terms...);
+              if (shorts) shorts->push_back({s.a, b, s.F});
+              if (dwdh) dwdh->push_back(s.dWdh);
             }
         } else {
           // Cohesive terms see the pairs within H_ab, Smoothing terms those within h_ab. With
           // H_ab = c h_ab (c >= 1) the second set is inside the first: one test, and
           // 1/h_ab = c/H_ab; with a fixed H either may be the longer.
           const CohesiveRange& range_H = geo.cohesive;
+          constexpr bool cohesive_dWdh = h_derivative_in_range<PairRange::Cohesive, Terms...>;
+          const bool smoothing_dWdh = h_derivative_in_range<PairRange::Smoothing, Terms...> || dwdh;
           auto visit = [&](auto fixed_H) {
             constexpr bool fixed = decltype(fixed_H)::value;
             const double c = cohesive ? range_H.c : 1.0;
@@ -198,6 +250,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                     const auto k = Kernel::value_and_factor_inv(s.r, inv_H);
                     s.w = k.value;
                     s.F = k.factor;
+                    if constexpr (cohesive_dWdh) s.dWdh = Kernel::h_derivative_inv(s.r, inv_H);
                     detail::apply_terms<PairRange::Cohesive>(s, out[a], out[b], terms...);
                   }
                 }
@@ -207,8 +260,10 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   const auto k = Kernel::value_and_factor_inv(s.r, inv_h);
                   s.w = k.value;
                   s.F = k.factor;
+                  if (smoothing_dWdh) s.dWdh = Kernel::h_derivative_inv(s.r, inv_h);
                   detail::apply_terms<PairRange::Smoothing>(s, out[a], out[b], terms...);
                   if (shorts) shorts->push_back({s.a, b, s.F});
+                  if (dwdh) dwdh->push_back(s.dWdh);
                 }
               }
           };
@@ -218,35 +273,47 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
             visit(std::false_type{});
         }
         if (shorts) trim_capacity(*shorts);
+        if (dwdh) trim_capacity(*dwdh);
 #pragma omp atomic
         in_range += mine;
       },
       finish);
+  PassCounts counts;
   counts.pairs_in_range = in_range;
-  if (record)
-    for (int t = 0; t < max_threads; ++t) counts.pairs_recorded += (*record)[t].value.size();
+  if (record.pairs)
+    for (const auto& pairs : *record.pairs) counts.pairs_recorded += pairs.value.size();
   return counts;
 }
 
-/// One pass over pairs recorded by neighbor_pass: every term (all of Smoothing range) gets
-/// dx and F of the pair. Each thread takes the pairs it recorded.
-template <class Out, int D, class Finish, class... Terms>
-void listed_pair_pass(PairAccumulator& acc, const PairLists& lists,
+/// The pairs a neighbour pass recorded, for passes over them.
+struct ListedPairs {
+  const PairLists& pairs;
+  const ScalarLists* h_derivatives = nullptr;  // when the pass recorded them
+};
+
+/// One pass over pairs recorded by neighbor_pass: every term (all of the recorded range R)
+/// gets dx and F of the pair, and dW/dh when recorded. Each thread takes the pairs it recorded.
+template <PairRange R, class Out, int D, class Finish, class... Terms>
+void listed_pair_pass(PairAccumulator& acc, ListedPairs listed,
                       const std::vector<Eigen::Matrix<double, D, 1>>& x, Finish&& finish,
                       const Terms&... terms) {
-  static_assert(((Terms::range == PairRange::Smoothing) && ...),
-                "listed pairs are the pairs within h_ab");
+  static_assert(((Terms::range == R) && ...), "the terms' range is the recorded pairs' range");
   acc.accumulate<Out>(
       x.size(),
       [&](int t, int, Out* out) {
         PairSample<D> s;
-        s.r = s.w = 0.0;
-        for (const ListedPair& lp : lists[t].value) {
+        s.r = s.w = s.dWdh = 0.0;
+        const std::vector<ListedPair>& pairs = listed.pairs[t].value;
+        const double* dwdh =
+            listed.h_derivatives ? (*listed.h_derivatives)[t].value.data() : nullptr;
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+          const ListedPair& lp = pairs[k];
           s.a = lp.a;
           s.b = lp.b;
           s.dx = x[lp.a] - x[lp.b];
           s.F = lp.factor;
-          detail::apply_terms<PairRange::Smoothing>(s, out[lp.a], out[lp.b], terms...);
+          if (dwdh) s.dWdh = dwdh[k];
+          detail::apply_terms<R>(s, out[lp.a], out[lp.b], terms...);
         }
       },
       finish);

@@ -29,6 +29,7 @@ struct PhysicsParams {
   double h0 = 2.25;              // pilot smoothing length D * spacing
   double adke_k = 1.0, adke_eps = 0.0;
   bool adke_inverted = false;    // lambda = k (rho_hat/g)^(+eps) instead of ^(-eps)
+  bool adke_grad_h = false;      // the dh/dx terms (core/physics/grad_h.h)
   double cohesion_range = 2.0;   // H/h
   double cohesion_length = 0.0;  // absolute H for every pair; 0: H_ab = cohesion_range h_ab
   double neighbor_skin = 0.225;  // absolute length

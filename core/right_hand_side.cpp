@@ -3,6 +3,7 @@
 #include "core/kernels/kernels.h"
 #include "core/physics/adke.h"
 #include "core/physics/cohesion.h"
+#include "core/physics/grad_h.h"
 #include "core/physics/gradients.h"
 #include "core/physics/heat_conduction.h"
 #include "core/physics/pilot_density.h"
@@ -28,31 +29,13 @@ class PairPhysics final : public RightHandSide<D> {
 
   void densities(Particles<D>& p, const std::vector<Vec>& v,
                  const std::vector<double>* U) override {
-    pilot_and_smoothing_lengths(p);
-    const std::size_t n = p.size();
-    const CohesiveRange range_H = this->params_.cohesive_range();
-    const auto& m = p.m;
-    const auto& h = p.h;
-    if (U) this->bad_density_.resize(n);
-    const SummationDensity<D> density{m.data()};
-    const CohesiveDensity<D> cohesive_density{m.data()};
-    const CohesiveForce<D> cohesion{eos_.attraction(), m.data(), v.data()};
-    using Out = PassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>>;
-    const PassCounts counts = neighbor_pass<Kernel, Out>(
-        this->pairs_, this->list_, PairGeometry<D>{p.x, h, this->params_.h0, range_H},
-        &this->short_pairs_,
-        [&](std::size_t a, const Out& s) {
-          p.rho[a] = density.total(a, Kernel::value(0.0, h[a]), s);
-          p.rho_bar[a] =
-              cohesive_density.total(a, Kernel::value(0.0, range_H.of_particle(h[a])), s);
-          const Rates<D>& r = s;
-          p.dUdt[a] = r.dUdt;
-          for (int d = 0; d < D; ++d) p.acc[a][d] = r.acc[d];
-          if (U) update_thermo(p, a, *U);
-        },
-        cohesive_density, cohesion, density);
-    this->pairs_h_ = counts.pairs_recorded;
-    this->pairs_H_ = counts.pairs_in_range;
+    const bool grad_h = grad_h_active();
+    pilot_and_smoothing_lengths(p, v, grad_h);
+    if (U) this->bad_density_.resize(p.size());
+    if (grad_h && !this->params_.cohesive_range().fixed())
+      density_pass<true>(p, v, U);
+    else
+      density_pass<false>(p, v, U);
   }
 
   void thermo(Particles<D>& p, const std::vector<double>& U) override {
@@ -63,8 +46,13 @@ class PairPhysics final : public RightHandSide<D> {
   }
 
   void stress_and_heat(Particles<D>& p, const std::vector<Vec>& v) override {
-    gradients(p, v);
+    const bool grad_h = grad_h_active();
+    if (grad_h)
+      gradients<true>(p, v);
+    else
+      gradients<false>(p, v);
     rates(p, v);
+    if (grad_h) grad_h_force(p);
   }
 
   double pair_virial(const Particles<D>& p,
@@ -99,7 +87,11 @@ class PairPhysics final : public RightHandSide<D> {
   }
 
  private:
-  void pilot_and_smoothing_lengths(Particles<D>& p) {
+  /// The ADKE exponent s in h = k h0 (rho_hat/g)^s; grad-h terms only where h adapts.
+  double adke_exponent() const { return this->params_.adke_inverted ? adke_.eps : -adke_.eps; }
+  bool grad_h_active() const { return this->params_.adke_grad_h && adke_.eps != 0.0; }
+
+  void pilot_and_smoothing_lengths(Particles<D>& p, const std::vector<Vec>& v, bool grad_h) {
     const std::size_t n = p.size();
     const double h0 = this->params_.h0, skin = this->params_.neighbor_skin;
     const CohesiveRange range_H = this->params_.cohesive_range();
@@ -111,10 +103,26 @@ class PairPhysics final : public RightHandSide<D> {
       list.build(p.x, p.h, min_reach, c, skin);
     const double self_w = Kernel::value_inv(0.0, 1.0 / h0);
     const PilotDensity<D> pilot{p.m.data()};
-    neighbor_pass<Kernel, PassOutputs<PilotDensitySum>>(
-        this->pairs_, list, PairGeometry<D>{p.x, p.h, h0, range_H}, nullptr,
-        [&](std::size_t a, const PilotDensitySum& s) { p.rho_pilot[a] = pilot.total(a, self_w, s); },
-        pilot);
+    const PairGeometry<D> geometry{p.x, p.h, h0, range_H};
+    if (grad_h) {
+      rho_hat_dot_.resize(n);
+      const PilotDensityRate<D> rate{p.m.data(), v.data()};
+      using Out = PassOutputs<PilotDensitySum, PilotDensityRateSum>;
+      neighbor_pass<Kernel, Out>(
+          this->pairs_, list, geometry, PairRecord{&pilot_pairs_},
+          [&](std::size_t a, const Out& s) {
+            p.rho_pilot[a] = pilot.total(a, self_w, s);
+            rho_hat_dot_[a] = static_cast<const PilotDensityRateSum&>(s).rho_hat_dot;
+          },
+          pilot, rate);
+    } else {
+      neighbor_pass<Kernel, PassOutputs<PilotDensitySum>>(
+          this->pairs_, list, geometry, PairRecord{},
+          [&](std::size_t a, const PilotDensitySum& s) {
+            p.rho_pilot[a] = pilot.total(a, self_w, s);
+          },
+          pilot);
+    }
     // geometric mean over all particles (a serial sum: the same for every thread count)
     double log_sum = 0.0;
     for (std::size_t a = 0; a < n; ++a) log_sum += std::log(p.rho_pilot[a]);
@@ -122,7 +130,67 @@ class PairPhysics final : public RightHandSide<D> {
     const double g = this->g_;
 #pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g);
+    if (grad_h) {  // dh_a/dt = s h_a (rho_hat_dot_a / rho_hat_a - <rho_hat_dot / rho_hat>)
+      double mean = 0.0;
+      for (std::size_t a = 0; a < n; ++a) mean += rho_hat_dot_[a] / p.rho_pilot[a];
+      mean /= static_cast<double>(n);
+      h_dot_.resize(n);
+      const double s = adke_exponent();
+      for (std::size_t a = 0; a < n; ++a)
+        h_dot_[a] = s * p.h[a] * (rho_hat_dot_[a] / p.rho_pilot[a] - mean);
+    }
     if (!list.still_valid(p.x, &p.h)) list.build(p.x, p.h, min_reach, c, skin);
+  }
+
+  template <bool kSensitivity>
+  void density_pass(Particles<D>& p, const std::vector<Vec>& v, const std::vector<double>* U) {
+    const CohesiveRange range_H = this->params_.cohesive_range();
+    const auto& m = p.m;
+    const auto& h = p.h;
+    const double attraction = eos_.attraction();
+    const SummationDensity<D> density{m.data()};
+    const CohesiveDensity<D> cohesive_density{m.data()};
+    const CohesiveForce<D> cohesion{attraction, m.data(), v.data()};
+    const PairGeometry<D> geometry{p.x, h, this->params_.h0, range_H};
+    auto finish_densities = [&](std::size_t a, const auto& s) {
+      p.rho[a] = density.total(a, Kernel::value(0.0, h[a]), s);
+      p.rho_bar[a] = cohesive_density.total(a, Kernel::value(0.0, range_H.of_particle(h[a])), s);
+      const Rates<D>& r = s;
+      p.dUdt[a] = r.dUdt;
+      for (int d = 0; d < D; ++d) p.acc[a][d] = r.acc[d];
+      if (U) update_thermo(p, a, *U);
+    };
+    PassCounts counts;
+    if constexpr (kSensitivity) {
+      const std::size_t n = p.size();
+      omega_.resize(n);
+      const CohesiveRangeSensitivity<D> sensitivity{m.data(), h_dot_.data()};
+      const double c = range_H.c;
+      using Out =
+          PassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>, CohesiveRangeSensitivitySum>;
+      counts = neighbor_pass<Kernel, Out>(
+          this->pairs_, this->list_, geometry, PairRecord{&this->short_pairs_, &short_dwdh_},
+          [&](std::size_t a, const Out& s) {
+            finish_densities(a, s);
+            // self term: d/dt of m_a W(0, c h_a) and its dH
+            const double dW0 = m[a] * Kernel::h_derivative(0.0, c * h[a]);
+            const CohesiveRangeSensitivitySum& sens = s;
+            omega_[a] = c * m[a] * (sens.dW + dW0);
+            // cohesive work -a d rho_bar_a/dt, its dh/dt part
+            p.dUdt[a] -= attraction * 0.5 * c * (sens.dW_hdot + 2.0 * dW0 * h_dot_[a]);
+          },
+          cohesive_density, cohesion, density, sensitivity);
+    } else {
+      using Out = PassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>>;
+      const bool grad_h = grad_h_active();  // with a fixed H: dW/dh for the pressure only
+      if (grad_h) omega_.assign(p.size(), 0.0);
+      counts = neighbor_pass<Kernel, Out>(
+          this->pairs_, this->list_, geometry,
+          PairRecord{&this->short_pairs_, grad_h ? &short_dwdh_ : nullptr}, finish_densities,
+          cohesive_density, cohesion, density);
+    }
+    this->pairs_h_ = counts.pairs_recorded;
+    this->pairs_H_ = counts.pairs_in_range;
   }
 
   void update_thermo(Particles<D>& p, std::size_t a, const std::vector<double>& U) {
@@ -131,31 +199,61 @@ class PairPhysics final : public RightHandSide<D> {
     p.p[a] = eos_.repulsive_pressure(p.rho[a], p.T[a]);
   }
 
+  /// P = p/rho^2 of every particle, for the grad-h pressure terms.
+  void pressure_over_rho2(const Particles<D>& p) {
+    const std::size_t n = p.size();
+    P_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) P_[a] = p.p[a] / (p.rho[a] * p.rho[a]);
+  }
+
+  template <bool kGradH>
   void gradients(Particles<D>& p, const std::vector<Vec>& v) {
     const PhysicsParams& params = this->params_;
     const VelocityGradient<D> velocity_gradient{p.m.data(), v.data()};
     const TemperatureGradient<D> temperature_gradient{p.m.data(), p.T.data()};
-    using Out = PassOutputs<VelocityGradientSum<D>, TemperatureGradientSum<D>>;
-    listed_pair_pass<Out>(
-        this->pairs_, this->short_pairs_, p.x,
-        [&](std::size_t a, const Out& s) {
-          const double inv_rho = 1.0 / p.rho[a];
-          const VelocityGradientSum<D>& gv = s;
-          const TemperatureGradientSum<D>& gt = s;
-          Mat G;
-          Vec gT;
-          for (int i = 0; i < D; ++i) {
-            for (int j = 0; j < D; ++j) G(i, j) = gv.G[i * D + j] * inv_rho;
-            gT[i] = gt.grad_T[i] * inv_rho;
-          }
-          p.grad_v[a] = G;
-          const Mat S =
-              newtonian_stress<D>(G, p.p[a], params.shear_viscosity, params.bulk_viscosity);
-          p.stress_over_rho2[a] = S * (inv_rho * inv_rho);
-          p.heat_over_rho2[a] =
-              fourier_heat_flux<D>(gT, params.conductivity) * (inv_rho * inv_rho);
-        },
-        velocity_gradient, temperature_gradient);
+    auto finish_gradients = [&](std::size_t a, const auto& s) {
+      const double inv_rho = 1.0 / p.rho[a];
+      const VelocityGradientSum<D>& gv = s;
+      const TemperatureGradientSum<D>& gt = s;
+      Mat G;
+      Vec gT;
+      for (int i = 0; i < D; ++i) {
+        for (int j = 0; j < D; ++j) G(i, j) = gv.G[i * D + j] * inv_rho;
+        gT[i] = gt.grad_T[i] * inv_rho;
+      }
+      p.grad_v[a] = G;
+      const Mat S = newtonian_stress<D>(G, p.p[a], params.shear_viscosity, params.bulk_viscosity);
+      p.stress_over_rho2[a] = S * (inv_rho * inv_rho);
+      p.heat_over_rho2[a] = fourier_heat_flux<D>(gT, params.conductivity) * (inv_rho * inv_rho);
+    };
+    if constexpr (kGradH) {
+      const std::size_t n = p.size();
+      pressure_over_rho2(p);
+      lambda_h_.resize(n);
+      const bool symmetric = params.energy_form == EnergyForm::Symmetric;
+      const PressureSensitivity<D> sensitivity{p.m.data(), P_.data(), h_dot_.data(), symmetric};
+      const double attraction = eos_.attraction();
+      using Out =
+          PassOutputs<VelocityGradientSum<D>, TemperatureGradientSum<D>, PressureSensitivitySum>;
+      listed_pair_pass<PairRange::Smoothing, Out>(
+          this->pairs_, ListedPairs{this->short_pairs_, &short_dwdh_}, p.x,
+          [&](std::size_t a, const Out& s) {
+            finish_gradients(a, s);
+            const PressureSensitivitySum& ps = s;
+            const double m = p.m[a], h = p.h[a];
+            const double dW0 = m * Kernel::h_derivative(0.0, h);  // self term
+            const double Pi = m * (ps.pi + P_[a] * dW0);
+            p.dUdt[a] += ps.work + P_[a] * dW0 * h_dot_[a];  // P_a d rho_a/dt, its dh/dt part
+            lambda_h_[a] = (Pi - attraction * omega_[a]) * h;
+          },
+          velocity_gradient, temperature_gradient, sensitivity);
+    } else {
+      using Out = PassOutputs<VelocityGradientSum<D>, TemperatureGradientSum<D>>;
+      listed_pair_pass<PairRange::Smoothing, Out>(this->pairs_, ListedPairs{this->short_pairs_},
+                                                  p.x, finish_gradients, velocity_gradient,
+                                                  temperature_gradient);
+    }
   }
 
   void rates(Particles<D>& p, const std::vector<Vec>& v) {
@@ -163,8 +261,8 @@ class PairPhysics final : public RightHandSide<D> {
     const StressMomentumFlux<D> stress{p.m.data(), v.data(), p.stress_over_rho2.data(), symmetric};
     const HeatFlux<D> heat{p.m.data(), p.heat_over_rho2.data()};
     using Out = PassOutputs<Rates<D>>;
-    listed_pair_pass<Out>(
-        this->pairs_, this->short_pairs_, p.x,
+    listed_pair_pass<PairRange::Smoothing, Out>(
+        this->pairs_, ListedPairs{this->short_pairs_}, p.x,
         [&](std::size_t a, const Out& s) {
           const Rates<D>& r = s;
           for (int d = 0; d < D; ++d) p.acc[a][d] += r.acc[d];
@@ -176,8 +274,32 @@ class PairPhysics final : public RightHandSide<D> {
         stress, heat);
   }
 
+  /// The force of the dh/dx terms over the pilot pairs (grad_h.h).
+  void grad_h_force(Particles<D>& p) {
+    const std::size_t n = p.size();
+    double mean = 0.0;  // serial: the same for every thread count
+    for (std::size_t a = 0; a < n; ++a) mean += lambda_h_[a];
+    mean /= static_cast<double>(n);
+    psi_.resize(n);
+    const double s = adke_exponent();
+    for (std::size_t a = 0; a < n; ++a) psi_[a] = s * (lambda_h_[a] - mean) / p.rho_pilot[a];
+    const GradHForce<D> force{p.m.data(), psi_.data()};
+    using Out = PassOutputs<Rates<D>>;
+    listed_pair_pass<PairRange::Pilot, Out>(
+        this->pairs_, ListedPairs{pilot_pairs_}, p.x,
+        [&](std::size_t a, const Out& sum) {
+          const Rates<D>& r = sum;
+          for (int d = 0; d < D; ++d) p.acc[a][d] += r.acc[d];
+        },
+        force);
+  }
+
   Eos eos_;
   AdaptiveKernel adke_;
+  // grad-h state of the current evaluation
+  PairLists pilot_pairs_;   // pairs within h0 with F(r, h0)
+  ScalarLists short_dwdh_;  // dW/dh of the short pairs
+  std::vector<double> rho_hat_dot_, h_dot_, omega_, P_, lambda_h_, psi_;
 };
 
 }  // namespace

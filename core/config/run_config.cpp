@@ -36,6 +36,7 @@ RunConfig RunConfig::from_json(const config::json& input) {
   ph.adke_k = k["adke"]["k"];
   ph.adke_eps = k["adke"]["sensitivity"];
   ph.adke_inverted = k["adke"]["sign"] == "inverted";
+  ph.adke_grad_h = k["adke"]["grad_h"];
   ph.cohesion_range = k["cohesion_range"];
   ph.cohesion_length = k["cohesion_length"];
   ph.neighbor_skin = k["neighbor_skin"].get<double>() * c.initial.spacing;

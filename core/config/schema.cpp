@@ -129,6 +129,11 @@ std::vector<Param> build_table() {
       choice("kernel.adke.sign", "literal", {"literal", "inverted"},
              "`literal`: lambda = k (rho_hat/g)^(-eps) as printed (eq. 14); `inverted`: "
              "lambda = k (rho_hat/g)^(+eps), smaller kernels where the density is low."),
+      boolean("kernel.adke.grad_h", false,
+              "Keep the terms from dh_a/dx (through the pilot density with fixed h0 and the "
+              "geometric mean) in the cohesive force, the pressure force and the work terms, so "
+              "that the forces are minus the gradient of the conserved energy (docs/physics.md); "
+              "false = the paper, which keeps none."),
       number("kernel.cohesion_range", 2.0, 1.0, 10.0,
              "H/h, the range of the cohesive kernel relative to h (paper: H = 2h)."),
       number("kernel.cohesion_length", 0.0, 0.0, 1e3,

@@ -17,6 +17,7 @@ template <int D>
 struct PilotDensity {
   using Out = PilotDensitySum;
   static constexpr PairRange range = PairRange::Pilot;
+  static constexpr bool uses_gradient = false;
   const double* m;
 
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {

@@ -1,0 +1,112 @@
+// Consistent ADKE: the terms from dh_a/dx (`kernel.adke.grad_h = true`; derivation in
+// docs/physics.md, "Forces that are the gradient of the energy"). With
+//   h_a = k h0 (rho_hat_a / g)^s   (s = -eps literal, +eps inverted; g the geometric mean),
+//   dh_a/dx_i = s h_a (d ln rho_hat_a/dx_i - (1/N) sum_c d ln rho_hat_c/dx_i),
+// the potential energy E_pot = sum m U_rep(rho, entropy) - a sum m rho_bar depends on h_a with
+//   Lambda_a = dE_pot/dh_a = Pi_a - a Omega_a,
+//   Pi_a    = 1/2 m_a sum_b m_b (P_a + P_b) dW(r_ab, h_ab)/dh     (P = p/rho^2, b = a included),
+//   Omega_a = c m_a sum_b m_b dW(r_ab, H_ab)/dH,
+// and its gradient adds the pairwise antisymmetric force on a
+//   F_a = - sum_b (psi_a m_b + psi_b m_a) F(r_ab, h0) (x_a - x_b),
+//   psi_a = s (Lambda_a h_a - <Lambda h>) / rho_hat_a,
+// over the pilot pairs. The energy equation gets the matching rates through
+//   dh_a/dt = s h_a (d rho_hat_a/dt / rho_hat_a - <d rho_hat/dt / rho_hat>),
+//   d rho_hat_a/dt = sum_b m_b F(r_ab, h0) (x_a - x_b).(v_a - v_b):
+// the cohesive work becomes -a d rho_bar_a/dt in full (cohesion never changes T) and the
+// pressure work P_a d rho_a/dt in full, so that with eta = zeta = kappa = 0 the forces are minus
+// the gradient of the energy that is conserved.
+#pragma once
+
+#include "core/pair_loop.h"
+#include "core/physics/rates.h"
+
+namespace sphdrop {
+
+struct PilotDensityRateSum {
+  double rho_hat_dot;  // d rho_hat / dt
+};
+struct CohesiveRangeSensitivitySum {
+  double dW;       // sum_b m_b dW(r_ab, H_ab)/dH
+  double dW_hdot;  // sum_b m_b dW(r_ab, H_ab)/dH (dh_a/dt + dh_b/dt)
+};
+struct PressureSensitivitySum {
+  double pi;    // sum_b m_b (P_a + P_b)/2 dW(r_ab, h_ab)/dh
+  double work;  // the pressure work's dh/dt part (form as the stress work's)
+};
+
+template <int D>
+struct PilotDensityRate {
+  using Out = PilotDensityRateSum;
+  using Vec = typename PairSample<D>::Vec;
+  static constexpr PairRange range = PairRange::Pilot;
+  const double* m;
+  const Vec* v;
+
+  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
+    const double rate = s.F * s.dx.dot(v[s.a] - v[s.b]);  // symmetric in (a, b)
+    a.rho_hat_dot += m[s.b] * rate;
+    b.rho_hat_dot += m[s.a] * rate;
+  }
+};
+
+template <int D>
+struct CohesiveRangeSensitivity {
+  using Out = CohesiveRangeSensitivitySum;
+  static constexpr PairRange range = PairRange::Cohesive;
+  static constexpr bool uses_h_derivative = true;
+  const double* m;
+  const double* h_dot;
+
+  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
+    const double hdot = h_dot[s.a] + h_dot[s.b];
+    a.dW += m[s.b] * s.dWdh;
+    b.dW += m[s.a] * s.dWdh;
+    a.dW_hdot += m[s.b] * s.dWdh * hdot;
+    b.dW_hdot += m[s.a] * s.dWdh * hdot;
+  }
+};
+
+template <int D>
+struct PressureSensitivity {
+  using Out = PressureSensitivitySum;
+  static constexpr PairRange range = PairRange::Smoothing;
+  static constexpr bool uses_h_derivative = true;
+  const double* m;
+  const double* pressure_over_rho2;  // P = p/rho^2
+  const double* h_dot;
+  bool symmetric_work;
+
+  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
+    const double Pa = pressure_over_rho2[s.a], Pb = pressure_over_rho2[s.b];
+    const double mean_P_dW = 0.5 * (Pa + Pb) * s.dWdh;
+    a.pi += m[s.b] * mean_P_dW;
+    b.pi += m[s.a] * mean_P_dW;
+    const double half_hdot = 0.5 * (h_dot[s.a] + h_dot[s.b]);
+    if (symmetric_work) {
+      a.work += m[s.b] * mean_P_dW * half_hdot;
+      b.work += m[s.a] * mean_P_dW * half_hdot;
+    } else {
+      a.work += m[s.b] * Pa * s.dWdh * half_hdot;
+      b.work += m[s.a] * Pb * s.dWdh * half_hdot;
+    }
+  }
+};
+
+template <int D>
+struct GradHForce {
+  using Out = Rates<D>;
+  static constexpr PairRange range = PairRange::Pilot;
+  const double* m;
+  const double* psi;
+
+  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
+    const double f = (psi[s.a] * m[s.b] + psi[s.b] * m[s.a]) * s.F;
+    const double on_a = f / m[s.a], on_b = f / m[s.b];
+    for (int d = 0; d < D; ++d) {
+      a.acc[d] -= on_a * s.dx[d];
+      b.acc[d] += on_b * s.dx[d];
+    }
+  }
+};
+
+}  // namespace sphdrop

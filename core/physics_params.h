@@ -20,6 +20,9 @@ struct CohesiveRange {
 
 enum class EnergyForm { Symmetric, Asymmetric };
 enum class Integrator { KickDriftKick, Midpoint };
+/// Viscosity and conduction as the divergence of per-particle gradients (two passes, the
+/// paper) or as pair terms of their own (one pass: Espanol & Revenga 2003, Cleary & Monaghan 1999).
+enum class SecondDerivatives { TwoPass, OnePass };
 
 struct PhysicsParams {
   int dimension = 2;
@@ -34,6 +37,7 @@ struct PhysicsParams {
   double cohesion_length = 0.0;  // absolute H for every pair; 0: H_ab = cohesion_range h_ab
   double neighbor_skin = 0.225;  // absolute length
   EnergyForm energy_form = EnergyForm::Symmetric;
+  SecondDerivatives second_derivatives = SecondDerivatives::TwoPass;
   Integrator integrator = Integrator::KickDriftKick;
   double dt = 0.005;
 

@@ -6,7 +6,9 @@
 #include "core/physics/grad_h.h"
 #include "core/physics/gradients.h"
 #include "core/physics/heat_conduction.h"
+#include "core/physics/pair_viscosity.h"
 #include "core/physics/pilot_density.h"
+#include "core/physics/pressure.h"
 #include "core/physics/summation_density.h"
 #include "core/physics/viscous_stress.h"
 
@@ -47,11 +49,18 @@ class PairPhysics final : public RightHandSide<D> {
 
   void stress_and_heat(Particles<D>& p, const std::vector<Vec>& v) override {
     const bool grad_h = grad_h_active();
-    if (grad_h)
-      gradients<true>(p, v);
-    else
-      gradients<false>(p, v);
-    rates(p, v);
+    if (this->params_.second_derivatives == SecondDerivatives::OnePass) {
+      if (grad_h)
+        one_pass<true>(p, v);
+      else
+        one_pass<false>(p, v);
+    } else {
+      if (grad_h)
+        gradients<true>(p, v);
+      else
+        gradients<false>(p, v);
+      rates(p, v);
+    }
     if (grad_h) grad_h_force(p);
   }
 
@@ -60,6 +69,11 @@ class PairPhysics final : public RightHandSide<D> {
     const CohesiveRange range_H = this->params_.cohesive_range();
     const CohesiveForce<D> cohesion{eos_.attraction(), p.m.data(), p.v.data()};
     const StressMomentumFlux<D> stress{p.m.data(), p.v.data(), p.stress_over_rho2.data(), true};
+    const bool one_pass = this->params_.second_derivatives == SecondDerivatives::OnePass;
+    const PairViscosity<D> viscosity{p.m.data(), p.v.data(), p.rho.data(),
+                                     PairViscosityCoefficients::of(
+                                         D, this->params_.shear_viscosity,
+                                         this->params_.bulk_viscosity)};
     double virial = 0.0;
     PairSample<D> s;
     for (std::size_t a = 0; a < p.size(); ++a)
@@ -79,7 +93,8 @@ class PairPhysics final : public RightHandSide<D> {
         }
         if (s.r < hab) {
           s.F = Kernel::gradient_factor(s.r, hab);
-          force += stress.force_on_a(s);
+          force += stress.force_on_a(s);  // in one_pass the pressure's: S = -p I
+          if (one_pass) force += viscosity.force_on_a(s);
         }
         virial += weight * s.dx.dot(force);
       }
@@ -272,6 +287,55 @@ class PairPhysics final : public RightHandSide<D> {
                                                                 p.grad_v[a]);
         },
         stress, heat);
+  }
+
+  /// Pressure, viscosity and conduction in one pass over the short pairs (one_pass).
+  template <bool kGradH>
+  void one_pass(Particles<D>& p, const std::vector<Vec>& v) {
+    const PhysicsParams& params = this->params_;
+    const std::size_t n = p.size();
+    pressure_over_rho2(p);
+    const bool symmetric = params.energy_form == EnergyForm::Symmetric;
+    const PressureForce<D> pressure{p.m.data(), v.data(), P_.data(), symmetric};
+    const PairViscosity<D> viscosity{
+        p.m.data(), v.data(), p.rho.data(),
+        PairViscosityCoefficients::of(D, params.shear_viscosity, params.bulk_viscosity)};
+    const ClearyMonaghanConduction<D> conduction{p.m.data(), p.T.data(), p.rho.data(),
+                                                 params.conductivity};
+    // no per-particle gradients: the stress is the pressure's (for pair_virial and outputs)
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) {
+      p.grad_v[a].setZero();
+      p.stress_over_rho2[a] = -P_[a] * Mat::Identity();
+      p.heat_over_rho2[a].setZero();
+    }
+    auto add_rates = [&](std::size_t a, const Rates<D>& r) {
+      for (int d = 0; d < D; ++d) p.acc[a][d] += r.acc[d];
+      p.dUdt[a] += r.dUdt;
+    };
+    if constexpr (kGradH) {
+      lambda_h_.resize(n);
+      const PressureSensitivity<D> sensitivity{p.m.data(), P_.data(), h_dot_.data(), symmetric};
+      const double attraction = eos_.attraction();
+      using Out = PassOutputs<Rates<D>, PressureSensitivitySum>;
+      listed_pair_pass<PairRange::Smoothing, Out>(
+          this->pairs_, ListedPairs{this->short_pairs_, &short_dwdh_}, p.x,
+          [&](std::size_t a, const Out& s) {
+            add_rates(a, s);
+            const PressureSensitivitySum& ps = s;
+            const double m = p.m[a], h = p.h[a];
+            const double dW0 = m * Kernel::h_derivative(0.0, h);
+            p.dUdt[a] += ps.work + P_[a] * dW0 * h_dot_[a];
+            lambda_h_[a] = (m * (ps.pi + P_[a] * dW0) - attraction * omega_[a]) * h;
+          },
+          pressure, viscosity, conduction, sensitivity);
+    } else {
+      using Out = PassOutputs<Rates<D>>;
+      listed_pair_pass<PairRange::Smoothing, Out>(
+          this->pairs_, ListedPairs{this->short_pairs_}, p.x,
+          [&](std::size_t a, const Out& s) { add_rates(a, s); }, pressure, viscosity,
+          conduction);
+    }
   }
 
   /// The force of the dh/dx terms over the pilot pairs (grad_h.h).

@@ -42,6 +42,9 @@ RunConfig RunConfig::from_json(const config::json& input) {
   ph.neighbor_skin = k["neighbor_skin"].get<double>() * c.initial.spacing;
   ph.energy_form =
       j["physics"]["energy_form"] == "asymmetric" ? EnergyForm::Asymmetric : EnergyForm::Symmetric;
+  ph.second_derivatives = j["physics"]["second_derivatives"] == "one_pass"
+                              ? SecondDerivatives::OnePass
+                              : SecondDerivatives::TwoPass;
   ph.dt = j["time"]["dt"];
   ph.integrator =
       j["time"]["integrator"] == "midpoint" ? Integrator::Midpoint : Integrator::KickDriftKick;

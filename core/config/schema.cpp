@@ -149,6 +149,13 @@ std::vector<Param> build_table() {
       choice("physics.energy_form", "symmetric", {"symmetric", "asymmetric"},
              "Work term of the energy equation: `symmetric` 1/2 sum (S_a/rho_a^2 + S_b/rho_b^2) "
              ": v_ab grad W; `asymmetric` (S_a/rho_a^2) : sum v_ab grad W (heats on compression)."),
+      choice("physics.second_derivatives", "two_pass", {"two_pass", "one_pass"},
+             "Viscosity and heat conduction: `two_pass` as the divergence of per-particle "
+             "velocity and temperature gradients (the paper; blind to particle-to-particle "
+             "alternation); `one_pass` as pair terms (Espanol & Revenga 2003 viscosity with "
+             "shear and bulk parts, Cleary & Monaghan 1999 conduction), exactly "
+             "energy-conserving per pair; needs bulk_viscosity <= (1 + 2/dimension) "
+             "shear_viscosity."),
       // time
       number("time.dt", 0.005, 0.0, 10.0, "Fixed time step (paper: 0.005).", true),
       integer("time.steps", 130000, 0, 100000000, "Number of time steps (paper: 130000)."),
@@ -342,6 +349,14 @@ void check_cross_fields(const json& doc, const std::string& prefix, std::vector<
   if (view.is_array() && !(view[0].get<double>() < view[1].get<double>() &&
                            view[2].get<double>() < view[3].get<double>()))
     out.push_back({pointer_of(prefix, "output.frame.view"), "needs xmin < xmax and ymin < ymax"});
+  if (doc["physics"]["second_derivatives"] == "one_pass") {
+    const double eta = doc["fluid"]["shear_viscosity"].get<double>();
+    const double zeta = doc["fluid"]["bulk_viscosity"].get<double>();
+    if (zeta > (1.0 + 2.0 / dim) * eta)
+      out.push_back({pointer_of(prefix, "physics.second_derivatives"),
+                     "one_pass needs fluid.bulk_viscosity <= (1 + 2/dimension) * "
+                     "fluid.shear_viscosity (else its pair dissipation can be negative)"});
+  }
   const double length = doc["kernel"]["cohesion_length"].get<double>();
   if (length > 0 && !(length > doc["initial"]["spacing"].get<double>()))
     out.push_back({pointer_of(prefix, "kernel.cohesion_length"),

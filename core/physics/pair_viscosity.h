@@ -1,0 +1,57 @@
+// Viscosity in one pass (`physics.second_derivatives = one_pass`): the pair force of
+// Espanol & Revenga, PRE 67 (2003) 026705 (their eq. 22 for d = 3), written for d dimensions,
+//   dv_a/dt |_visc = sum_b m_b / (rho_a rho_b) (-F_ab) [A v_ba + B e_ab (e_ab . v_ba)],
+//   A = (1 + 2/d) eta - zeta,  B = (d + 2) (zeta + (1 - 2/d) eta),
+// with F = (1/r) dW/dr <= 0, e = (x_a - x_b)/r, v_ba = v_b - v_a. For smooth v the sum tends to
+// (1/rho)[A/2 lap v + B/(2(d+2)) (lap v + 2 grad div v)] = (1/rho)(eta lap v + (zeta + (1 - 2/d)
+// eta) grad div v) = (1/rho) div S_visc, the Newtonian stress of paper eq. 5. With zeta = 0 and
+// B -> 0 it is Morris, Fox & Zhu, JCP 136 (1997) 214. The pair force is antisymmetric (momentum
+// exact); the power it takes from the pair,
+//   Q_ab = m_a m_b / (rho_a rho_b) (-F_ab) [A |v_ba|^2 + B (e_ab . v_ba)^2]  >= 0 for A >= 0,
+// is given to the two particles as heat, half each: energy is conserved exactly per pair, and
+// a velocity field that alternates from particle to particle is damped (no null space).
+#pragma once
+
+#include "core/pair_loop.h"
+#include "core/physics/rates.h"
+
+namespace sphdrop {
+
+/// A and B of the pair viscosity for shear and bulk viscosity in d dimensions.
+struct PairViscosityCoefficients {
+  double A, B;
+  static PairViscosityCoefficients of(int d, double eta, double zeta) {
+    return {(1.0 + 2.0 / d) * eta - zeta, (d + 2.0) * (zeta + (1.0 - 2.0 / d) * eta)};
+  }
+};
+
+template <int D>
+struct PairViscosity {
+  using Out = Rates<D>;
+  using Vec = typename PairSample<D>::Vec;
+  static constexpr PairRange range = PairRange::Smoothing;
+  const double* m;
+  const Vec* v;
+  const double* rho;
+  PairViscosityCoefficients k;
+
+  /// The force of b on a.
+  Vec force_on_a(const PairSample<D>& s) const {
+    const Vec v_ba = v[s.b] - v[s.a];
+    const double weight = -s.F * m[s.a] * m[s.b] / (rho[s.a] * rho[s.b]);
+    const double along = s.dx.dot(v_ba) / s.dx.squaredNorm();
+    return weight * (k.A * v_ba + (k.B * along) * s.dx);
+  }
+  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
+    const Vec force = force_on_a(s);
+    const double heat = 0.5 * force.dot(v[s.b] - v[s.a]);  // half of Q_ab each
+    for (int d = 0; d < D; ++d) {
+      a.acc[d] += force[d] / m[s.a];
+      b.acc[d] -= force[d] / m[s.b];
+    }
+    a.dUdt += heat / m[s.a];
+    b.dUdt += heat / m[s.b];
+  }
+};
+
+}  // namespace sphdrop

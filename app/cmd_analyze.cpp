@@ -2,12 +2,11 @@
 // finished (or running) run directory. Prints a summary and writes DIR/analysis.json.
 #include "app/commands.h"
 #include "core/analysis/analysis.h"
+#include "core/analysis/final_state.h"
 #include "core/config/run_config.h"
 #include "core/diagnostics.h"
-#include "core/eos/van_der_waals.h"
-#include "core/io/checkpoint.h"
+#include "core/io/energy_table.h"
 #include "core/io/vtp.h"
-#include "core/simulation.h"
 
 #include <cmath>
 #include <cstdio>
@@ -42,7 +41,7 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& f, d
   return f.empty() ? 0 : f.back();
 }
 
-json history(const analysis::Table& energy) {
+json history(const io::EnergyTable& energy) {
   const auto& t = energy.column("time");
   json j;
   const auto diss = analysis::dissipation(t, energy.column("e_kinetic"), 0.05);
@@ -88,93 +87,6 @@ json history(const analysis::Table& energy) {
   o["period"] = osc.period;
   o["decay_rate"] = osc.decay_rate;
   j["deformation"] = o;
-  return j;
-}
-
-json final_state(const RunConfig& cfg, const fs::path& dir, double bin) {
-  const Checkpoint<2> ck = read_checkpoint<2>(dir / "checkpoint.bin");
-  Simulation<2> sim(cfg.physics, ck.particles, ck.time, ck.step);
-  sim.refresh();
-  const auto& p = sim.particles();
-  const std::size_t n = p.size();
-  std::vector<double> x(n), y(n);
-  for (std::size_t a = 0; a < n; ++a) {
-    x[a] = p.x[a][0];
-    y[a] = p.x[a][1];
-  }
-  const auto profile = analysis::radial_profile(x, y, p.m, bin);
-  const auto rings = analysis::ring_structure(x, y, bin, cfg.initial.spacing);
-  const auto coarse = analysis::radial_profile(x, y, p.m, cfg.initial.spacing);
-  const auto sh = analysis::shape(x, y, p.m);
-  const Diagnostics d = measure(sim);
-  // core region r < R/2 (R: equivalent radius), and the outer ring r > R - spacing
-  const double R = sh.radius, spacing = cfg.initial.spacing;
-  std::vector<unsigned char> core(n, 0);
-  double area = 3.14159265358979323846 * 0.25 * R * R, kinetic = 0, eos_p = 0, rho_core = 0;
-  double h_core = 0, h_outer = 0, T_core = 0;
-  int n_core = 0, n_outer = 0;
-  for (std::size_t a = 0; a < n; ++a) {
-    const double r = std::hypot(x[a] - sh.cx, y[a] - sh.cy);
-    if (r < 0.5 * R) {
-      core[a] = 1;
-      ++n_core;
-      kinetic += p.m[a] * p.v[a].squaredNorm();
-      eos_p += p.p[a] + van_der_waals(sim.params()).cohesive_pressure(p.rho_bar[a]);
-      rho_core += p.rho[a];
-      h_core += p.h[a];
-      T_core += p.T[a];
-    }
-    if (r > rings.outer_radius - 0.5 * spacing) {
-      h_outer += p.h[a];
-      ++n_outer;
-    }
-  }
-  const double virial = sim.pair_virial(core);
-  const double spacing_core = 1.0 / std::sqrt(profile.core_density / (p.m[0] > 0 ? p.m[0] : 1.0));
-  const auto pairs = analysis::pairing(x, y, core, spacing_core, 0.5);
-  const double p_virial = (kinetic + 0.5 * virial) / (2.0 * area);
-  eos_p /= std::max(n_core, 1);
-  rho_core /= std::max(n_core, 1);
-  T_core /= std::max(n_core, 1);
-  json j;
-  j["step"] = ck.step;
-  j["time"] = ck.time;
-  j["particles"] = n;
-  j["radius_equivalent"] = R;
-  j["radius_outer_ring"] = rings.outer_radius;
-  j["aspect_ratio"] = sh.aspect_ratio;
-  j["profile"] = {{"bin", bin},
-                  {"r", profile.r},
-                  {"number_density", profile.density},
-                  {"core_density", profile.core_density},
-                  {"r90", profile.r90},
-                  {"r10", profile.r10},
-                  {"width_90_10", profile.width()}};
-  j["rings"] = {{"count", rings.rings}, {"radii", rings.radii}, {"thickness", rings.thickness}};
-  j["profile_coarse"] = {{"bin", cfg.initial.spacing},
-                         {"r90", coarse.r90},
-                         {"r10", coarse.r10},
-                         {"width_90_10", coarse.width()}};
-  j["core"] = {{"particles", n_core},
-               {"rho_mean", rho_core},
-               {"T_mean", T_core},
-               {"pressure_virial", p_virial},
-               {"pressure_eos", eos_p},
-               {"h_mean", h_core / std::max(n_core, 1)}};
-  j["pairing"] = {{"core_median_nearest", pairs.median_nearest},
-                  {"core_mean_spacing", spacing_core},
-                  {"core_paired_fraction", pairs.paired_fraction},
-                  {"threshold", "nearest neighbour closer than 0.5 x the mean spacing"}};
-  j["surface_tension"] = {{"laplace_virial", R * p_virial}, {"laplace_eos", R * eos_p}};
-  j["h_outer_over_h_core"] = (h_outer / std::max(n_outer, 1)) / (h_core / std::max(n_core, 1));
-  try {
-    const auto coex = coexistence(van_der_waals(sim.params()), T_core);
-    j["coexistence"] = {{"T", T_core},
-                        {"rho_liquid", coex.rho_liquid},
-                        {"bulk_over_rho_liquid", rho_core / coex.rho_liquid}};
-  } catch (const std::exception&) {
-  }
-  j["T_uniformity"] = (d.t_max - d.t_min) / d.t_mean;
   return j;
 }
 
@@ -237,14 +149,14 @@ int cmd_analyze(int argc, char** argv) {
     json out;
     out["run"] = dir.string();
     out["kernel"] = cfg.normalised["kernel"];
-    out["history"] = history(analysis::read_csv((dir / "energy.csv").string()));
+    out["history"] = history(io::EnergyTable::read(dir / "energy.csv"));
     const auto& zeros = out["history"]["deformation"];
     if (zeros.contains("zero_crossings") && !zeros["zero_crossings"].empty() &&
         fs::exists(dir / "particles.pvd"))
       out["history"]["surface_migration"] =
           surface_migration(dir, zeros["zero_crossings"][0].get<double>());
     if (cfg.physics.dimension == 2 && fs::exists(dir / "checkpoint.bin"))
-      out["final_state"] = final_state(cfg, dir, bin);
+      out["final_state"] = analysis::final_state(cfg, dir / "checkpoint.bin", bin);
     std::ofstream(dir / "analysis.json") << out.dump(2) << "\n";
     if (!quiet) {
       const auto& h = out["history"];

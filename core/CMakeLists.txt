@@ -3,6 +3,8 @@ add_library(sphdrop_core
   config/run_config.cpp
   eos/van_der_waals.cpp
   neighbors/neighbor_list.cpp
+  io/atomic_file.cpp
+  io/energy_table.cpp
   io/fields.cpp
   io/vtp.cpp
   io/checkpoint.cpp
@@ -12,6 +14,7 @@ add_library(sphdrop_core
   deformation.cpp
   run/run_driver.cpp
   analysis/analysis.cpp
+  analysis/final_state.cpp
   right_hand_side.cpp
   simulation.cpp
 )

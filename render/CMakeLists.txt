@@ -26,7 +26,6 @@ add_library(sphdrop_render
   frame_painter.cpp
   frame_state.cpp
   frame_writer.cpp
-  energy_table.cpp
   line_plot.cpp
   run_plots.cpp
   frame_sink.cpp

@@ -315,29 +315,4 @@ Dissipation dissipation(const std::vector<double>& t, const std::vector<double>&
   return d;
 }
 
-const std::vector<double>& Table::column(const std::string& name) const {
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) return columns[i];
-  throw std::runtime_error("no column '" + name + "'");
-}
-
-Table read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  Table t;
-  std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file");
-  std::stringstream header(line);
-  for (std::string name; std::getline(header, name, ',');) t.names.push_back(name);
-  t.columns.resize(t.names.size());
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream row(line);
-    std::string cell;
-    for (std::size_t i = 0; i < t.names.size() && std::getline(row, cell, ','); ++i)
-      t.columns[i].push_back(std::stod(cell));
-  }
-  return t;
-}
-
 }  // namespace sphdrop::analysis

@@ -95,12 +95,4 @@ struct Dissipation {
 Dissipation dissipation(const std::vector<double>& t, const std::vector<double>& ke,
                         double fraction = 0.05);
 
-/// Columns of a CSV file with a header line, by name.
-struct Table {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> columns;
-  const std::vector<double>& column(const std::string& name) const;  // throws if absent
-};
-Table read_csv(const std::string& path);
-
 }  // namespace sphdrop::analysis

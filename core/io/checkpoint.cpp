@@ -1,10 +1,11 @@
 #include "core/io/checkpoint.h"
 
+#include "core/io/atomic_file.h"
+
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
-#include <unistd.h>
 #include <vector>
 
 namespace sphdrop {
@@ -107,18 +108,11 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint<D>& c)
   w.put_bytes(p.dUdt.data(), sizeof(double) * n);
   w.put(fnv1a(w.bytes()));
 
-  auto tmp = path;
-  tmp += ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error(path.string() + ": cannot write checkpoint");
-  const bool ok = std::fwrite(w.bytes().data(), 1, w.bytes().size(), f) == w.bytes().size() &&
-                  std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-  std::fclose(f);
-  if (!ok) {
-    std::filesystem::remove(tmp);
+  try {
+    io::write_file_atomically(path, w.bytes(), /*sync=*/true);
+  } catch (const std::runtime_error&) {
     throw std::runtime_error(path.string() + ": writing the checkpoint failed (disk full?)");
   }
-  std::filesystem::rename(tmp, path);
 }
 
 template <int D>

@@ -1,5 +1,6 @@
 #include "core/io/vtp.h"
 
+#include "core/io/atomic_file.h"
 #include "core/io/fields.h"
 
 #include <cmath>
@@ -30,18 +31,6 @@ std::string attribute(const std::string& tag, const std::string& name) {
   std::regex re(name + "=\"([^\"]*)\"");
   if (std::regex_search(tag, m, re)) return m[1];
   return "";
-}
-
-void atomic_write(const std::filesystem::path& path, const std::string& text) {
-  auto tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error(path.string() + ": cannot write");
-    out << text;
-    if (!out.flush()) throw std::runtime_error(path.string() + ": write failed (disk full?)");
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace
@@ -76,7 +65,7 @@ void write_vtp(const std::filesystem::path& path, const Snapshot& s) {
   os << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
   for (size_t i = 0; i < n; ++i) os << i + 1 << ((i + 1) % 12 == 0 ? '\n' : ' ');
   os << "\n</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-  atomic_write(path, os.str());
+  write_file_atomically(path, os.str());
 }
 
 Snapshot read_vtp(const std::filesystem::path& path) {
@@ -169,7 +158,7 @@ void write_pvd(const std::filesystem::path& path, const std::vector<PvdEntry>& e
     os << "<DataSet timestep=\"" << buf << "\" part=\"0\" file=\"" << e.file << "\"/>\n";
   }
   os << "</Collection>\n</VTKFile>\n";
-  atomic_write(path, os.str());
+  write_file_atomically(path, os.str());
 }
 
 std::vector<PvdEntry> read_pvd(const std::filesystem::path& path) {

@@ -2,6 +2,7 @@
 
 #include "core/deformation.h"
 #include "core/diagnostics.h"
+#include "core/io/atomic_file.h"
 #include "core/io/checkpoint.h"
 #include "core/io/energy_log.h"
 #include "core/io/fields.h"
@@ -79,14 +80,11 @@ FrameData make_frame(const Simulation<D>& sim) {
 }
 
 void write_text_atomic(const fs::path& path, const std::string& text) {
-  auto tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out.flush()) throw RunFailure(FailureKind::Resource, path.string() + ": write failed");
+  try {
+    io::write_file_atomically(path, text);
+  } catch (const std::runtime_error& e) {
+    throw RunFailure(FailureKind::Resource, e.what());
   }
-  fs::rename(tmp, path);
 }
 
 template <int D>

@@ -18,7 +18,6 @@ set(render_tests
   frame_state
   frame_writer
   frame_sink
-  energy_table
   line_plot
   run_plots
   run_directory

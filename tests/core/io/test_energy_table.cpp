@@ -1,11 +1,11 @@
 // energy.csv by column name.
-#include "render/energy_table.h"
+#include "core/io/energy_table.h"
 
 #include <catch2/catch.hpp>
 
 #include <sstream>
 
-using sphdrop::render::EnergyTable;
+using sphdrop::io::EnergyTable;
 
 TEST_CASE("columns are found by header name, whatever their order", "[energy]") {
   std::istringstream in("time,step,e_total, e_kinetic\n0,0,-600,1e-3\n0.5,100,-600.5,nan\n");

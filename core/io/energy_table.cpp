@@ -1,4 +1,4 @@
-#include "render/energy_table.h"
+#include "core/io/energy_table.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -8,7 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace sphdrop::render {
+namespace sphdrop::io {
 namespace {
 
 std::vector<std::string> split(const std::string& line) {
@@ -83,4 +83,4 @@ const std::vector<double>& EnergyTable::column(const std::string& name) const {
   return columns_[static_cast<size_t>(it - names_.begin())];
 }
 
-}  // namespace sphdrop::render
+}  // namespace sphdrop::io

@@ -97,7 +97,7 @@ void bench_case(const char* title, int side, int repeats, double target_ms, Osme
     std::snprintf(label, sizeof label, "%s: PNG encoding (zlib level 3)", style);
     report(label, median_ms(repeats, [&] { encode_png(image, {}); }), 0);
     const auto dir = std::filesystem::temp_directory_path() / "sphdrop-render-bench";
-    FrameOptions options;
+    FrameOptions options = RunConfig::defaults().output.frame;
     options.style = style;
     options.particle_radius = spec.radius;
     options.limits = spec.limits;

@@ -97,8 +97,8 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
                                                         : "must be an object: the run configuration"});
     return out;
   }
-  auto schema_problems = config::validate(req.inputs, "/inputs");
-  problems.insert(problems.end(), schema_problems.begin(), schema_problems.end());
+  config::Checked checked = config::check(req.inputs, "/inputs");  // the one validation
+  problems.insert(problems.end(), checked.problems.begin(), checked.problems.end());
 
   // The service never reads server-side paths named by clients: runs chain by job ID.
   if (const json* cp = find_path(req.inputs, {"initial", "from_checkpoint"}); cp && !cp->is_null())
@@ -155,7 +155,7 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
   NewJob job;
   job.id = new_id();
   job.process_id = kProcessId;
-  json normalised = config::normalise(req.inputs);
+  json normalised = std::move(checked.normalised);
   job.request = {{"inputs", normalised}, {"tags", tags}};
   json cfg = normalised;
   if (parent) {
@@ -164,7 +164,7 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
     cfg["initial"]["from_checkpoint"] =
         std::filesystem::absolute(artifacts_.job_dir(parent->id) / "checkpoint.bin").string();
   }
-  const RunConfig run = RunConfig::from_json(cfg);  // the exact document the worker will run
+  const RunConfig run = RunConfig::from_normalised(cfg);  // the document the worker will run
   job.config = run.normalised;
   job.tags = tags;
   job.particles = parent ? parent->particles : run.particle_count();

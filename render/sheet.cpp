@@ -80,7 +80,7 @@ SheetPlan plan_fig1(const SheetRequest& request) {
   SheetPlan plan;
   std::optional<ViewBox> view;
   std::optional<std::array<double, 2>> limits;
-  FrameOptions options;
+  FrameOptions options = RunConfig::defaults().output.frame;
   for (const auto& dir : request.runs) {
     const RunDirectory run = RunDirectory::open(dir);
     const RunConfig config = run_config(run, request);

@@ -3,8 +3,27 @@
 namespace sphdrop {
 
 RunConfig RunConfig::from_json(const config::json& input) {
+  return from_normalised(config::normalise(input));
+}
+
+const RunConfig& RunConfig::defaults() {
+  static const RunConfig all_defaults = from_json(config::json::object());
+  return all_defaults;
+}
+
+PhysicsParams default_physics_params() { return RunConfig::defaults().physics; }
+
+RunConfig RunConfig::from_normalised(const config::json& normalised) {
+  try {
+    return read(config::with_defaults(normalised));
+  } catch (const config::json::exception& e) {
+    throw config::ConfigError({{"", std::string("not a normalised configuration: ") + e.what()}});
+  }
+}
+
+RunConfig RunConfig::read(const config::json& document) {
   RunConfig c;
-  c.normalised = config::normalise(input);
+  c.normalised = document;
   const auto& j = c.normalised;
   auto& ph = c.physics;
   ph.dimension = j["dimension"];

@@ -13,44 +13,55 @@ namespace sphdrop {
 
 enum class DeformationMethod { Instant, Incremental, Impulse };
 
+// The options below hold no defaults of their own: RunConfig::from_json fills every member from
+// the schema table (defaults() is the configuration of all defaults).
 struct FrameOptions {
-  int width = 800, height = 800;
-  std::string style = "paper";
-  std::string color_by = "density";
-  std::string colormap = "viridis";
+  int width{}, height{};
+  std::string style;
+  std::string color_by;
+  std::string colormap;
   std::optional<std::array<double, 2>> limits;
   std::optional<std::array<double, 4>> view;
-  double particle_radius = 0.0;  // 0 = 0.4 * spacing
+  double particle_radius{};  // resolved: 0 in the document = 0.4 * spacing
 };
 
 struct OutputOptions {
-  long energy_every = 100, snapshot_every = 5000, frame_every = 1000, checkpoint_every = 10000;
-  bool keep_checkpoints = false;
-  bool frames = true;
+  long energy_every{}, snapshot_every{}, frame_every{}, checkpoint_every{};
+  bool keep_checkpoints{};
+  bool frames{};
   FrameOptions frame;
 };
 
 struct InitialOptions {
-  std::vector<int> lattice{30, 30};
-  double spacing = 0.75, mass = 1.0, temperature = 0.2;
+  std::vector<int> lattice;
+  double spacing{}, mass{}, temperature{};
   std::optional<std::string> from_checkpoint;
   std::optional<std::string> from_job;
-  double aspect_ratio = 1.0;
-  DeformationMethod deformation = DeformationMethod::Instant;
-  int deformation_increments = 30;
-  int deformation_relax_steps = 20;
+  double aspect_ratio{};
+  DeformationMethod deformation{};
+  int deformation_increments{};
+  int deformation_relax_steps{};
 };
 
 struct RunConfig {
   PhysicsParams physics;
   InitialOptions initial;
-  long steps = 130000;
+  long steps{};
   OutputOptions output;
   config::json normalised;  // the document it came from, defaults filled in
 
   /// Builds from any configuration document; validates and throws config::ConfigError.
   static RunConfig from_json(const config::json& input);
+  /// Builds from a document that config::check (or normalise) has already validated and
+  /// normalised, without validating it again; keys it lacks take their defaults. Throws
+  /// config::ConfigError if a value has the wrong type.
+  static RunConfig from_normalised(const config::json& normalised);
+  /// Every key at its default (the paper's formation run).
+  static const RunConfig& defaults();
   long particle_count() const;
+
+ private:
+  static RunConfig read(const config::json& document);  // a complete, valid document
 };
 
 }  // namespace sphdrop

@@ -395,11 +395,12 @@ json defaults() {
   return doc;
 }
 
-std::vector<Problem> validate(const json& input, const std::string& prefix) {
-  std::vector<Problem> problems;
+Checked check(const json& input, const std::string& prefix) {
+  Checked out;
+  std::vector<Problem>& problems = out.problems;
   if (!input.is_object()) {
     problems.push_back({prefix, "the configuration must be a JSON object"});
-    return problems;
+    return out;
   }
   check_unknown_keys(input, "", prefix, group_paths(), problems);
   json doc = defaults();
@@ -408,27 +409,34 @@ std::vector<Problem> validate(const json& input, const std::string& prefix) {
     if (!v) continue;
     const size_t before = problems.size();
     check_value(p, *v, pointer_of(prefix, p.path), problems);
-    if (problems.size() == before) make_slot(doc, p.path) = *v;
-  }
-  if (problems.empty()) check_cross_fields(doc, prefix, problems);
-  return problems;
-}
-
-json normalise(const json& input, const std::string& prefix) {
-  auto problems = validate(input, prefix);
-  if (!problems.empty()) throw ConfigError(std::move(problems));
-  json doc = defaults();
-  for (const auto& p : parameters()) {
-    const json* v = lookup(input, p.path);
-    if (!v) continue;
+    if (problems.size() != before) continue;
     json value = *v;
     if (p.kind == Kind::Integer) value = static_cast<long long>(value.get<double>());
     if (p.kind == Kind::IntArray)
       for (auto& e : value) e = static_cast<long long>(e.get<double>());
     if (p.kind == Kind::Number) value = value.get<double>();
-    make_slot(doc, p.path) = value;
+    make_slot(doc, p.path) = std::move(value);
   }
-  return doc;
+  if (problems.empty()) check_cross_fields(doc, prefix, problems);
+  if (problems.empty()) out.normalised = std::move(doc);
+  return out;
+}
+
+std::vector<Problem> validate(const json& input, const std::string& prefix) {
+  return check(input, prefix).problems;
+}
+
+json normalise(const json& input, const std::string& prefix) {
+  Checked checked = check(input, prefix);
+  if (!checked.valid()) throw ConfigError(std::move(checked.problems));
+  return std::move(checked.normalised);
+}
+
+json with_defaults(const json& doc) {
+  json out = defaults();
+  for (const auto& p : parameters())
+    if (const json* v = lookup(doc, p.path)) make_slot(out, p.path) = *v;
+  return out;
 }
 
 void apply_override(json& doc, const std::string& assignment) {

@@ -59,6 +59,21 @@ const std::vector<Param>& parameters();
 /// Finds a parameter by dotted path; nullptr if unknown.
 const Param* find_parameter(const std::string& path);
 
+/// The result of validating a document once: its problems, and when there are none the
+/// normalised document (every default filled in, integers as integers).
+struct Checked {
+  std::vector<Problem> problems;
+  json normalised;
+  bool valid() const { return problems.empty(); }
+};
+/// Validates `input` (types, bounds, unknown keys, cross-field rules) once. `pointer_prefix` is
+/// prepended to the problems' pointers (the server uses "/inputs").
+Checked check(const json& input, const std::string& pointer_prefix = "");
+
+/// `doc` with every key it lacks set to its default; no validation (for documents that were
+/// normalised before, e.g. by an older version that had fewer keys).
+json with_defaults(const json& doc);
+
 /// Validates `input` against the schema (types, bounds, unknown keys, cross-field rules) and
 /// returns the normalised document with every default filled in. Throws ConfigError listing
 /// all problems. `pointer_prefix` is prepended to pointers (the server uses "/inputs").

@@ -13,8 +13,8 @@ namespace sphdrop {
 
 struct VanDerWaals {
   static constexpr const char* name = "van_der_waals";
-  double a = 2.0, b = 0.5, k_B = 1.0;
-  int dof = 2;
+  double a{}, b{}, k_B{};  // attraction, co-volume, Boltzmann constant (per unit mass)
+  int dof{};
 
   /// From the `fluid.*` constants of a configuration (fluid.a, fluid.b, fluid.k_B, fluid.dof).
   static VanDerWaals from_constants(const std::function<double(const std::string&)>& constant) {

@@ -11,8 +11,8 @@
 namespace sphdrop {
 
 struct AdaptiveKernel {
-  double h0 = 2.25, k = 1.0, eps = 0.0;
-  bool inverted = false;
+  double h0{}, k{}, eps{};
+  bool inverted{};
 
   double smoothing_length(double rho_hat, double g) const {
     if (eps == 0.0) return k * h0;

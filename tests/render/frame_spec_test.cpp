@@ -53,7 +53,7 @@ TEST_CASE("the renderer checks specs built by hand, naming the key", "[spec]") {
   s = FrameSpec{};
   s.view = {0, 0, 0, 1};
   CHECK_THROWS_WITH(render::validate(s), Catch::StartsWith("output.frame.view"));
-  FrameOptions o;
+  FrameOptions o = RunConfig::defaults().output.frame;
   o.style = "sketch";
   o.particle_radius = 0.3;
   CHECK_THROWS_WITH(render::frame_spec(o, {}, {0, 1}), Catch::StartsWith("output.frame.style"));

@@ -12,7 +12,7 @@ using namespace sphdrop::render;
 
 namespace {
 FrameOptions small_options() {
-  FrameOptions o;
+  FrameOptions o = RunConfig::defaults().output.frame;
   o.width = o.height = 300;
   o.particle_radius = 0.3;
   return o;

@@ -105,3 +105,26 @@ TEST_CASE("the README's configuration reference is generated from the schema", "
   INFO("run scripts/update-readme.sh after changing core/config/schema.cpp");
   CHECK(text.substr(a + begin.size(), b - a - begin.size()) == config::markdown_reference());
 }
+
+TEST_CASE("every default comes from the schema table; a checked document is read without a second validation",
+          "[config]") {
+  const RunConfig& d = RunConfig::defaults();
+  CHECK(d.initial.deformation_increments == config::find_parameter("initial.deformation_increments")->default_value);
+  CHECK(d.output.frame.width == config::find_parameter("output.frame.width")->default_value);
+  CHECK(default_physics_params().h0 == d.physics.h0);
+
+  const json input = {{"time", {{"steps", 400}}}, {"initial", {{"lattice", {8, 8}}}}};
+  const config::Checked checked = config::check(input, "/inputs");
+  REQUIRE(checked.valid());
+  CHECK(checked.normalised == config::normalise(input));
+  const RunConfig c = RunConfig::from_normalised(checked.normalised);
+  CHECK(c.steps == 400);
+  CHECK(c.normalised == checked.normalised);
+
+  const config::Checked bad = config::check({{"time", {{"steps", -1}}}}, "/inputs");
+  CHECK_FALSE(bad.valid());
+  CHECK(bad.normalised.is_null());
+  CHECK(bad.problems.at(0).pointer == "/inputs/time/steps");
+  // from_normalised only reads: a wrong type is an error naming no key, never a crash
+  CHECK_THROWS_AS(RunConfig::from_normalised({{"time", {{"steps", "many"}}}}), config::ConfigError);
+}

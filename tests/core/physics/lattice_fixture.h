@@ -9,7 +9,7 @@
 namespace sphdrop::testing {
 
 inline PhysicsParams paper_params(double dilation, double k, double eps) {
-  PhysicsParams p;
+  PhysicsParams p = default_physics_params();
   p.h0 = dilation * 0.75;
   p.adke_k = k;
   p.adke_eps = eps;
@@ -18,7 +18,7 @@ inline PhysicsParams paper_params(double dilation, double k, double eps) {
 }
 
 inline InitialOptions lattice_options(int nx, int ny, int nz = 0) {
-  InitialOptions in;
+  InitialOptions in = RunConfig::defaults().initial;
   in.lattice = nz ? std::vector<int>{nx, ny, nz} : std::vector<int>{nx, ny};
   return in;
 }

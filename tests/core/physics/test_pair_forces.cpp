@@ -34,7 +34,7 @@ double cohesive_energy(const PhysicsParams& params, Particles<D> p) {
 
 TEMPLATE_TEST_CASE_SIG("cohesive force is minus the gradient of -a sum m rho_bar", "[pair]",
                        ((int D), D), 2, 3) {
-  PhysicsParams params;
+  PhysicsParams params = default_physics_params();
   params.h0 = 1.5;
   params.shear_viscosity = params.bulk_viscosity = params.conductivity = 0.0;
   const std::vector<std::array<double, 3>> pos = {
@@ -58,7 +58,7 @@ TEMPLATE_TEST_CASE_SIG("cohesive force is minus the gradient of -a sum m rho_bar
 }
 
 TEST_CASE("repulsive pressure pushes a pair apart, cohesion pulls it together", "[pair]") {
-  PhysicsParams params;
+  PhysicsParams params = default_physics_params();
   params.h0 = 1.5;
   params.shear_viscosity = params.bulk_viscosity = params.conductivity = 0.0;
   {
@@ -76,7 +76,7 @@ TEST_CASE("repulsive pressure pushes a pair apart, cohesion pulls it together", 
 TEST_CASE("heat conduction matches the Laplacian of a 1-D profile", "[pair][heat]") {
   // T = T0 + alpha x^2 on a lattice at rest: dU/dt = kappa T''/rho = 2 kappa alpha / rho in the
   // interior. No cohesion (a -> 0) and v = 0, so conduction is the only rate.
-  PhysicsParams params;
+  PhysicsParams params = default_physics_params();
   van_der_waals(params).a = 1e-12;
   params.h0 = 3.0 * 0.75;
   params.shear_viscosity = params.bulk_viscosity = 0.0;
@@ -107,7 +107,7 @@ TEST_CASE("heat conduction matches the Laplacian of a 1-D profile", "[pair][heat
 TEST_CASE("viscous stress of a uniform shear flow", "[pair][viscosity]") {
   // v = (gamma y, 0): the velocity gradient estimate in the interior is dv_x/dy = gamma, and
   // the asymmetric energy form's heating is S:G/rho = eta gamma^2 / rho (no divergence).
-  PhysicsParams params;
+  PhysicsParams params = default_physics_params();
   van_der_waals(params).a = 1e-12;
   van_der_waals(params).k_B = 1e-12;  // negligible pressure
   params.h0 = 2.25;

@@ -4,9 +4,18 @@
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_library(sphdrop_server
+  api_context.cpp
   auth.cpp
   documents.cpp
   http_server.cpp
+  http_util.cpp
+  openapi.cpp
+  request_gate.cpp
+  route_table.cpp
+  routes_downloads.cpp
+  routes_jobs.cpp
+  routes_processes.cpp
+  routes_service.cpp
 )
 target_link_libraries(sphdrop_server PUBLIC sphdrop_jobs PkgConfig::HTTPLIB)
 add_library(sphdrop::server ALIAS sphdrop_server)

@@ -1,6 +1,7 @@
 #include "server/documents.h"
 
 #include "core/config/schema.h"
+#include "server/openapi.h"
 
 #include <cctype>
 #include <cstdio>
@@ -21,7 +22,6 @@ json link(const std::string& href, const std::string& rel, const std::string& ty
 }
 
 const char* kJson = "application/json";
-const char* kOpenApiType = "application/vnd.oai.openapi+json;version=3.1";
 
 // Titles of the run configuration's top-level groups (the keys themselves and everything
 // inside them come from the schema).
@@ -71,7 +71,7 @@ json landing_page(const std::string& base) {
        "energy log, particle snapshots and frames."},
       {"links",
        json::array({link(base + "/", "self", kJson, "this document"),
-                    link(base + "/openapi.json", "service-desc", kOpenApiType, "API definition"),
+                    link(base + "/openapi.json", "service-desc", kOpenApiMediaType, "API definition"),
                     link(base + "/conformance", std::string(ogc::kRel) + "conformance", kJson,
                          "conformance classes"),
                     link(base + "/processes", std::string(ogc::kRel) + "processes", kJson,
@@ -271,202 +271,6 @@ json service_info(const std::string& base, const ServiceFacts& f) {
       {"links", json::array({link(base + "/service-info", "self", kJson),
                              link(base + "/", "service", kJson, "landing page")})},
   };
-}
-
-json openapi(const std::string& base, bool auth_required) {
-  auto ref = [](const std::string& name) { return json{{"$ref", "#/components/schemas/" + name}}; };
-  auto json_response = [&](const std::string& desc, const json& schema) {
-    return json{{"description", desc}, {"content", {{kJson, {{"schema", schema}}}}}};
-  };
-  auto problem = [&](const std::string& desc) {
-    return json{{"description", desc},
-                {"content", {{"application/problem+json", {{"schema", ref("exception")}}}}}};
-  };
-  const json job_id = {{"name", "jobID"}, {"in", "path"}, {"required", true},
-                       {"schema", {{"type", "string"}, {"pattern", "^[0-9a-f]{16}$"}}}};
-  const json process_id = {{"name", "processID"}, {"in", "path"}, {"required", true},
-                           {"schema", {{"type", "string"}, {"enum", json::array({"sph-drop"})}}}};
-  json run_schema = config::json_schema();
-  run_schema.erase("$schema");
-
-  json paths = {
-      {"/", {{"get", {{"summary", "Landing page"}, {"operationId", "getLandingPage"},
-                      {"responses", {{"200", json_response("links", {{"type", "object"}})}}}}}}},
-      {"/conformance",
-       {{"get", {{"summary", "Conformance classes"}, {"operationId", "getConformanceClasses"},
-                 {"responses", {{"200", json_response("conformance", {{"type", "object"}})}}}}}}},
-      {"/processes",
-       {{"get", {{"summary", "Process list"}, {"operationId", "getProcesses"},
-                 {"responses", {{"200", json_response("processes", {{"type", "object"}})}}}}}}},
-      {"/processes/{processID}",
-       {{"get",
-         {{"summary", "Process description; inputs are the run-configuration schema"},
-          {"operationId", "getProcessDescription"},
-          {"parameters", json::array({process_id})},
-          {"responses", {{"200", json_response("description", {{"type", "object"}})},
-                         {"404", problem("no-such-process")}}}}}}},
-      {"/processes/{processID}/execution",
-       {{"post",
-         {{"summary", "Submit a job (always asynchronous)"},
-          {"operationId", "execute"},
-          {"parameters",
-           json::array({process_id,
-                        {{"name", "Prefer"}, {"in", "header"}, {"schema", {{"type", "string"}}},
-                         {"description", "respond-async (the only mode; echoed in Preference-Applied)"}},
-                        {{"name", "Idempotency-Key"}, {"in", "header"},
-                         {"schema", {{"type", "string"}, {"maxLength", 255}}}}})},
-          {"requestBody", {{"required", true},
-                           {"content", {{kJson, {{"schema", ref("execute")}}}}}}},
-          {"responses",
-           {{"201", {{"description", "job accepted; Location: /jobs/{jobID}"},
-                     {"headers", {{"Location", {{"schema", {{"type", "string"}}}}}}},
-                     {"content", {{kJson, {{"schema", ref("statusInfo")}}}}}}},
-            {"400", problem("invalid input: every problem in `errors` with a JSON pointer")},
-            {"401", problem("missing or invalid bearer token")},
-            {"404", problem("no-such-process")},
-            {"411", problem("chunked request body")},
-            {"413", problem("request body larger than the limit")},
-            {"415", problem("not application/json, or a Content-Encoding")},
-            {"422", problem("Idempotency-Key reused with a different body")},
-            {"503", problem("queue full; see Retry-After")}}}}}}},
-      {"/jobs",
-       {{"get",
-         {{"summary", "Jobs, newest first, cursor paging"},
-          {"operationId", "getJobs"},
-          {"parameters",
-           json::array({{{"name", "limit"}, {"in", "query"},
-                         {"schema", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1000},
-                                     {"default", 20}}}},
-                        {{"name", "cursor"}, {"in", "query"}, {"schema", {{"type", "string"}}},
-                         {"description", "opaque; from links[rel=next]"}},
-                        {{"name", "status"}, {"in", "query"},
-                         {"schema", {{"type", "array"},
-                                     {"items", {{"type", "string"},
-                                                {"enum", {"accepted", "running", "successful",
-                                                          "failed", "dismissed"}}}}}},
-                         {"style", "form"}, {"explode", false}},
-                        {{"name", "processID"}, {"in", "query"}, {"schema", {{"type", "string"}}}},
-                        {{"name", "type"}, {"in", "query"}, {"schema", {{"type", "string"}}}}})},
-          {"responses", {{"200", json_response("job list", ref("jobList"))},
-                         {"400", problem("bad parameter")}}}}}}},
-      {"/jobs/{jobID}",
-       {{"get", {{"summary", "Job status"}, {"operationId", "getStatus"},
-                 {"parameters", json::array({job_id})},
-                 {"responses", {{"200", json_response("statusInfo", ref("statusInfo"))},
-                                {"404", problem("no-such-job")}}}}},
-        {"delete", {{"summary", "Cancel (dismiss); idempotent, the record is kept"},
-                    {"operationId", "dismiss"},
-                    {"parameters", json::array({job_id})},
-                    {"responses", {{"200", json_response("statusInfo", ref("statusInfo"))},
-                                   {"404", problem("no-such-job")}}}}}}},
-      {"/jobs/{jobID}/results",
-       {{"get", {{"summary", "Links to the results of a successful job"},
-                 {"operationId", "getResult"},
-                 {"parameters", json::array({job_id})},
-                 {"responses", {{"200", json_response("results", {{"type", "object"}})},
-                                {"404", problem("no-such-job or result-not-ready")},
-                                {"410", problem("the job was dismissed")},
-                                {"422", problem("the job failed (input, numerical, timeout)")},
-                                {"500", problem("the job failed (resource, internal)")}}}}}}},
-      {"/jobs/{jobID}/outputs",
-       {{"get", {{"summary", "Output files, in any state"},
-                 {"operationId", "getOutputs"},
-                 {"parameters",
-                  json::array({job_id,
-                               {{"name", "kind"}, {"in", "query"}, {"schema", {{"type", "string"}}}},
-                               {{"name", "limit"}, {"in", "query"}, {"schema", {{"type", "integer"}}}},
-                               {{"name", "cursor"}, {"in", "query"}, {"schema", {{"type", "string"}}}}})},
-                 {"responses", {{"200", json_response("listing", ref("outputList"))},
-                                {"404", problem("no-such-job")}}}}}}},
-      {"/jobs/{jobID}/outputs/{name}",
-       {{"get", {{"summary", "Download one output (streamed; Range supported)"},
-                 {"operationId", "getOutput"},
-                 {"parameters",
-                  json::array({job_id, {{"name", "name"}, {"in", "path"}, {"required", true},
-                                        {"schema", {{"type", "string"}}},
-                                        {"description", "relative name, may contain '/'"}}})},
-                 {"responses", {{"200", {{"description", "the file"}}},
-                                {"206", {{"description", "partial content"}}},
-                                {"400", problem("invalid output name")},
-                                {"404", problem("no-such-job or no such output")},
-                                {"416", problem("range not satisfiable")}}}}}}},
-      {"/health", {{"get", {{"summary", "Liveness (no authentication)"},
-                            {"operationId", "getHealth"},
-                            {"security", json::array()},
-                            {"responses", {{"200", json_response("ok", {{"type", "object"}})},
-                                           {"503", json_response("worker pool or store down",
-                                                                 {{"type", "object"}})}}}}}}},
-      {"/service-info", {{"get", {{"summary", "Versions, limits, queue, status mapping"},
-                                  {"operationId", "getServiceInfo"},
-                                  {"responses", {{"200", json_response("service info",
-                                                                       {{"type", "object"}})}}}}}}},
-      {"/openapi.json", {{"get", {{"summary", "This document"}, {"operationId", "getOpenApi"},
-                                  {"responses", {{"200", {{"description", "OpenAPI 3.1"}}}}}}}}},
-  };
-
-  json schemas = {
-      {"runConfiguration", run_schema},
-      {"execute",
-       {{"type", "object"},
-        {"required", json::array({"inputs"})},
-        {"properties",
-         {{"inputs", ref("runConfiguration")},
-          {"tags", {{"type", "object"}, {"additionalProperties", {{"type", "string"}}}}},
-          {"outputs", {{"type", "object"}, {"description", "accepted and ignored: every output is produced"}}},
-          {"response", {{"type", "string"}, {"enum", json::array({"document"})}}}}},
-        {"additionalProperties", false}}},
-      {"statusInfo",
-       {{"type", "object"},
-        {"required", {"jobID", "status", "type"}},
-        {"properties",
-         {{"jobID", {{"type", "string"}}},
-          {"processID", {{"type", "string"}}},
-          {"type", {{"type", "string"}, {"enum", json::array({"process"})}}},
-          {"status", {{"type", "string"},
-                      {"enum", {"accepted", "running", "successful", "failed", "dismissed"}}}},
-          {"message", {{"type", "string"}}},
-          {"created", {{"type", "string"}, {"format", "date-time"}}},
-          {"started", {{"type", "string"}, {"format", "date-time"}}},
-          {"finished", {{"type", "string"}, {"format", "date-time"}}},
-          {"updated", {{"type", "string"}, {"format", "date-time"}}},
-          {"progress", {{"type", "integer"}, {"minimum", 0}, {"maximum", 100}}},
-          {"eta_seconds", {{"type", "integer"}}},
-          {"sim", {{"type", "object"}}},
-          {"tags", {{"type", "object"}}},
-          {"failure", {{"type", "object"},
-                       {"properties", {{"kind", {{"type", "string"},
-                                                 {"enum", {"input", "numerical", "resource",
-                                                           "timeout", "internal"}}}},
-                                       {"reason", {{"type", "string"}}}}}}},
-          {"links", {{"type", "array"}}}}}}},
-      {"jobList",
-       {{"type", "object"},
-        {"properties", {{"jobs", {{"type", "array"}, {"items", ref("statusInfo")}}},
-                        {"links", {{"type", "array"}}}}}}},
-      {"outputList", {{"type", "object"}, {"properties", {{"outputs", {{"type", "array"}}}}}}},
-      {"exception",
-       {{"type", "object"},
-        {"required", json::array({"type"})},
-        {"properties", {{"type", {{"type", "string"}}},
-                        {"title", {{"type", "string"}}},
-                        {"status", {{"type", "integer"}}},
-                        {"detail", {{"type", "string"}}},
-                        {"instance", {{"type", "string"}}},
-                        {"errors", {{"type", "array"},
-                                    {"items", {{"type", "object"},
-                                               {"properties", {{"pointer", {{"type", "string"}}},
-                                                               {"detail", {{"type", "string"}}}}}}}}}}}}},
-  };
-  json doc = {{"openapi", "3.1.0"},
-              {"info", {{"title", "sphdrop - OGC API - Processes"}, {"version", SPHDROP_VERSION}}},
-              {"servers", json::array({{{"url", base}}})},
-              {"paths", paths},
-              {"components", {{"schemas", schemas}}}};
-  if (auth_required) {
-    doc["components"]["securitySchemes"] = {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}};
-    doc["security"] = json::array({{{"bearer", json::array()}}});
-  }
-  return doc;
 }
 
 }  // namespace sphdrop::server

@@ -35,7 +35,6 @@ json process_summary(const std::string& base);
 json process_list(const std::string& base);
 /// The process description; its `inputs` are generated from config::json_schema().
 json process_description(const std::string& base);
-json openapi(const std::string& base, bool auth_required);
 json service_info(const std::string& base, const ServiceFacts& facts);
 
 json status_info(const jobs::JobRecord& job, const std::string& base);

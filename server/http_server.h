@@ -2,10 +2,15 @@
 // our extras (/jobs/{id}/outputs, /health, /service-info, /openapi.json), problem+json errors,
 // request gating (body limits, chunked and compressed bodies, bearer tokens) and one log line
 // per request. Handlers only touch JobService; simulations never run on HTTP threads.
+//
+// Layout: route_table.* (the one table: registration and the OpenAPI paths), api_context.*
+// (what handlers share), routes_processes/jobs/downloads/service.cpp (the route groups),
+// request_gate.* (refusals before routing), openapi.* and documents.* (the JSON documents).
 #pragma once
 
 #include "jobs/job_service.h"
 #include "server/auth.h"
+#include "server/route_table.h"
 
 #include <functional>
 #include <memory>
@@ -47,6 +52,8 @@ class HttpServer {
   /// (0.11.4: stop() is a no-op before listen() set is_running, so it retries until it took.)
   void stop();
   int port() const;
+  /// Every route the server serves; the same table writes /openapi.json.
+  const RouteTable& routes() const;
 
  private:
   struct Impl;

@@ -84,6 +84,7 @@ class LiveService {
     return c;
   }
   jobs::WorkerPool& pool() { return *pool_; }
+  const server::RouteTable& routes() const { return http_->routes(); }
   jobs::SqliteJobStore& store() { return store_; }
   const jobs::ArtifactStore& artifacts() const { return artifacts_; }
   const std::filesystem::path& dir() const { return dir_.path(); }

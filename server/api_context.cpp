@@ -1,0 +1,54 @@
+#include "server/api_context.h"
+
+#include "jobs/artifacts.h"
+#include "server/http_util.h"
+
+#include <cctype>
+
+namespace sphdrop::server {
+
+std::string ApiContext::base(const httplib::Request& req) const {
+  if (!opt.base_url.empty()) return opt.base_url;
+  const std::string host = req.get_header_value("Host");
+  bool ok = !host.empty() && host.size() < 256;
+  for (unsigned char c : host)
+    if (!(std::isalnum(c) || c == '.' || c == '-' || c == ':' || c == '[' || c == ']')) ok = false;
+  return "http://" + (ok ? host : opt.host + ":" + std::to_string(port));
+}
+
+std::string ApiContext::principal(const httplib::Request& req) const {
+  if (!opt.tokens.enabled()) return "anonymous";
+  return opt.tokens.authenticate(req.get_header_value("Authorization")).value_or("anonymous");
+}
+
+void ApiContext::no_such_job(httplib::Response& res, const std::string& id,
+                             const httplib::Request& req) const {
+  send_problem(res, 404, ogc_type("no-such-job"), "No such job",
+               "job " + loggable(id) + " does not exist", req.path);
+}
+
+std::optional<jobs::JobRecord> ApiContext::find_job(const httplib::Request& req,
+                                                    httplib::Response& res) const {
+  const std::string id = req.matches[1];
+  std::optional<jobs::JobRecord> job;
+  if (jobs::is_job_id(id)) job = svc.get(id);
+  if (!job) no_such_job(res, id, req);
+  return job;
+}
+
+ServiceFacts ApiContext::facts() const {
+  ServiceFacts f;
+  f.limits = svc.limits();
+  f.workers = workers.configured;
+  f.workers_alive = workers.alive ? workers.alive() : 0;
+  f.workers_busy = workers.busy ? workers.busy() : 0;
+  f.threads_per_job = workers.threads_per_job;
+  f.http_threads = opt.http_threads;
+  f.auth_required = opt.tokens.enabled();
+  const auto c = svc.counts();
+  f.queued = c.accepted;
+  f.running = c.running;
+  return f;
+}
+
+}  // namespace sphdrop::server

@@ -1,0 +1,50 @@
+// What every route group works with: the job service, the server's options and worker facts,
+// the route table (for /openapi.json), and the lookups handlers share (links' base URL, the
+// requesting principal, a job named in the path).
+#pragma once
+
+#include "jobs/job_service.h"
+#include "server/documents.h"
+#include "server/http_server.h"
+#include "server/route_table.h"
+
+#include <httplib.h>
+
+#include <optional>
+#include <string>
+
+namespace sphdrop::server {
+
+struct ApiContext {
+  jobs::JobService& svc;
+  ServerOptions opt;
+  WorkerFacts workers;
+  RouteTable routes;
+  int port = -1;  // the bound port, once bind() ran
+
+  ApiContext(jobs::JobService& s, ServerOptions o, WorkerFacts w)
+      : svc(s), opt(std::move(o)), workers(std::move(w)) {}
+
+  /// "scheme://host[:port]" that links in documents start with.
+  std::string base(const httplib::Request& req) const;
+  /// The token's principal name, or "anonymous" without authentication.
+  std::string principal(const httplib::Request& req) const;
+  /// The job of path parameter 1, or nothing after answering 404 no-such-job.
+  std::optional<jobs::JobRecord> find_job(const httplib::Request& req, httplib::Response& res) const;
+  void no_such_job(httplib::Response& res, const std::string& id, const httplib::Request& req) const;
+  ServiceFacts facts() const;
+};
+
+/// A route handler that calls `f` with the context.
+inline RouteHandler with_context(ApiContext& ctx,
+                                 void (*f)(ApiContext&, const httplib::Request&, httplib::Response&)) {
+  return [&ctx, f](const httplib::Request& req, httplib::Response& res) { f(ctx, req, res); };
+}
+
+// The route groups; each adds its routes (handlers and OpenAPI descriptions) to ctx.routes.
+void add_process_routes(ApiContext& ctx);   // landing page, conformance, processes, execution
+void add_job_routes(ApiContext& ctx);       // job list, status, dismiss, results, outputs
+void add_download_routes(ApiContext& ctx);  // /jobs/{jobID}/outputs/{name}
+void add_service_routes(ApiContext& ctx);   // health, service-info, openapi.json
+
+}  // namespace sphdrop::server

@@ -1,0 +1,214 @@
+// Route group: the job list, a job's status, dismiss, its results document and its outputs
+// listing.
+#include "server/api_context.h"
+#include "server/http_util.h"
+#include "server/openapi.h"
+
+#include <chrono>
+#include <sstream>
+#include <thread>
+
+namespace sphdrop::server {
+
+namespace {
+
+using httplib::Request;
+using httplib::Response;
+using jobs::JobStatus;
+using Clock = std::chrono::steady_clock;
+
+void list_jobs(ApiContext& ctx, const Request& req, Response& res) {
+  jobs::ListQuery q;
+  std::vector<config::Problem> problems;
+  if (req.has_param("limit")) {
+    const auto v = parse_integer(req.get_param_value("limit"));
+    if (!v || *v < 1 || *v > 1000) problems.push_back({"limit", "must be an integer in [1, 1000]"});
+    else q.limit = static_cast<int>(*v);
+  }
+  if (req.has_param("cursor")) {
+    const std::string c = req.get_param_value("cursor");
+    const auto v = c.size() > 1 && c[0] == 's' ? parse_integer(c.substr(1)) : std::nullopt;
+    if (!v) problems.push_back({"cursor", "not a cursor of this service"});
+    else q.before_seq = *v;
+  }
+  bool empty_result = false;
+  std::string status_filter;
+  for (size_t i = 0; i < req.get_param_value_count("status"); ++i) {
+    std::stringstream ss(req.get_param_value("status", i));
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      if (item.empty()) continue;
+      const auto st = jobs::parse_status(item);
+      if (!st) problems.push_back({"status", "unknown status '" + loggable(item) +
+                                                 "' (accepted, running, successful, failed, dismissed)"});
+      else q.statuses.push_back(*st);
+      status_filter += (status_filter.empty() ? "" : ",") + item;
+    }
+  }
+  if (req.has_param("processID")) {
+    q.process_id = req.get_param_value("processID");
+    if (*q.process_id != jobs::JobService::kProcessId) empty_result = true;
+  }
+  if (req.has_param("type") && req.get_param_value("type") != "process") empty_result = true;
+  if (!problems.empty()) {
+    json errors = json::array();
+    for (const auto& p : problems) errors.push_back({{"parameter", p.pointer}, {"detail", p.detail}});
+    return send_problem(res, 400, our_type("invalid-parameter"), "Invalid parameter",
+                        std::to_string(problems.size()) + " invalid query parameter(s)", req.path,
+                        {{"errors", errors}});
+  }
+  const std::string b = ctx.base(req);
+  jobs::ListPage page;
+  if (!empty_result) page = ctx.svc.list(q);
+  json list = json::array();
+  for (const auto& j : page.jobs) list.push_back(status_info(j, b));
+  std::string filters;
+  if (!status_filter.empty()) filters += "&status=" + encode_query(status_filter);
+  if (q.process_id) filters += "&processID=" + encode_query(*q.process_id);
+  json links = json::array(
+      {{{"href", b + "/jobs?limit=" + std::to_string(q.limit) + filters}, {"rel", "self"}, {"type", kJson}}});
+  if (page.next_before)
+    links.push_back({{"href", b + "/jobs?limit=" + std::to_string(q.limit) + "&cursor=s" +
+                                  std::to_string(*page.next_before) + filters},
+                     {"rel", "next"},
+                     {"type", kJson}});
+  send_json(res, 200, {{"jobs", list}, {"numberReturned", list.size()}, {"links", links}});
+}
+
+void job_status(ApiContext& ctx, const Request& req, Response& res) {
+  const auto job = ctx.find_job(req, res);
+  if (!job) return;
+  if (!jobs::is_final(job->status)) res.set_header("Retry-After", "2");  // polling hint
+  send_json(res, 200, status_info(*job, ctx.base(req)));
+}
+
+void dismiss(ApiContext& ctx, const Request& req, Response& res) {
+  const std::string id = req.matches[1];
+  auto job = ctx.svc.cancel(id);
+  if (!job) return ctx.no_such_job(res, id, req);
+  // The worker stops at its next step; give it a moment so that the answer is usually final.
+  const auto deadline = Clock::now() + std::chrono::milliseconds(2000);
+  while (job->status == JobStatus::Running && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    if (auto now = ctx.svc.get(id)) job = now;
+  }
+  send_json(res, 200, status_info(*job, ctx.base(req)));
+}
+
+void results(ApiContext& ctx, const Request& req, Response& res) {
+  const auto job = ctx.find_job(req, res);
+  if (!job) return;
+  switch (job->status) {
+    case JobStatus::Accepted:
+    case JobStatus::Running:
+      return send_problem(res, 404, ogc_type("result-not-ready"), "Result not ready",
+                          "job " + job->id + " is " + jobs::to_string(job->status) + " (" +
+                              std::to_string(job->progress) + "%)",
+                          req.path, {{"jobID", job->id}, {"progress", job->progress}});
+    case JobStatus::Dismissed:
+      return send_problem(res, 410, our_type("job-dismissed"), "Job dismissed",
+                          "job " + job->id + " was dismissed; its outputs so far remain under " +
+                              "/jobs/" + job->id + "/outputs",
+                          req.path, {{"jobID", job->id}});
+    case JobStatus::Failed: {
+      const std::string kind = job->failure_kind.value_or("internal");
+      const bool service_side = kind == "resource" || kind == "internal";
+      const std::string type = "/problems/" + kind + "-failure";
+      return send_problem(res, service_side ? 500 : 422, type, "Job failed (" + kind + ")",
+                          job->failure_reason.value_or(job->message), req.path,
+                          {{"jobID", job->id},
+                           {"failure", {{"kind", kind},
+                                        {"reason", job->failure_reason.value_or(job->message)}}}});
+    }
+    case JobStatus::Successful:
+      return send_json(res, 200,
+                       results_document(*job, ctx.svc.artifacts().list(job->id), ctx.base(req)));
+  }
+}
+
+void outputs(ApiContext& ctx, const Request& req, Response& res) {
+  const auto job = ctx.find_job(req, res);
+  if (!job) return;
+  const std::string kind = req.has_param("kind") ? req.get_param_value("kind") : "";
+  size_t limit = 1000;
+  if (req.has_param("limit")) {
+    const auto v = parse_integer(req.get_param_value("limit"));
+    if (!v || *v < 1 || *v > 10000)
+      return send_problem(res, 400, our_type("invalid-parameter"), "Invalid parameter",
+                          "limit must be an integer in [1, 10000]", req.path);
+    limit = static_cast<size_t>(*v);
+  }
+  const std::string after = req.has_param("cursor") ? req.get_param_value("cursor") : "";
+  const std::string b = ctx.base(req), href = b + "/jobs/" + job->id;
+  json list = json::array();
+  std::string last;
+  bool more = false;
+  for (const auto& e : ctx.svc.artifacts().list(job->id)) {
+    if (!kind.empty() && e.kind != kind) continue;
+    if (!after.empty() && e.name <= after) continue;
+    if (list.size() == limit) {
+      more = true;
+      break;
+    }
+    list.push_back(output_entry(e, href));
+    last = e.name;
+  }
+  std::string q = "?limit=" + std::to_string(limit) + (kind.empty() ? "" : "&kind=" + encode_query(kind));
+  json links = json::array({{{"href", href + "/outputs" + q}, {"rel", "self"}, {"type", kJson}},
+                            {{"href", href}, {"rel", "up"}, {"type", kJson}}});
+  if (more)
+    links.push_back({{"href", href + "/outputs" + q + "&cursor=" + encode_query(last)},
+                     {"rel", "next"}, {"type", kJson}});
+  send_json(res, 200, {{"jobID", job->id}, {"status", jobs::to_string(job->status)},
+                       {"outputs", list}, {"links", links}});
+}
+
+}  // namespace
+
+void add_job_routes(ApiContext& ctx) {
+  RouteTable& t = ctx.routes;
+  const json string = {{"type", "string"}};
+  t.add(Route::get("/jobs", "getJobs", "Jobs, newest first, cursor paging")
+            .parameter(oas::query_parameter(
+                "limit", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1000}, {"default", 20}}))
+            .parameter(oas::query_parameter("cursor", string, "opaque; from links[rel=next]"))
+            .parameter({{"name", "status"}, {"in", "query"},
+                        {"schema", {{"type", "array"},
+                                    {"items", {{"type", "string"},
+                                               {"enum", {"accepted", "running", "successful",
+                                                         "failed", "dismissed"}}}}}},
+                        {"style", "form"}, {"explode", false}})
+            .parameter(oas::query_parameter("processID", string))
+            .parameter(oas::query_parameter("type", string))
+            .response("200", oas::json_response("job list", oas::ref("jobList")))
+            .response("400", oas::problem("bad parameter"))
+            .handled_by(with_context(ctx, &list_jobs)));
+  t.add(Route::get("/jobs/{jobID}", "getStatus", "Job status")
+            .parameter(oas::job_id_parameter())
+            .response("200", oas::json_response("statusInfo", oas::ref("statusInfo")))
+            .response("404", oas::problem("no-such-job"))
+            .handled_by(with_context(ctx, &job_status)));
+  t.add(Route::del("/jobs/{jobID}", "dismiss", "Cancel (dismiss); idempotent, the record is kept")
+            .parameter(oas::job_id_parameter())
+            .response("200", oas::json_response("statusInfo", oas::ref("statusInfo")))
+            .response("404", oas::problem("no-such-job"))
+            .handled_by(with_context(ctx, &dismiss)));
+  t.add(Route::get("/jobs/{jobID}/results", "getResult", "Links to the results of a successful job")
+            .parameter(oas::job_id_parameter())
+            .response("200", oas::json_response("results", {{"type", "object"}}))
+            .response("404", oas::problem("no-such-job or result-not-ready"))
+            .response("410", oas::problem("the job was dismissed"))
+            .response("422", oas::problem("the job failed (input, numerical, timeout)"))
+            .response("500", oas::problem("the job failed (resource, internal)"))
+            .handled_by(with_context(ctx, &results)));
+  t.add(Route::get("/jobs/{jobID}/outputs", "getOutputs", "Output files, in any state")
+            .parameter(oas::job_id_parameter())
+            .parameter(oas::query_parameter("kind", string))
+            .parameter(oas::query_parameter("limit", {{"type", "integer"}}))
+            .parameter(oas::query_parameter("cursor", string))
+            .response("200", oas::json_response("listing", oas::ref("outputList")))
+            .response("404", oas::problem("no-such-job"))
+            .handled_by(with_context(ctx, &outputs)));
+}
+
+}  // namespace sphdrop::server

@@ -1,0 +1,158 @@
+// Route group: the landing page, conformance, the process list and description, and job
+// submission (POST /processes/{processID}/execution).
+#include "server/api_context.h"
+#include "server/http_util.h"
+#include "server/openapi.h"
+
+#include <stdexcept>
+
+namespace sphdrop::server {
+
+namespace {
+
+using httplib::Request;
+using httplib::Response;
+
+bool is_our_process(const Request& req, Response& res) {
+  if (std::string(req.matches[1]) == jobs::JobService::kProcessId) return true;
+  send_problem(res, 404, ogc_type("no-such-process"), "No such process",
+               "process " + loggable(req.matches[1]) + " does not exist", req.path);
+  return false;
+}
+
+/// Members of the execute request other than inputs and tags: checked, never ignored silently.
+void check_envelope(const json& body, jobs::SubmitRequest& sr) {
+  for (auto it = body.begin(); it != body.end(); ++it) {
+    const std::string& k = it.key();
+    if (k == "inputs" || k == "tags" || k == "outputs") continue;
+    if (k == "response") {
+      if (!(it->is_string() && it->get<std::string>() == "document"))
+        sr.envelope_problems.push_back({"/response", "only \"document\" is supported"});
+    } else if (k == "subscriber") {
+      sr.envelope_problems.push_back({"/subscriber", "callbacks are not supported; poll the job"});
+    } else {
+      sr.envelope_problems.push_back({"/" + pointer_token(k), "unknown member"});
+    }
+  }
+}
+
+void submit(ApiContext& ctx, const Request& req, Response& res) {
+  if (!is_our_process(req, res)) return;
+  const std::string ctype = lower(trim(req.get_header_value("Content-Type")));
+  if (ctype.substr(0, ctype.find(';')) != "application/json")
+    return send_problem(res, 415, our_type("unsupported-media-type"), "Unsupported media type",
+                        "the body must be application/json, got '" +
+                            loggable(req.get_header_value("Content-Type")) + "'",
+                        req.path);
+  json body;
+  try {
+    body = json::parse(req.body);
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
+    const auto* pe = dynamic_cast<const json::parse_error*>(&e);
+    return send_problem(res, 400, our_type("invalid-json"), "Invalid JSON",
+                        "the body is not valid JSON: " + std::string(e.what()), req.path,
+                        {{"errors", json::array({{{"pointer", ""},
+                                                  {"detail", pe ? "not valid JSON at byte " +
+                                                                      std::to_string(pe->byte)
+                                                                : std::string(e.what())}}})}});
+  }
+  if (!body.is_object())
+    return send_problem(res, 400, our_type("invalid-input"), "Invalid input",
+                        "the body must be an object {\"inputs\": <run configuration>}", req.path,
+                        {{"errors", json::array({{{"pointer", ""}, {"detail", "must be an object"}}})}});
+  jobs::SubmitRequest sr;
+  check_envelope(body, sr);
+  if (req.has_header("Idempotency-Key")) {
+    const std::string key = req.get_header_value("Idempotency-Key");
+    bool ok = !key.empty() && key.size() <= 255;
+    for (unsigned char c : key)
+      if (c < 0x21 || c > 0x7e) ok = false;
+    if (!ok)
+      return send_problem(res, 400, our_type("invalid-idempotency-key"), "Invalid Idempotency-Key",
+                          "the key must be 1 to 255 visible ASCII characters", req.path);
+    sr.idempotency_key = key;
+  }
+  sr.inputs = body.value("inputs", json());
+  sr.tags = body.value("tags", json());
+  sr.principal = ctx.principal(req);
+
+  const jobs::SubmitResponse out = ctx.svc.submit(sr);
+  const jobs::Limits& limits = ctx.svc.limits();
+  switch (out.kind) {
+    case jobs::SubmitResponse::Kind::Created:
+    case jobs::SubmitResponse::Kind::Replayed: {
+      const std::string b = ctx.base(req);
+      res.set_header("Location", b + "/jobs/" + out.job->id);
+      if (lower(req.get_header_value("Prefer")).find("respond-async") != std::string::npos)
+        res.set_header("Preference-Applied", "respond-async");
+      if (out.kind == jobs::SubmitResponse::Kind::Replayed)
+        res.set_header("Idempotency-Replayed", "true");
+      return send_json(res, 201, status_info(*out.job, b));
+    }
+    case jobs::SubmitResponse::Kind::KeyConflict:
+      return send_problem(res, 422, our_type("idempotency-key-reuse"), "Idempotency-Key reused",
+                          "this Idempotency-Key was used with a different request body", req.path);
+    case jobs::SubmitResponse::Kind::QueueFull:
+      res.set_header("Retry-After", std::to_string(limits.retry_after_seconds));
+      return send_problem(res, 503, our_type("queue-full"), "Queue full",
+                          "the queue holds " + std::to_string(limits.max_queued) +
+                              " accepted jobs, the limit; retry later",
+                          req.path);
+    case jobs::SubmitResponse::Kind::Invalid:
+      return send_problem(res, 400, our_type("invalid-input"), "Invalid input",
+                          std::to_string(out.problems.size()) + " problem(s) in the request",
+                          req.path, {{"errors", pointer_errors(out.problems)}});
+  }
+  throw std::logic_error("submit: unexpected outcome");
+}
+
+/// A GET route answering 200 with a document built from the links' base URL.
+Route document_route(ApiContext& ctx, const char* path, const char* operation_id,
+                     const char* summary, const char* description, json (*make)(const std::string&)) {
+  return Route::get(path, operation_id, summary)
+      .response("200", oas::json_response(description, {{"type", "object"}}))
+      .handled_by([&ctx, make](const Request& req, Response& res) {
+        send_json(res, 200, make(ctx.base(req)));
+      });
+}
+
+}  // namespace
+
+void add_process_routes(ApiContext& ctx) {
+  RouteTable& t = ctx.routes;
+  t.add(document_route(ctx, "/", "getLandingPage", "Landing page", "links", &landing_page));
+  t.add(Route::get("/conformance", "getConformanceClasses", "Conformance classes")
+            .response("200", oas::json_response("conformance", {{"type", "object"}}))
+            .handled_by([](const Request&, Response& res) { send_json(res, 200, conformance()); }));
+  t.add(document_route(ctx, "/processes", "getProcesses", "Process list", "processes", &process_list));
+  t.add(Route::get("/processes/{processID}", "getProcessDescription",
+                   "Process description; inputs are the run-configuration schema")
+            .parameter(oas::process_id_parameter())
+            .response("200", oas::json_response("description", {{"type", "object"}}))
+            .response("404", oas::problem("no-such-process"))
+            .handled_by([&ctx](const Request& req, Response& res) {
+              if (is_our_process(req, res)) send_json(res, 200, process_description(ctx.base(req)));
+            }));
+  t.add(Route::post("/processes/{processID}/execution", "execute",
+                    "Submit a job (always asynchronous)")
+            .parameter(oas::process_id_parameter())
+            .parameter({{"name", "Prefer"}, {"in", "header"}, {"schema", {{"type", "string"}}},
+                        {"description", "respond-async (the only mode; echoed in Preference-Applied)"}})
+            .parameter({{"name", "Idempotency-Key"}, {"in", "header"},
+                        {"schema", {{"type", "string"}, {"maxLength", 255}}}})
+            .body({{"required", true}, {"content", {{kJson, {{"schema", oas::ref("execute")}}}}}})
+            .response("201", {{"description", "job accepted; Location: /jobs/{jobID}"},
+                              {"headers", {{"Location", {{"schema", {{"type", "string"}}}}}}},
+                              {"content", {{kJson, {{"schema", oas::ref("statusInfo")}}}}}})
+            .response("400", oas::problem("invalid input: every problem in `errors` with a JSON pointer"))
+            .response("401", oas::problem("missing or invalid bearer token"))
+            .response("404", oas::problem("no-such-process"))
+            .response("411", oas::problem("chunked request body"))
+            .response("413", oas::problem("request body larger than the limit"))
+            .response("415", oas::problem("not application/json, or a Content-Encoding"))
+            .response("422", oas::problem("Idempotency-Key reused with a different body"))
+            .response("503", oas::problem("queue full; see Retry-After"))
+            .handled_by([&ctx](const Request& req, Response& res) { submit(ctx, req, res); }));
+}
+
+}  // namespace sphdrop::server

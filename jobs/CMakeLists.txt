@@ -5,6 +5,7 @@ find_package(SQLite3 REQUIRED)
 add_library(sphdrop_jobs
   job.cpp
   log.cpp
+  job_store.cpp
   sqlite_job_store.cpp
   artifacts.cpp
   worker_pool.cpp

@@ -39,6 +39,8 @@ struct JobRecord {
   json config;
   json tags = json::object();
   std::optional<std::string> parent_id;  // initial.from_job
+  std::string owner = "anonymous";      // the principal that submitted it
+  std::optional<std::string> sweep_id;  // the sweep (a parent job) this job is a point of
   long particles = 0;
   long steps = 0;
   Millis created = 0, updated = 0;
@@ -63,6 +65,8 @@ struct NewJob {
   json config;
   json tags = json::object();
   std::optional<std::string> parent_id;
+  std::string owner = "anonymous";  // never empty
+  std::optional<std::string> sweep_id;  // set by JobStore::submit_sweep for its children
   long particles = 0;
   long steps = 0;
   struct Key {

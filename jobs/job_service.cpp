@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 
 namespace sphdrop::jobs {
 
@@ -112,7 +113,7 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
     const std::string pid = fj->get<std::string>();
     const std::string ptr = "/inputs/initial/from_job";
     std::filesystem::path cp;
-    if (!is_job_id(pid) || !(parent = store_.get(pid))) {
+    if (!is_job_id(pid) || !(parent = store_.get(pid, Viewer::all()))) {
       problems.push_back({ptr, "no such job: " + pid});
     } else if (parent->status != JobStatus::Successful) {
       problems.push_back({ptr, "job " + pid + " is " + to_string(parent->status) +
@@ -169,10 +170,13 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
   job.tags = tags;
   job.particles = parent ? parent->particles : run.particle_count();
   job.steps = run.steps;
+  job.owner = req.principal;
   if (req.idempotency_key)
     job.idempotency = NewJob::Key{req.principal, *req.idempotency_key, request_hash(job.request)};
 
-  const SubmitResult r = store_.submit(job, limits_.max_queued);
+  SubmitLimits limits;
+  limits.max_queued = limits_.max_queued;
+  const SubmitResult r = store_.submit(job, limits);
   switch (r.outcome) {
     case SubmitResult::Outcome::Created:
       out.kind = SubmitResponse::Kind::Created;
@@ -188,16 +192,19 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
       break;
     case SubmitResult::Outcome::KeyConflict: out.kind = SubmitResponse::Kind::KeyConflict; break;
     case SubmitResult::Outcome::QueueFull: out.kind = SubmitResponse::Kind::QueueFull; break;
+    case SubmitResult::Outcome::OwnerQueuedQuota:
+    case SubmitResult::Outcome::OwnerActiveQuota:
+      throw std::logic_error("job store refused an owner quota that was not set");
   }
   return out;
 }
 
 std::optional<JobRecord> JobService::cancel(const std::string& id) {
   if (!is_job_id(id)) return std::nullopt;
-  const auto before = store_.get(id);
+  const auto before = store_.get(id, Viewer::all());
   if (!before) return std::nullopt;
   if (is_final(before->status)) return before;
-  auto after = store_.request_cancel(id);
+  auto after = store_.request_cancel(id, Viewer::all());
   if (after && !before->cancel_requested) {
     log_line("job", id + (after->status == JobStatus::Dismissed ? " dismissed before it started"
                                                                  : " cancel requested"));

@@ -53,8 +53,12 @@ class JobService {
   void set_on_cancel(std::function<void(const std::string&)> hook) { on_cancel_ = std::move(hook); }
 
   SubmitResponse submit(const SubmitRequest& request);
-  std::optional<JobRecord> get(const std::string& id) { return store_.get(id); }
-  ListPage list(const ListQuery& query) { return store_.list(query); }
+  // Every client sees every job until per-principal isolation (issue 9) uses the viewers.
+  std::optional<JobRecord> get(const std::string& id) { return store_.get(id, Viewer::all()); }
+  ListPage list(ListQuery query) {
+    query.viewer = Viewer::all();
+    return store_.list(query);
+  }
   /// Cancel (idempotent); nothing when the job does not exist.
   std::optional<JobRecord> cancel(const std::string& id);
   QueueCounts counts() { return store_.counts(); }

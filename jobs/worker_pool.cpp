@@ -133,7 +133,7 @@ void WorkerPool::loop(int index) {
       if (index == 0 && seconds_since(last_reap) * 1000 >= static_cast<double>(options_.reap_every_ms)) {
         last_reap = Clock::now();
         try {
-          if (int n = store_.requeue_expired(now_ms()))
+          if (int n = store_.requeue_expired())
             log_line("worker", std::to_string(n) + " job(s) with expired leases re-queued");
         } catch (const std::exception& e) {
           log_line("worker", std::string("lease reaper: ") + e.what());
@@ -141,7 +141,7 @@ void WorkerPool::loop(int index) {
       }
       std::optional<JobRecord> job;
       try {
-        job = store_.claim(worker, options_.lease_ms);
+        job = store_.claim(ClaimRequest{worker, options_.lease_ms, options_.processes});
       } catch (const std::exception& e) {
         log_line("worker", worker + " cannot claim: " + e.what());
       }
@@ -163,6 +163,7 @@ void WorkerPool::loop(int index) {
 
 void WorkerPool::run_job(const std::string& worker, const JobRecord& job) {
   const std::string& id = job.id;
+  const Lease lease = lease_of(job);
   const bool resume = job.attempts > 1;
   log_line("job", id + " running attempt=" + std::to_string(job.attempts) + " worker=" + worker +
                       (resume ? " (resuming from checkpoint)" : ""));
@@ -178,7 +179,7 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job) {
   auto finish = [&](Outcome o, const std::string& what) {
     o.wall_seconds = total_wall();
     try {
-      if (store_.finish(id, worker, o))
+      if (store_.finish(lease, o))
         log_line("job", id + " " + to_string(o.status) + " " + what);
       else
         log_line("job", id + " finished by " + worker + " after its lease was lost: " + what);
@@ -228,9 +229,9 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job) {
         }
         u.wall_seconds = total_wall();
         try {
-          const LeaseState lease = store_.heartbeat(id, worker, options_.lease_ms, u);
-          if (!lease.held) reason = StopReason::LeaseLost;
-          else if (lease.cancel_requested) reason = StopReason::Cancel;
+          const LeaseState state = store_.heartbeat(lease, options_.lease_ms, u);
+          if (!state.held) reason = StopReason::LeaseLost;
+          else if (state.cancel_requested) reason = StopReason::Cancel;
         } catch (const std::exception& e) {
           log_line("job", id + " heartbeat failed: " + e.what());  // keep running; retry
         }
@@ -302,7 +303,7 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job) {
     }
     case StopReason::Shutdown:
       try {
-        if (store_.release(id, worker, "interrupted by server shutdown; resumes from its last "
+        if (store_.release(lease, "interrupted by server shutdown; resumes from its last "
                                        "checkpoint", total_wall()))
           log_line("job", id + " accepted (released at shutdown, resumable) " + summary.str());
       } catch (const std::exception& e) {

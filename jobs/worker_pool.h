@@ -37,6 +37,7 @@ struct WorkerOptions {
   Millis idle_poll_ms = 1000;     // claim attempts when nothing woke the pool
   Millis reap_every_ms = 10'000;  // requeue_expired
   std::string node = "local";     // prefix of worker names (host:pid:boot)
+  std::vector<std::string> processes = {"sph-drop"};  // the process ids these workers run
 };
 
 class WorkerPool {

@@ -70,7 +70,7 @@ TEST_CASE("every problem is reported at once with JSON pointers", "[service]") {
   CHECK(has_pointer(r, "/inputs/fluid/shear_viscosity"));
   CHECK(has_pointer(r, "/inputs/time/dt"));
   CHECK(has_pointer(r, "/tags/n"));
-  CHECK(rig.store.list(ListQuery{}).jobs.empty());
+  CHECK(rig.store.list(ListQuery{Viewer::all()}).jobs.empty());
 
   auto missing = rig.submit(nullptr);
   REQUIRE(missing.kind == SubmitResponse::Kind::Invalid);
@@ -108,10 +108,10 @@ TEST_CASE("server-side paths are refused, from_job must name a successful job", 
   CHECK(not_done.problems[0].detail.find("accepted") != std::string::npos);
 
   // make the parent successful with a checkpoint
-  auto c = rig.store.claim("w", 60000);
+  auto c = rig.store.claim(ClaimRequest{"w", 60000, {}});
   Outcome o;
   o.status = JobStatus::Successful;
-  REQUIRE(rig.store.finish(c->id, "w", o));
+  REQUIRE(rig.store.finish(lease_of(*c), o));
   auto no_file = rig.submit({{"initial", {{"from_job", parent.job->id}}}, {"time", {{"steps", 10}}}});
   CHECK(no_file.kind == SubmitResponse::Kind::Invalid);
   std::filesystem::create_directories(rig.artifacts.job_dir(parent.job->id));
@@ -142,7 +142,7 @@ TEST_CASE("idempotency keys replay the same job and refuse a different body", "[
   CHECK(rig.service->submit(r).kind == SubmitResponse::Kind::Replayed);
   r.inputs["time"]["steps"] = 50;
   CHECK(rig.service->submit(r).kind == SubmitResponse::Kind::KeyConflict);
-  CHECK(rig.store.list(ListQuery{}).jobs.size() == 1);
+  CHECK(rig.store.list(ListQuery{Viewer::all()}).jobs.size() == 1);
 }
 
 TEST_CASE("artifact names: traversal and hidden files are refused", "[artifacts]") {

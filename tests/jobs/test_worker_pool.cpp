@@ -93,11 +93,11 @@ struct Rig {
     j.config = {{"initial", {{"lattice", {8, 8}}}}, {"time", {{"steps", 200}}}};
     j.particles = 64;
     j.steps = 200;
-    REQUIRE(store.submit(j, 0).job);
+    REQUIRE(store.submit(j, SubmitLimits{}).job);
     if (pool) pool->wake();
     return id;
   }
-  JobStatus status(const std::string& id) { return store.get(id)->status; }
+  JobStatus status(const std::string& id) { return store.get(id, Viewer::all())->status; }
 };
 
 }  // namespace
@@ -107,7 +107,7 @@ TEST_CASE("a completed run becomes successful with progress 100 and its sim bloc
   rig.start();
   const auto id = rig.submit("00000000000000a1");
   REQUIRE(eventually([&] { return rig.status(id) == JobStatus::Successful; }, 5));
-  auto j = rig.store.get(id);
+  auto j = rig.store.get(id, Viewer::all());
   CHECK(j->progress == 100);
   CHECK(j->sim["step"] == 200);
   CHECK(j->sim["particles"] == 64);
@@ -122,7 +122,7 @@ TEST_CASE("run failures keep their kind and reason", "[pool]") {
     rig.start();
     const auto id = rig.submit("00000000000000b1");
     REQUIRE(eventually([&] { return rig.status(id) == JobStatus::Failed; }, 5));
-    auto j = rig.store.get(id);
+    auto j = rig.store.get(id, Viewer::all());
     CHECK(j->failure_kind == std::string(to_string(kind)));
     CHECK(j->failure_reason == "scripted failure");
   }
@@ -134,7 +134,7 @@ TEST_CASE("an exception in the runner is an internal failure and the worker live
   rig.start();
   const auto a = rig.submit("00000000000000c1");
   REQUIRE(eventually([&] { return rig.status(a) == JobStatus::Failed; }, 5));
-  CHECK(rig.store.get(a)->failure_kind == "internal");
+  CHECK(rig.store.get(a, Viewer::all())->failure_kind == "internal");
   rig.script.throw_at_start = false;
   const auto b = rig.submit("00000000000000c2");
   REQUIRE(eventually([&] { return rig.status(b) == JobStatus::Successful; }, 5));
@@ -149,10 +149,10 @@ TEST_CASE("an invalid stored configuration fails as input", "[pool]") {
   j.process_id = "sph-drop";
   j.request = json::object();
   j.config = {{"time", {{"steps", -1}}}};
-  REQUIRE(rig.store.submit(j, 0).job);
+  REQUIRE(rig.store.submit(j, SubmitLimits{}).job);
   rig.pool->wake();
   REQUIRE(eventually([&] { return rig.status(j.id) == JobStatus::Failed; }, 5));
-  CHECK(rig.store.get(j.id)->failure_kind == "input");
+  CHECK(rig.store.get(j.id, Viewer::all())->failure_kind == "input");
 }
 
 TEST_CASE("the wall-time limit fails a job with kind timeout", "[pool]") {
@@ -163,7 +163,7 @@ TEST_CASE("the wall-time limit fails a job with kind timeout", "[pool]") {
   rig.start(o);
   const auto id = rig.submit("00000000000000d1");
   REQUIRE(eventually([&] { return rig.status(id) == JobStatus::Failed; }, 5));
-  auto j = rig.store.get(id);
+  auto j = rig.store.get(id, Viewer::all());
   CHECK(j->failure_kind == "timeout");
   CHECK(j->failure_reason->find("wall-time limit") != std::string::npos);
 }
@@ -175,7 +175,7 @@ TEST_CASE("a cancel through the store stops the run within a second: dismissed",
   const auto id = rig.submit("00000000000000e1");
   REQUIRE(eventually([&] { return rig.status(id) == JobStatus::Running; }, 5));
   const auto t0 = Clock::now();
-  rig.store.request_cancel(id);  // no fast path: only the heartbeat sees it
+  rig.store.request_cancel(id, Viewer::all());  // no fast path: only the heartbeat sees it
   REQUIRE(eventually([&] { return rig.status(id) == JobStatus::Dismissed; }, 1.0));
   CHECK(std::chrono::duration<double>(Clock::now() - t0).count() < 1.0);
 }
@@ -187,7 +187,7 @@ TEST_CASE("shutdown gives running jobs back to the queue, the next claim resumes
   const auto id = rig.submit("00000000000000f1");
   REQUIRE(eventually([&] { return rig.status(id) == JobStatus::Running; }, 5));
   rig.pool->shutdown();
-  auto j = rig.store.get(id);
+  auto j = rig.store.get(id, Viewer::all());
   CHECK(j->status == JobStatus::Accepted);
   CHECK(j->attempts == 1);
   CHECK(j->message.find("shutdown") != std::string::npos);
@@ -197,5 +197,5 @@ TEST_CASE("shutdown gives running jobs back to the queue, the next claim resumes
   rig.start();
   REQUIRE(eventually([&] { return rig.status(id) == JobStatus::Successful; }, 5));
   CHECK(rig.script.last_resume);
-  CHECK(rig.store.get(id)->attempts == 2);
+  CHECK(rig.store.get(id, Viewer::all())->attempts == 2);
 }

@@ -164,8 +164,8 @@ TEST_CASE("kill -9 during a job: after a restart it resumes and ends exactly lik
   const auto rows_before_kill = rows_up_to(slurp(job_dir / "energy.csv"), ck_step);
   {
     jobs::SqliteJobStore store(data / "jobs.db");  // what the dead process left behind
-    CHECK(store.get(id)->status == jobs::JobStatus::Running);
-    CHECK(store.get(queued)->status == jobs::JobStatus::Accepted);
+    CHECK(store.get(id, jobs::Viewer::all())->status == jobs::JobStatus::Running);
+    CHECK(store.get(queued, jobs::Viewer::all())->status == jobs::JobStatus::Accepted);
   }
 
   ServerProcess second(data, log);
@@ -218,7 +218,7 @@ TEST_CASE("SIGTERM drains: exit 0, the running job back in the queue, resumed at
   CHECK(ck_step >= step_seen);  // a checkpoint written when the run stopped
   {
     jobs::SqliteJobStore store(data / "jobs.db");
-    const auto j = store.get(id);
+    const auto j = store.get(id, jobs::Viewer::all());
     CHECK(j->status == jobs::JobStatus::Accepted);
     CHECK(j->attempts == 1);
     CHECK(j->message.find("shutdown") != std::string::npos);

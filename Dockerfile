@@ -5,7 +5,7 @@ FROM debian:bookworm AS build
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libeigen3-dev libosmesa6-dev libpng-dev \
-      nlohmann-json3-dev libcpp-httplib-dev libsqlite3-dev libfreetype-dev fonts-dejavu-core \
+      nlohmann-json3-dev libcpp-httplib-dev libsqlite3-dev libpq-dev libfreetype-dev fonts-dejavu-core \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY CMakeLists.txt ./
@@ -27,7 +27,7 @@ FROM debian:bookworm AS runtime
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libosmesa6 libpng16-16 libfreetype6 fonts-dejavu-core libcpp-httplib0.11 \
-      libsqlite3-0 libgomp1 curl \
+      libsqlite3-0 libpq5 libgomp1 curl \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /data --shell /usr/sbin/nologin sphdrop \
  && mkdir -p /data && chown sphdrop:sphdrop /data

@@ -1,16 +1,20 @@
-# jobs: the durable job queue (JobStore, SQLite implementation), artifact directories, the worker
-# pool that runs simulations, and JobService (submission rules) used by server/.
+# jobs: the durable job queue (JobStore: SQLite for one machine, PostgreSQL for several),
+# artifact directories, the worker pool that runs simulations, and JobService (submission
+# rules) used by server/.
 find_package(SQLite3 REQUIRED)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
 
 add_library(sphdrop_jobs
   job.cpp
   log.cpp
   job_store.cpp
   sqlite_job_store.cpp
+  pg_connection.cpp
+  pg_job_store.cpp
   artifacts.cpp
   worker_pool.cpp
   job_service.cpp
   real_runner.cpp
 )
-target_link_libraries(sphdrop_jobs PUBLIC sphdrop_core PRIVATE SQLite::SQLite3)
+target_link_libraries(sphdrop_jobs PUBLIC sphdrop_core PRIVATE SQLite::SQLite3 PkgConfig::LIBPQ)
 add_library(sphdrop::jobs ALIAS sphdrop_jobs)

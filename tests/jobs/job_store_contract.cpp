@@ -18,9 +18,7 @@
 using namespace sphdrop::jobs;
 using namespace sphdrop::testing;
 
-#ifndef SPHDROP_STORE_FACTORIES
-#define SPHDROP_STORE_FACTORIES SqliteStore
-#endif
+#define SPHDROP_STORE_FACTORIES SqliteStore, PgStore
 
 namespace {
 

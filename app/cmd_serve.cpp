@@ -1,11 +1,13 @@
-// `sphdrop serve --port 8080 --data DIR [--workers N] [--token-file F] ...`: the HTTP job
-// service. SIGTERM/SIGINT drain it: stop accepting, stop the running jobs at a checkpoint and
-// give them back to the queue (they resume at the next start), exit 0.
+// `sphdrop serve --port 8080 --data DIR [--workers N] [--store URL] [--token-file F] ...`: the
+// HTTP job service. SIGTERM/SIGINT drain it: stop accepting, stop the running jobs at a
+// checkpoint and give them back to the queue (they resume at the next start), exit 0.
+// With --store postgresql://... it is one node of several (--workers 0: API only).
 #include "app/commands.h"
+#include "app/node_roles.h"
 #include "jobs/artifacts.h"
 #include "jobs/job_service.h"
 #include "jobs/log.h"
-#include "jobs/sqlite_job_store.h"
+#include "jobs/lease_reaper.h"
 #include "jobs/worker_pool.h"
 #include "render/frame_sink.h"
 #include "server/http_server.h"
@@ -36,13 +38,22 @@ const char* kServeHelp =
     "Starts the HTTP job service (OGC API - Processes - Part 1: Core): POST a run\n"
     "configuration to /processes/sph-drop/execution, poll /jobs/{id}, download from\n"
     "/jobs/{id}/outputs/{name}. Jobs are stored in DIR/jobs.db (SQLite) and run in\n"
-    "DIR/jobs/<jobID>/; accepted and running jobs survive a restart, even after kill -9.\n\n"
-    "  --data DIR               data directory (created); one server per directory\n"
+    "DIR/jobs/<jobID>/; accepted and running jobs survive a restart, even after kill -9.\n"
+    "With --store postgresql://... several nodes share one queue: API nodes (--workers 0)\n"
+    "and `sphdrop worker` nodes, DIR being a volume that every node mounts.\n\n"
+    "  --data DIR               data directory (created); one server per directory unless\n"
+    "                           --store is PostgreSQL (then a shared volume)\n"
+    "  --store SPEC             job store: sqlite:PATH (default DIR/jobs.db) or\n"
+    "                           postgresql://user@host:port/db (or $SPHDROP_STORE; passwords\n"
+    "                           from ~/.pgpass or $PGPASSWORD, never on the command line)\n"
+    "  --store-wait S           wait up to S s for PostgreSQL at start (default 60)\n"
+    "  --lease-seconds S        a worker silent this long loses its job to another (default\n"
+    "                           60; 30 with PostgreSQL)\n"
     "  --port N                 TCP port (default 8080; 0 picks a free one)\n"
     "  --host H                 address to listen on (default 127.0.0.1)\n"
     "  --port-file F            write the bound port to F once listening\n"
     "  --base-url URL           public URL for links (default: from the Host header)\n"
-    "  --workers N              simulations at once (default 1)\n"
+    "  --workers N              simulations at once (default 1; 0: API only, a shared store)\n"
     "  --threads-per-job N      OpenMP threads per simulation (default cores / workers)\n"
     "  --http-threads N         HTTP connections served at once (default 32)\n"
     "  --token-file F           require Authorization: Bearer <token>; F holds one token\n"
@@ -56,6 +67,9 @@ const char* kServeHelp =
 
 struct Args {
   fs::path data;
+  std::string store;
+  double store_wait = 60;
+  double lease_seconds = 0;  // 0: the role's default
   server::ServerOptions server;
   jobs::Limits limits;
   int workers = 1;
@@ -102,7 +116,15 @@ bool parse(int argc, char** argv, Args& a) {
       a.server.base_url = value();
       while (!a.server.base_url.empty() && a.server.base_url.back() == '/') a.server.base_url.pop_back();
     } else if (arg == "--workers") {
-      a.workers = static_cast<int>(to_integer(arg, value(), 1, 256));
+      a.workers = static_cast<int>(to_integer(arg, value(), 0, 256));
+    } else if (arg == "--store") {
+      a.store = value();
+    } else if (arg == "--store-wait") {
+      a.store_wait = to_number(arg, value());
+    } else if (arg == "--lease-seconds") {
+      a.lease_seconds = to_number(arg, value());
+      if (a.lease_seconds < 2 || a.lease_seconds > 3600)
+        throw std::runtime_error("--lease-seconds must be in [2, 3600]");
     } else if (arg == "--threads-per-job") {
       a.threads_per_job = static_cast<int>(to_integer(arg, value(), 1, 1024));
     } else if (arg == "--http-threads") {
@@ -141,12 +163,6 @@ int lock_data_dir(const fs::path& dir) {
   return fd;
 }
 
-std::string node_name() {
-  char host[256] = "localhost";
-  ::gethostname(host, sizeof host - 1);
-  return std::string(host) + ":" + std::to_string(::getpid()) + ":" +
-         std::to_string(jobs::now_ms() % 100000000);
-}
 
 }  // namespace
 
@@ -178,40 +194,58 @@ int cmd_serve(int argc, char** argv) {
 
   try {
     fs::create_directories(a.data / "jobs");
-    const int lock_fd = lock_data_dir(a.data);
     const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    const int threads = a.threads_per_job > 0 ? a.threads_per_job : std::max(1, hw / a.workers);
+    const int threads =
+        a.threads_per_job > 0 ? a.threads_per_job : std::max(1, hw / std::max(1, a.workers));
 
-    jobs::SqliteJobStore store(a.data / "jobs.db");
+    OpenedStore opened = open_store(a.store, a.data, 8 + a.workers, a.store_wait);
+    jobs::JobStore& store = *opened.store;
+    // An embedded store belongs to this process alone: lock the directory, and whatever was
+    // running belonged to a dead predecessor. A shared store has live workers elsewhere.
+    const int lock_fd = opened.shared ? -1 : lock_data_dir(a.data);
+    if (!opened.shared)
+      if (int n = store.requeue_all_running("re-queued at start-up; resumes from its last checkpoint"))
+        jobs::log_line("serve", std::to_string(n) + " job(s) left running by the previous process re-queued");
     jobs::ArtifactStore artifacts(a.data / "jobs");
-    if (int n = store.requeue_all_running("re-queued at start-up; resumes from its last checkpoint"))
-      jobs::log_line("serve", std::to_string(n) + " job(s) left running by the previous process re-queued");
 
     jobs::WorkerOptions wo;
     wo.workers = a.workers;
     wo.threads_per_job = threads;
     wo.max_wall_seconds = a.limits.max_wall_seconds;
     wo.node = node_name();
-    jobs::WorkerPool pool(store, artifacts, jobs::default_runner(),
-                          // FRAME SINK: the render module's sink (a no-op until it lands on main)
-                          [](const RunConfig& c) { return sphdrop::render::make_frame_sink(c); },
-                          wo);
+    if (a.lease_seconds > 0) wo.lease_ms = static_cast<jobs::Millis>(a.lease_seconds * 1000);
+    else if (opened.shared) wo.lease_ms = 30'000;
+    if (opened.shared) wo.reap_every_ms = std::min<jobs::Millis>(5000, wo.lease_ms / 4);
+    std::unique_ptr<jobs::WorkerPool> pool;
+    std::unique_ptr<jobs::LeaseReaper> reaper;  // an API-only node reaps too
+    if (a.workers > 0)
+      pool = std::make_unique<jobs::WorkerPool>(
+          store, artifacts, jobs::default_runner(),
+          // FRAME SINK: the render module's sink (a no-op until it lands on main)
+          [](const RunConfig& c) { return sphdrop::render::make_frame_sink(c); }, wo);
+    else if (opened.shared)
+      reaper = std::make_unique<jobs::LeaseReaper>(store, wo.reap_every_ms);
     jobs::JobService service(store, artifacts, a.limits);
-    service.set_on_submitted([&pool] { pool.wake(); });
-    service.set_on_cancel([&pool](const std::string& id) { pool.cancel(id); });
+    if (pool) {
+      // submissions on any node (PostgreSQL: NOTIFY) wake the idle workers of this one
+      store.set_submit_listener([p = pool.get()] { p->wake(); });
+      service.set_on_submitted([p = pool.get()] { p->wake(); });
+      service.set_on_cancel([p = pool.get()](const std::string& id) { p->cancel(id); });
+    }
 
     server::WorkerFacts facts;
     facts.configured = a.workers;
     facts.threads_per_job = threads;
-    facts.alive = [&pool] { return pool.alive(); };
-    facts.busy = [&pool] { return pool.busy(); };
+    facts.alive = [p = pool.get()] { return p ? p->alive() : 0; };
+    facts.busy = [p = pool.get()] { return p ? p->busy() : 0; };
     server::HttpServer http(service, a.server, facts);
     const int port = http.bind();
-    pool.start();
+    if (pool) pool->start();
 
     std::thread listener([&http] { http.listen(); });
     jobs::log_line("serve", "listening on http://" + a.server.host + ":" + std::to_string(port) +
-                                " data=" + a.data.string() + " workers=" + std::to_string(a.workers) +
+                                " data=" + a.data.string() + " store=" + store.describe() +
+                                " workers=" + std::to_string(a.workers) +
                                 " threads/job=" + std::to_string(threads) +
                                 (a.server.tokens.enabled() ? " auth=bearer" : " auth=none"));
     if (!a.port_file.empty()) {
@@ -227,9 +261,10 @@ int cmd_serve(int argc, char** argv) {
                                 "back to the queue)");
     http.stop();
     listener.join();
-    pool.shutdown();
+    if (pool) pool->shutdown();
+    reaper.reset();
     jobs::log_line("serve", "stopped");
-    ::close(lock_fd);
+    if (lock_fd >= 0) ::close(lock_fd);
     return 0;
   } catch (const std::exception& e) {
     jobs::log_line("serve", std::string("fatal: ") + e.what());

@@ -10,5 +10,6 @@ int cmd_sheet(int argc, char** argv);    // cmd_render.cpp
 int cmd_plot(int argc, char** argv);     // cmd_render.cpp
 int cmd_render(int argc, char** argv);   // cmd_render.cpp
 int cmd_serve(int argc, char** argv);    // cmd_serve.cpp
+int cmd_worker(int argc, char** argv);   // cmd_worker.cpp
 
 }  // namespace sphdrop::cli

@@ -20,6 +20,7 @@ const Command commands[] = {
     {"plot", sphdrop::cli::cmd_plot, "draw energy.png and shape.png from a run's energy.csv"},
     {"render", sphdrop::cli::cmd_render, "re-render a run's frames from its snapshots"},
     {"serve", sphdrop::cli::cmd_serve, "start the HTTP job service (OGC API - Processes)"},
+    {"worker", sphdrop::cli::cmd_worker, "run jobs from a shared (PostgreSQL) job store, no HTTP"},
     {"schema", sphdrop::cli::cmd_schema, "print the run-configuration JSON Schema or reference"},
 };
 

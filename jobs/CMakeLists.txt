@@ -13,6 +13,7 @@ add_library(sphdrop_jobs
   pg_job_store.cpp
   artifacts.cpp
   worker_pool.cpp
+  lease_reaper.cpp
   job_service.cpp
   real_runner.cpp
 )

@@ -4,8 +4,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <sstream>
+#include <thread>
 
 namespace sphdrop::jobs {
 
@@ -17,7 +19,39 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-enum class StopReason { None, Cancel, Shutdown, Timeout, LeaseLost };
+enum class StopReason { None, Cancel, Shutdown, Timeout, Unrenewable };
+
+std::string seconds_text(Millis ms) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f s", static_cast<double>(ms) / 1000.0);
+  return buf;
+}
+
+/// Thrown from should_stop when the lease is (or may be) someone else's: it is no
+/// std::exception, so run_simulation lets it through without writing a checkpoint or run.json.
+struct LeaseLost {
+  std::string why;
+};
+
+/// Repeats a store call that throws (the store is unreachable) with back-off until it answers
+/// or `deadline` passes; false when it never answered.
+template <class F>
+bool until_answered(F&& call, Clock::time_point deadline, const std::string& what) {
+  std::chrono::milliseconds pause(100);
+  for (;;) {
+    try {
+      call();
+      return true;
+    } catch (const std::exception& e) {
+      if (Clock::now() + pause >= deadline) {
+        log_line("job", what + ": " + e.what());
+        return false;
+      }
+    }
+    std::this_thread::sleep_for(pause);
+    pause = std::min(pause * 2, std::chrono::milliseconds(2000));
+  }
+}
 
 /// What the worker knows of its run between heartbeats.
 struct Tracker {
@@ -85,6 +119,7 @@ WorkerPool::~WorkerPool() { shutdown(); }
 void WorkerPool::start() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!threads_.empty() || stopping_) return;
+  started_ = true;
   for (int i = 0; i < options_.workers; ++i) {
     alive_.fetch_add(1);  // counted before the thread runs, so /health never flickers at start
     threads_.emplace_back([this, i] { loop(i); });
@@ -117,9 +152,23 @@ void WorkerPool::shutdown() {
   for (auto& t : threads) t.join();
 }
 
+bool WorkerPool::reserve_claim() {
+  if (options_.max_jobs <= 0) return true;
+  if (claims_.fetch_add(1) < options_.max_jobs) return true;
+  claims_.fetch_sub(1);
+  return false;
+}
+
 void WorkerPool::loop(int index) {
   const std::string worker = options_.node + "/w" + std::to_string(index);
   auto last_reap = Clock::now() - std::chrono::milliseconds(options_.reap_every_ms);
+  bool store_down = false;  // log the store's outages once, not at every poll
+  Millis backoff_ms = 0;
+  auto store_failed = [&](const std::string& what, const std::exception& e) {
+    if (!store_down) log_line("worker", worker + " " + what + ": " + e.what() + " (retrying)");
+    store_down = true;
+    backoff_ms = std::min<Millis>(5000, std::max<Millis>(options_.idle_poll_ms, backoff_ms * 2));
+  };
   try {
     for (;;) {
       std::uint64_t seen;
@@ -134,24 +183,30 @@ void WorkerPool::loop(int index) {
           if (int n = store_.requeue_expired())
             log_line("worker", std::to_string(n) + " job(s) with expired leases re-queued");
         } catch (const std::exception& e) {
-          log_line("worker", std::string("lease reaper: ") + e.what());
+          store_failed("lease reaper", e);
         }
       }
+      if (!reserve_claim()) break;  // max_jobs reached
       std::optional<JobRecord> job;
+      const auto claimed_at = Clock::now();
       try {
         job = store_.claim(ClaimRequest{worker, options_.lease_ms, options_.processes});
+        if (store_down) log_line("worker", worker + ": the job store answers again");
+        store_down = false;
+        backoff_ms = 0;
       } catch (const std::exception& e) {
-        log_line("worker", worker + " cannot claim: " + e.what());
+        store_failed("cannot claim", e);
       }
       if (job) {
         busy_.fetch_add(1);
-        run_job(worker, *job);
+        run_job(worker, *job, claimed_at);
         busy_.fetch_sub(1);
         continue;
       }
+      if (options_.max_jobs > 0) claims_.fetch_sub(1);
       std::unique_lock<std::mutex> lock(mutex_);
-      cv_.wait_for(lock, std::chrono::milliseconds(options_.idle_poll_ms),
-                   [&] { return stopping_ || wakeups_ != seen; });
+      cv_.wait_for(lock, std::chrono::milliseconds(store_down ? backoff_ms : options_.idle_poll_ms),
+                   [&] { return stopping_ || (!store_down && wakeups_ != seen); });
     }
   } catch (const std::exception& e) {
     log_line("worker", worker + " died: " + e.what());
@@ -159,7 +214,8 @@ void WorkerPool::loop(int index) {
   alive_.fetch_sub(1);
 }
 
-void WorkerPool::run_job(const std::string& worker, const JobRecord& job) {
+void WorkerPool::run_job(const std::string& worker, const JobRecord& job,
+                         Clock::time_point claimed_at) {
   const std::string& id = job.id;
   const Lease lease = lease_of(job);
   const bool resume = job.attempts > 1;
@@ -173,17 +229,23 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job) {
   const auto t0 = Clock::now();
   const double prior_wall = job.wall_seconds;
   auto total_wall = [&] { return prior_wall + seconds_since(t0); };
+  // The lease runs at least lease_ms from the last renewal that the store confirmed (measured
+  // from when it was sent). Past 3/4 of it the run stops; past all of it, it may be another's.
+  const auto lease_length = std::chrono::milliseconds(options_.lease_ms);
+  Clock::time_point renewed_at = claimed_at;
+  auto lease_end = [&] { return renewed_at + lease_length; };
+  auto fence_time = [&] { return renewed_at + lease_length * 3 / 4; };
 
   auto finish = [&](Outcome o, const std::string& what) {
     o.wall_seconds = total_wall();
-    try {
-      if (store_.finish(lease, o))
-        log_line("job", id + " " + to_string(o.status) + " " + what);
-      else
-        log_line("job", id + " finished by " + worker + " after its lease was lost: " + what);
-    } catch (const std::exception& e) {
-      log_line("job", id + " cannot record the end of the run (" + what + "): " + e.what());
-    }
+    bool held = false;
+    if (!until_answered([&] { held = store_.finish(lease, o); }, lease_end(),
+                        id + " cannot record the end of the run (" + what + ")"))
+      log_line("job", id + " left for the lease reaper: it resumes from its checkpoint elsewhere");
+    else if (held)
+      log_line("job", id + " " + to_string(o.status) + " " + what);
+    else
+      log_line("job", id + " finished by " + worker + " after its lease was lost: " + what);
   };
 
   Tracker tracker;
@@ -201,12 +263,17 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job) {
       tracker.latest = p;
       tracker.have = true;
     };
+    bool heartbeat_failing = false;
     hooks.should_stop = [&]() -> bool {
+      if (Clock::now() > lease_end())
+        throw LeaseLost{"not renewed for the lease's whole length"};
       if (reason != StopReason::None) return true;
       if (stop_runs_.load()) reason = StopReason::Shutdown;
       if (cancel_flag->load()) reason = StopReason::Cancel;
       if (options_.max_wall_seconds > 0 && total_wall() > options_.max_wall_seconds)
         reason = StopReason::Timeout;
+      if (reason == StopReason::None && Clock::now() > fence_time())
+        reason = StopReason::Unrenewable;
       if (reason == StopReason::None &&
           seconds_since(last_beat) * 1000 >= static_cast<double>(options_.heartbeat_ms)) {
         last_beat = Clock::now();
@@ -226,13 +293,23 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job) {
           }
         }
         u.wall_seconds = total_wall();
+        const auto sent = Clock::now();
+        LeaseState state;
         try {
-          const LeaseState state = store_.heartbeat(lease, options_.lease_ms, u);
-          if (!state.held) reason = StopReason::LeaseLost;
-          else if (state.cancel_requested) reason = StopReason::Cancel;
+          state = store_.heartbeat(lease, options_.lease_ms, u);
         } catch (const std::exception& e) {
-          log_line("job", id + " heartbeat failed: " + e.what());  // keep running; retry
+          if (!heartbeat_failing)
+            log_line("job", id + " heartbeat failed, the run goes on (it stops at a checkpoint if "
+                                 "the lease stays unrenewed for " +
+                                 seconds_text(options_.lease_ms * 3 / 4) + "): " + e.what());
+          heartbeat_failing = true;
+          return false;
         }
+        if (!state.held) throw LeaseLost{"the store says another worker holds it now"};
+        if (heartbeat_failing) log_line("job", id + " heartbeat renewed again");
+        heartbeat_failing = false;
+        renewed_at = sent;
+        if (state.cancel_requested) reason = StopReason::Cancel;
       }
       return reason != StopReason::None;
     };
@@ -240,6 +317,14 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job) {
     hooks.threads = options_.threads_per_job;
     hooks.resume = resume;
     result = runner_(config, artifacts_.job_dir(id), hooks);
+  } catch (const LeaseLost& lost) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      active_.erase(id);
+    }
+    log_line("job", id + " aborted by " + worker + ", lease lost (" + lost.why +
+                        "): nothing more written; it resumes elsewhere from its checkpoint");
+    return;
   } catch (const config::ConfigError& e) {
     result.status = RunStatus::Failed;
     result.failure_kind = FailureKind::Input;
@@ -299,18 +384,28 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job) {
       finish(o, "kind=timeout " + summary.str());
       return;
     }
-    case StopReason::Shutdown:
-      try {
-        if (store_.release(lease, "interrupted by server shutdown; resumes from its last "
-                                       "checkpoint", total_wall()))
-          log_line("job", id + " accepted (released at shutdown, resumable) " + summary.str());
-      } catch (const std::exception& e) {
-        log_line("job", id + " cannot release at shutdown: " + e.what());
-      }
+    case StopReason::Shutdown: {
+      bool held = false;
+      const auto deadline = std::min(lease_end(), Clock::now() + std::chrono::seconds(5));
+      if (until_answered([&] {
+            held = store_.release(lease, "interrupted by server shutdown; resumes from its last "
+                                         "checkpoint", total_wall());
+          }, deadline, id + " cannot release at shutdown") && held)
+        log_line("job", id + " accepted (released at shutdown, resumable) " + summary.str());
       return;
-    case StopReason::LeaseLost:
-      log_line("job", id + " stopped: lease lost (re-queued elsewhere) " + summary.str());
+    }
+    case StopReason::Unrenewable: {
+      bool held = false;
+      if (until_answered([&] {
+            held = store_.release(lease, "its worker lost the job store; resumes from its last "
+                                         "checkpoint", total_wall());
+          }, lease_end(), id + " cannot release") && held)
+        log_line("job", id + " released: the lease could not be renewed " + summary.str());
+      else
+        log_line("job", id + " stopped at a checkpoint, lease unrenewable: left for the lease "
+                             "reaper " + summary.str());
       return;
+    }
     case StopReason::None:
       o.status = JobStatus::Failed;
       o.failure_kind = "internal";

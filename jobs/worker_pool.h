@@ -2,6 +2,12 @@
 // run each with run_simulation in its artifact directory. While a job runs its worker renews
 // the lease and stores progress every `heartbeat_ms`, and stops the run (should_stop, polled
 // every step) on cancel, on the wall-time limit, on shutdown, or when the lease was lost.
+//
+// When the store cannot be reached the run goes on and the lease is renewed once it answers
+// again. A lease that could not be renewed for 3/4 of its length stops the run at a checkpoint
+// (the lease is still ours, so the checkpoint is safe to write) and leaves the job to the
+// reaper; a lease found lost, or not renewed for its whole length, aborts the run without
+// writing anything more, since another worker may already hold the job and its directory.
 #pragma once
 
 #include "core/run/run_driver.h"
@@ -9,6 +15,7 @@
 #include "jobs/job_store.h"
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <functional>
 #include <map>
@@ -38,6 +45,7 @@ struct WorkerOptions {
   Millis reap_every_ms = 10'000;  // requeue_expired
   std::string node = "local";     // prefix of worker names (host:pid:boot)
   std::vector<std::string> processes = {"sph-drop"};  // the process ids these workers run
+  long max_jobs = 0;              // claims in all; then the threads end (batch pilots). 0: no end
 };
 
 class WorkerPool {
@@ -60,11 +68,16 @@ class WorkerPool {
   int configured() const { return options_.workers; }
   int alive() const { return alive_.load(); }  // threads inside their loop
   int busy() const { return busy_.load(); }    // threads running a job
+  /// True once max_jobs claims were made and every thread has ended.
+  bool exhausted() const { return options_.max_jobs > 0 && started_ && alive_.load() == 0; }
   const WorkerOptions& options() const { return options_; }
 
  private:
   void loop(int index);
-  void run_job(const std::string& worker, const JobRecord& job);
+  /// `claimed_at`: when the claim was sent, a lower bound of the lease's start.
+  void run_job(const std::string& worker, const JobRecord& job,
+               std::chrono::steady_clock::time_point claimed_at);
+  bool reserve_claim();  // max_jobs: false when no claim is left
 
   JobStore& store_;
   const ArtifactStore& artifacts_;
@@ -80,6 +93,8 @@ class WorkerPool {
   std::map<std::string, std::shared_ptr<std::atomic<bool>>> active_;  // job id -> cancel flag
   std::vector<std::thread> threads_;
   std::atomic<int> alive_{0}, busy_{0};
+  std::atomic<long> claims_{0};  // claims made or being made (max_jobs)
+  std::atomic<bool> started_{false};
 };
 
 }  // namespace sphdrop::jobs

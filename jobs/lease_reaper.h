@@ -1,0 +1,32 @@
+// The lease reaper of a node without workers (an API-only node): every `every_ms` it re-queues
+// the running jobs whose lease has ended (their worker died), so that fail-over does not wait
+// for a worker node to do it. Every node runs one (a WorkerPool reaps from its first thread);
+// requeue_expired() is safe to run from many nodes at once.
+#pragma once
+
+#include "jobs/job_store.h"
+
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+namespace sphdrop::jobs {
+
+class LeaseReaper {
+ public:
+  LeaseReaper(JobStore& store, Millis every_ms);
+  ~LeaseReaper();  // stops and joins
+  LeaseReaper(const LeaseReaper&) = delete;
+  LeaseReaper& operator=(const LeaseReaper&) = delete;
+
+ private:
+  void loop();
+  JobStore& store_;
+  Millis every_ms_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stopping_ = false;
+  std::thread thread_;
+};
+
+}  // namespace sphdrop::jobs

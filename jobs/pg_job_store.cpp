@@ -812,10 +812,13 @@ std::string requeue_sql(const std::string& where, const std::string& how) {
 
 int PgJobStore::requeue_expired() {
   Lend c(*this);
-  return static_cast<int>(
+  const int n = static_cast<int>(
       c->exec(requeue_sql(" AND lease_until < now()", "expired"),
               Params().add("worker lost; re-queued to resume from its last checkpoint"))
           .i64(0, 0));
+  // idle workers on every node take the re-queued jobs now, not at their next poll
+  if (n > 0) c->exec("SELECT pg_notify($1, 'requeued')", Params().add(kChannel));
+  return n;
 }
 
 int PgJobStore::requeue_all_running(const std::string& message) {

@@ -8,7 +8,7 @@ packages=(
   catch2 libsqlite3-dev libfreetype-dev fonts-dejavu-core
   libpq-dev
   # tests: a real PostgreSQL server for the shared job store (initdb + pg_ctl in a temp dir)
-  postgresql-15 postgresql-client-15
+  postgresql-15 postgresql-client-15 python3-requests
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -6,3 +6,7 @@ target_link_libraries(bench_engine PRIVATE sphdrop_core)
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE sphdrop_render)
 # ---- end render benchmark ----
+
+# ---- job-store benchmark (issue 10): submit latency, claims/s; bench/scale-out.sh runs it ----
+add_executable(store_bench store_bench.cpp)
+target_link_libraries(store_bench PRIVATE sphdrop_jobs)

@@ -19,12 +19,12 @@ import json
 import os
 import shutil
 import signal
-import subprocess
-import sys
 import tempfile
 import time
 
 import requests
+
+from nodes import Cluster, check, fail, pg_cluster, wait_for
 
 LEASE_S = 4          # short, so that fail-over is quick here; production default is 30 s
 SHORT = {"initial": {"lattice": [8, 8]}, "time": {"steps": 300},
@@ -32,84 +32,6 @@ SHORT = {"initial": {"lattice": [8, 8]}, "time": {"steps": 300},
 LONG_STEPS = 16000
 LONG = {"initial": {"lattice": [12, 12]}, "time": {"steps": LONG_STEPS},
         "output": {"frames": False, "checkpoint_every": 250, "snapshot_every": 4000}}
-
-
-def fail(msg):
-    print("FAIL: " + msg, flush=True)
-    sys.exit(1)
-
-
-def check(cond, msg):
-    if not cond:
-        fail(msg)
-    print("ok: " + msg, flush=True)
-
-
-class Cluster:
-    def __init__(self, binary, root):
-        self.binary, self.root = binary, root
-        self.socket_dir = os.path.join(root, "pg")
-        pg_cluster("start", self.socket_dir)
-        self.procs = {}
-        self.db = "multinode"
-        self.psql("postgres", "CREATE DATABASE %s" % self.db)
-        self.url = "postgresql://sphdrop@/%s?host=%s" % (self.db, self.socket_dir)
-        self.shared = os.path.join(root, "shared")
-        os.makedirs(self.shared)
-
-    def psql(self, db, sql):
-        out = subprocess.run(["psql", "-X", "-q", "-At", "-h", self.socket_dir, "-U", "sphdrop",
-                              "-d", db, "-c", sql], capture_output=True, text=True, timeout=30)
-        if out.returncode != 0:
-            fail("psql: %s: %s" % (sql, out.stderr.strip()))
-        return [line.split("|") for line in out.stdout.splitlines() if line]
-
-    def sql(self, query):
-        return self.psql(self.db, query)
-
-    def view(self, name):
-        """A node's own --data path: a symbolic link to the shared directory."""
-        path = os.path.join(self.root, name)
-        os.symlink(self.shared, path)
-        return path
-
-    def start(self, name, args):
-        log = open(os.path.join(self.root, name + ".log"), "w")
-        self.procs[name] = (subprocess.Popen([self.binary] + args, stdout=log, stderr=subprocess.STDOUT), log)
-        return self.procs[name][0]
-
-    def log(self, name):
-        with open(os.path.join(self.root, name + ".log")) as f:
-            return f.read()
-
-    def stop_all(self):
-        for p, log in self.procs.values():
-            if p.poll() is None:
-                p.terminate()
-        for p, log in self.procs.values():
-            try:
-                p.wait(20)
-            except subprocess.TimeoutExpired:
-                p.kill()
-            log.close()
-        pg_cluster("stop", self.socket_dir)
-
-
-CLUSTER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "jobs", "pg_cluster.sh")
-
-
-def pg_cluster(command, directory):
-    subprocess.run(["bash", CLUSTER, command, directory], check=True, timeout=120)
-
-
-def wait_for(pred, seconds, what, step=0.05):
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        v = pred()
-        if v:
-            return v
-        time.sleep(step)
-    fail("timed out after %.0f s waiting for %s" % (seconds, what))
 
 
 def main():

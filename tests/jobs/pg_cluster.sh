@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A throwaway PostgreSQL 15 server for the tests: initdb in DIR/data, its unix socket in DIR,
 # no TCP listener, fsync off. As root (CI) the server runs as an unprivileged user ($PG_USER,
-# default nobody), since PostgreSQL refuses to run as root.
+# default nobody), since PostgreSQL refuses to run as root. PG_DURABLE=1 keeps fsync and
+# synchronous commits on (benchmarks of a production-like server).
 #   pg_cluster.sh start DIR    fresh cluster; writes the libpq connection string to DIR/conninfo
 #   pg_cluster.sh halt DIR     stops the server, keeps the data (connection-loss tests)
 #   pg_cluster.sh resume DIR   starts it again
@@ -16,9 +17,11 @@ as_owner() {
   if [ "$(id -u)" = 0 ]; then (cd "$dir" && runuser -u "$pg_user" -- "$@"); else (cd "$dir" && "$@"); fi
 }
 server_up() {
+  local durability="-c fsync=off -c synchronous_commit=off -c full_page_writes=off"
+  [ "${PG_DURABLE:-0}" = 1 ] && durability="-c fsync=on -c synchronous_commit=on"
   as_owner "$bin/pg_ctl" -D "$dir/data" -l "$dir/server.log" -w -t 60 \
-    -o "-k $dir -c listen_addresses='' -c fsync=off -c synchronous_commit=off \
-        -c full_page_writes=off -c max_connections=300 -c shared_buffers=32MB" start >/dev/null
+    -o "-k $dir -c listen_addresses='' $durability -c max_connections=300 -c shared_buffers=32MB" \
+    start >/dev/null
 }
 server_down() {
   if [ -f "$dir/data/postmaster.pid" ]; then

@@ -1,0 +1,158 @@
+#!/usr/bin/env python3
+"""Scale-out figures for docs/performance.md, on one machine with a real PostgreSQL 15:
+
+1. the queue: store_bench (1000 jobs, 4 concurrent workers: claims/s, duplicates, submit
+   latency p50/p99) on PostgreSQL with fsync on and off, and on SQLite for comparison;
+2. throughput of short jobs (2000 steps, 900 particles, default outputs) through one API-only
+   node and 1, 2, 3 `sphdrop worker` processes (1 thread each), against the same runs done
+   directly with `sphdrop run` one after the other (no queue);
+3. fail-over with the default lease (30 s): SIGKILL of the worker running a job, until the
+   job runs again on another worker.
+
+usage: bench/scale_out.py BUILD_DIR [--jobs 12] [--skip-failover] [--json FILE]
+Takes about 3 minutes on 2 cores. Wall-clock figures: run it on a quiet machine.
+"""
+import argparse
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import requests
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "app"))
+from nodes import Cluster, pg_cluster, wait_for  # noqa: E402
+
+SHORT_JOB = {"initial": {"lattice": [30, 30]}, "time": {"steps": 2000}}
+
+
+def queue_bench(build, c, root):
+    out = {}
+    for durable in (False, True):
+        pg_cluster("stop", c.socket_dir)
+        os.environ["PG_DURABLE"] = "1" if durable else "0"
+        pg_cluster("start", c.socket_dir)
+        url = c.fresh_database("queue")
+        r = subprocess.run([os.path.join(build, "bench", "store_bench"), "--store", url,
+                            "--jobs", "1000", "--workers", "4"], capture_output=True, text=True)
+        print(r.stdout, r.stderr, flush=True)
+        out["postgresql_fsync_" + ("on" if durable else "off")] = json.loads(r.stdout)
+    os.environ["PG_DURABLE"] = "0"
+    db = os.path.join(root, "queue.db")
+    r = subprocess.run([os.path.join(build, "bench", "store_bench"), "--store", "sqlite:" + db,
+                        "--jobs", "1000", "--workers", "4"], capture_output=True, text=True)
+    print(r.stdout, r.stderr, flush=True)
+    out["sqlite"] = json.loads(r.stdout)
+    return out
+
+
+def start_api(c, name, extra=()):
+    port_file = os.path.join(c.root, name + ".port")
+    c.start(name, ["serve", "--store", c.url, "--workers", "0", "--data", c.view(name),
+                   "--port", "0", "--port-file", port_file] + list(extra))
+    wait_for(lambda: os.path.exists(port_file), 30, "the API node")
+    return "http://127.0.0.1:%s" % open(port_file).read().strip()
+
+
+def stop(c, names):
+    for n in names:
+        p, log = c.procs.pop(n)
+        p.terminate()
+        p.wait(30)
+        log.close()
+
+
+def throughput(build, c, n_workers, n_jobs):
+    c.fresh_database("throughput%d" % n_workers)
+    api = start_api(c, "api%d" % n_workers)
+    names = []
+    for i in range(n_workers):
+        names.append("tw%d_%d" % (n_workers, i))
+        c.start(names[-1], ["worker", "--store", c.url, "--data", c.view(names[-1]), "--threads", "1"])
+    time.sleep(1)
+    s = requests.Session()
+    t0 = time.monotonic()
+    ids = [s.post(api + "/processes/sph-drop/execution", json={"inputs": SHORT_JOB}, timeout=30).json()["jobID"]
+           for _ in range(n_jobs)]
+    wait_for(lambda: all(s.get(api + "/jobs/" + j, timeout=30).json()["status"] == "successful" for j in ids),
+             1800, "the jobs", step=0.25)
+    wall = time.monotonic() - t0
+    stop(c, names + ["api%d" % n_workers])
+    return {"workers": n_workers, "jobs": n_jobs, "seconds": round(wall, 1),
+            "jobs_per_min": round(60 * n_jobs / wall, 1)}
+
+
+def direct(build, root, n_jobs):
+    cfg = os.path.join(root, "short.json")
+    with open(cfg, "w") as f:
+        json.dump(SHORT_JOB, f)
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    t0 = time.monotonic()
+    for i in range(n_jobs):
+        subprocess.run([os.path.join(build, "app", "sphdrop"), "run", cfg, "--out",
+                        os.path.join(root, "direct%d" % i), "--quiet"], check=True, env=env)
+    wall = time.monotonic() - t0
+    return {"workers": "sphdrop run, one after the other", "jobs": n_jobs, "seconds": round(wall, 1),
+            "jobs_per_min": round(60 * n_jobs / wall, 1)}
+
+
+def failover(c):
+    c.fresh_database("failover")
+    api = start_api(c, "fapi")
+    names = ["fw0", "fw1"]
+    for n in names:
+        c.start(n, ["worker", "--store", c.url, "--data", c.view(n), "--threads", "1"])
+    s = requests.Session()
+    job = s.post(api + "/processes/sph-drop/execution",
+                 json={"inputs": {"initial": {"lattice": [30, 30]}, "time": {"steps": 200000},
+                                  "output": {"frames": False}}}, timeout=30).json()["jobID"]
+    wait_for(lambda: s.get(api + "/jobs/" + job).json()["status"] == "running", 60, "the job to run")
+    time.sleep(3)
+    pid = int(c.sql("SELECT worker FROM jobs WHERE id = '%s'" % job)[0][0].split(":")[1])
+    os.kill(pid, signal.SIGKILL)
+    t_kill = time.monotonic()
+    wait_for(lambda: s.get(api + "/jobs/" + job).json().get("attempts", 0) >= 2, 120,
+             "the job to run again", step=0.1)
+    seconds = time.monotonic() - t_kill
+    s.delete(api + "/jobs/" + job)
+    return {"lease_seconds": 30, "reap_every_seconds": 5, "seconds": round(seconds, 1)}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("build")
+    ap.add_argument("--jobs", type=int, default=12)
+    ap.add_argument("--skip-failover", action="store_true")
+    ap.add_argument("--json")
+    args = ap.parse_args()
+    build = os.path.abspath(args.build)
+    root = tempfile.mkdtemp(prefix="sphdrop-scale-")
+    os.chmod(root, 0o755)
+    c = None
+    report = {"load_average_at_start": os.getloadavg()}
+    try:
+        c = Cluster(os.path.join(build, "app", "sphdrop"), root)
+        report["queue"] = queue_bench(build, c, root)
+        report["throughput"] = [direct(build, root, args.jobs)]
+        for n in (1, 2, 3):
+            report["throughput"].append(throughput(build, c, n, args.jobs))
+            print(report["throughput"][-1], flush=True)
+        if not args.skip_failover:
+            report["failover"] = failover(c)
+        report["load_average_at_end"] = os.getloadavg()
+        print(json.dumps(report, indent=1))
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(report, f, indent=1)
+    finally:
+        if c:
+            c.stop_all()
+        shutil.rmtree(root, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()

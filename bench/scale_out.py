@@ -5,7 +5,9 @@
    latency p50/p99) on PostgreSQL with fsync on and off, and on SQLite for comparison;
 2. throughput of short jobs (2000 steps, 900 particles, default outputs) through one API-only
    node and 1, 2, 3 `sphdrop worker` processes (1 thread each), against the same runs done
-   directly with `sphdrop run` one after the other (no queue);
+   directly with `sphdrop run` one after the other (no queue); with the CPU time of every
+   process per job (workers, API node, PostgreSQL server), which a loaded machine disturbs far
+   less than wall time;
 3. fail-over with the default lease (30 s): SIGKILL of the worker running a job, until the
    job runs again on another worker.
 
@@ -15,6 +17,7 @@ Takes about 3 minutes on 2 cores. Wall-clock figures: run it on a quiet machine.
 import argparse
 import json
 import os
+import resource
 import shutil
 import signal
 import subprocess
@@ -59,11 +62,38 @@ def start_api(c, name, extra=()):
 
 
 def stop(c, names):
+    """Stops the nodes; returns their CPU seconds (user + system) by name."""
+    cpu = {}
     for n in names:
         p, log = c.procs.pop(n)
         p.terminate()
-        p.wait(30)
+        _, status, usage = os.wait4(p.pid, 0)
+        p.returncode = os.waitstatus_to_exitcode(status)
+        cpu[n] = usage.ru_utime + usage.ru_stime
         log.close()
+    return cpu
+
+
+def postgres_cpu(c):
+    """CPU seconds of the PostgreSQL server so far: the postmaster, its exited children (backends
+    of closed connections) and its live ones (background processes)."""
+    tick = os.sysconf("SC_CLK_TCK")
+    with open(os.path.join(c.socket_dir, "data", "postmaster.pid")) as f:
+        master = int(f.readline())
+
+    def stat(pid):
+        with open("/proc/%d/stat" % pid) as f:
+            return f.read().rsplit(")", 1)[1].split()
+    fields = stat(master)
+    total = sum(int(x) for x in fields[11:15])  # utime stime cutime cstime
+    for pid in (int(d) for d in os.listdir("/proc") if d.isdigit()):
+        try:
+            f = stat(pid)
+        except OSError:
+            continue
+        if int(f[1]) == master:
+            total += int(f[11]) + int(f[12])
+    return total / tick
 
 
 def throughput(build, c, n_workers, n_jobs):
@@ -75,15 +105,23 @@ def throughput(build, c, n_workers, n_jobs):
         c.start(names[-1], ["worker", "--store", c.url, "--data", c.view(names[-1]), "--threads", "1"])
     time.sleep(1)
     s = requests.Session()
+    pg0 = postgres_cpu(c)
     t0 = time.monotonic()
     ids = [s.post(api + "/processes/sph-drop/execution", json={"inputs": SHORT_JOB}, timeout=30).json()["jobID"]
            for _ in range(n_jobs)]
     wait_for(lambda: all(s.get(api + "/jobs/" + j, timeout=30).json()["status"] == "successful" for j in ids),
              1800, "the jobs", step=0.25)
     wall = time.monotonic() - t0
-    stop(c, names + ["api%d" % n_workers])
+    cpu = stop(c, names + ["api%d" % n_workers])
+    time.sleep(0.5)  # the backends of the closed connections are reaped
+    pg = postgres_cpu(c) - pg0
+    workers = sum(cpu[n] for n in names)
+    per_job = lambda x: round(x / n_jobs, 3)
     return {"workers": n_workers, "jobs": n_jobs, "seconds": round(wall, 1),
-            "jobs_per_min": round(60 * n_jobs / wall, 1)}
+            "jobs_per_min": round(60 * n_jobs / wall, 1),
+            "cpu_s_per_job": {"workers": per_job(workers), "api": per_job(cpu["api%d" % n_workers]),
+                              "postgres": per_job(pg),
+                              "total": per_job(workers + cpu["api%d" % n_workers] + pg)}}
 
 
 def direct(build, root, n_jobs):
@@ -91,13 +129,17 @@ def direct(build, root, n_jobs):
     with open(cfg, "w") as f:
         json.dump(SHORT_JOB, f)
     env = dict(os.environ, OMP_NUM_THREADS="1")
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
     for i in range(n_jobs):
         subprocess.run([os.path.join(build, "app", "sphdrop"), "run", cfg, "--out",
                         os.path.join(root, "direct%d" % i), "--quiet"], check=True, env=env)
     wall = time.monotonic() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
     return {"workers": "sphdrop run, one after the other", "jobs": n_jobs, "seconds": round(wall, 1),
-            "jobs_per_min": round(60 * n_jobs / wall, 1)}
+            "jobs_per_min": round(60 * n_jobs / wall, 1),
+            "cpu_s_per_job": {"total": round(cpu / n_jobs, 3)}}
 
 
 def failover(c):

@@ -1,5 +1,6 @@
 #include "jobs/pg_job_store.h"
 
+#include "jobs/job_row.h"
 #include "jobs/log.h"
 #include "jobs/pg_connection.h"
 
@@ -119,43 +120,18 @@ std::string columns(const std::string& t = "") {
          ms(p + "lease_until") + ", " + p + "owner, " + p + "sweep_id";
 }
 
-json parse_json_column(const std::string& text) {
-  if (text.empty()) return nullptr;
-  return json::parse(text, nullptr, /*allow_exceptions=*/false);
-}
+/// Row `row` of a result, read by column (read_job_row).
+struct RowOf {
+  const Result& r;
+  int row;
+  bool is_null(int c) const { return r.is_null(row, c); }
+  std::string text(int c) const { return r.text(row, c); }
+  std::int64_t i64(int c) const { return r.i64(row, c); }
+  double real(int c) const { return r.real(row, c); }
+  bool flag(int c) const { return r.boolean(row, c); }
+};
 
-JobRecord read_row(const Result& s, int row) {
-  JobRecord r;
-  r.seq = s.i64(row, 0);
-  r.id = s.text(row, 1);
-  r.process_id = s.text(row, 2);
-  r.status = parse_status(s.text(row, 3)).value_or(JobStatus::Failed);
-  r.message = s.text(row, 4);
-  r.request = parse_json_column(s.text(row, 5));
-  r.config = parse_json_column(s.text(row, 6));
-  r.tags = parse_json_column(s.text(row, 7));
-  if (!r.tags.is_object()) r.tags = json::object();
-  r.parent_id = s.opt_text(row, 8);
-  r.particles = static_cast<long>(s.i64(row, 9));
-  r.steps = static_cast<long>(s.i64(row, 10));
-  r.created = s.i64(row, 11);
-  r.updated = s.i64(row, 12);
-  r.started = s.opt_i64(row, 13);
-  r.finished = s.opt_i64(row, 14);
-  r.progress = static_cast<int>(s.i64(row, 15));
-  if (!s.is_null(row, 16)) r.sim = parse_json_column(s.text(row, 16));
-  if (!s.is_null(row, 17)) r.eta_seconds = s.real(row, 17);
-  r.wall_seconds = s.real(row, 18);
-  r.failure_kind = s.opt_text(row, 19);
-  r.failure_reason = s.opt_text(row, 20);
-  r.cancel_requested = s.boolean(row, 21);
-  r.attempts = static_cast<int>(s.i64(row, 22));
-  r.worker = s.opt_text(row, 23);
-  r.lease_until = s.opt_i64(row, 24);
-  r.owner = s.text(row, 25);
-  r.sweep_id = s.opt_text(row, 26);
-  return r;
-}
+JobRecord read_row(const Result& s, int row) { return read_job_row(RowOf{s, row}); }
 
 std::optional<JobRecord> first_row(const Result& r) {
   if (r.rows() == 0) return std::nullopt;

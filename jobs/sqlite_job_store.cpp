@@ -1,5 +1,7 @@
 #include "jobs/sqlite_job_store.h"
 
+#include "jobs/job_row.h"
+
 #include <sqlite3.h>
 
 #include <algorithm>
@@ -161,6 +163,7 @@ class Stmt {
     if (is_null(c)) return std::nullopt;
     return text(c);
   }
+  bool flag(int c) const { return i64(c) != 0; }
   std::optional<std::int64_t> opt_i64(int c) const {
     if (is_null(c)) return std::nullopt;
     return i64(c);
@@ -197,43 +200,7 @@ class Transaction {
   bool done_ = false;
 };
 
-json parse_json_column(const std::string& text) {
-  if (text.empty()) return nullptr;
-  return json::parse(text, nullptr, /*allow_exceptions=*/false);
-}
-
-JobRecord read_row(const Stmt& s) {
-  JobRecord r;
-  r.seq = s.i64(0);
-  r.id = s.text(1);
-  r.process_id = s.text(2);
-  r.status = parse_status(s.text(3)).value_or(JobStatus::Failed);
-  r.message = s.text(4);
-  r.request = parse_json_column(s.text(5));
-  r.config = parse_json_column(s.text(6));
-  r.tags = parse_json_column(s.text(7));
-  if (!r.tags.is_object()) r.tags = json::object();
-  r.parent_id = s.opt_text(8);
-  r.particles = static_cast<long>(s.i64(9));
-  r.steps = static_cast<long>(s.i64(10));
-  r.created = s.i64(11);
-  r.updated = s.i64(12);
-  r.started = s.opt_i64(13);
-  r.finished = s.opt_i64(14);
-  r.progress = static_cast<int>(s.i64(15));
-  if (!s.is_null(16)) r.sim = parse_json_column(s.text(16));
-  if (!s.is_null(17)) r.eta_seconds = s.real(17);
-  r.wall_seconds = s.real(18);
-  r.failure_kind = s.opt_text(19);
-  r.failure_reason = s.opt_text(20);
-  r.cancel_requested = s.i64(21) != 0;
-  r.attempts = static_cast<int>(s.i64(22));
-  r.worker = s.opt_text(23);
-  r.lease_until = s.opt_i64(24);
-  r.owner = s.text(25);
-  r.sweep_id = s.opt_text(26);
-  return r;
-}
+JobRecord read_row(const Stmt& s) { return read_job_row(s); }
 
 sqlite3* open_connection(const std::filesystem::path& file, bool read_only) {
   sqlite3* db = nullptr;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # CI check of deploy/compose.yaml with podman-compose (Debian's): PostgreSQL, one API node, two
-# worker containers (--scale worker=2) on the shared jobs volume, nginx in front; every health
+# worker containers (SPHDROP_WORKERS=2) on the shared jobs volume, nginx in front; every health
 # check run; a real job submitted through nginx to the API node, run by a worker container,
 # its output downloaded back through the API node (the shared volume). Reuses the sphdrop image
 # and the podman storage that container-smoke.sh left behind with SMOKE_KEEP=1 (same SMOKE_WORK,
@@ -58,9 +58,10 @@ log "stand-in images built in $(( $(date +%s) - t )) s"
 
 export SPHDROP_IMAGE=$TAG SPHDROP_POSTGRES_IMAGE=localhost/sphdrop-postgres:ci \
        SPHDROP_NGINX_IMAGE=localhost/sphdrop-nginx:ci SPHDROP_PORT=$PORT \
-       SPHDROP_DB_PASSWORD=ci-$RANDOM$RANDOM
+       SPHDROP_DB_PASSWORD=ci-$RANDOM$RANDOM SPHDROP_WORKERS=2
 t=$(date +%s)
-"${PC[@]}" up -d --no-build --scale worker=2 >"$WORK/compose-up.log" 2>&1 \
+# podman-compose 1.0.3 takes the worker count from deploy.replicas (it ignores --scale)
+"${PC[@]}" up -d --no-build >"$WORK/compose-up.log" 2>&1 \
   || { tail -30 "$WORK/compose-up.log" >&2; exit 1; }
 names=$("${P[@]}" ps --format '{{.Names}}' | grep "^${PROJECT}_" | sort)
 log "up in $(( $(date +%s) - t )) s: $(echo $names)"
@@ -75,8 +76,9 @@ done
 health=$(curl -fsS --max-time 5 "$url/health") || { log "no /health through nginx"; exit 1; }
 log "health through nginx: $health"
 
-# every container's own health check (podman runs them on demand here: no systemd timers)
-for c in $names; do
+# every health check of the compose file (podman runs them on demand here: no systemd timers);
+# the proxy has none: the requests through it are its check
+for c in $(grep -v _proxy_ <<<"$names"); do
   ok=0
   for _ in $(seq 1 20); do
     if "${P[@]}" healthcheck run "$c" >/dev/null 2>&1; then ok=1; break; fi
@@ -84,7 +86,7 @@ for c in $names; do
   done
   [ $ok = 1 ] || { log "health check of $c fails"; exit 1; }
 done
-log "health checks pass: postgres, api, 2 workers, proxy"
+log "health checks pass: postgres, api, 2 workers"
 
 body='{"inputs": {"initial": {"lattice": [10, 10]}, "time": {"steps": 400},
        "output": {"energy_every": 50, "snapshot_every": 200, "frame_every": 200}}}'
@@ -100,20 +102,22 @@ done
 [ "$status" = successful ] || { log "job ended $status"; curl -sS "$url/jobs/$job" >&2; exit 1; }
 ran_on=""
 for c in $names; do
-  case $c in *_worker_*) "${P[@]}" logs "$c" 2>&1 | grep -q "job $job successful" && ran_on=$c ;; esac
+  # (logs read whole first: with pipefail, grep -q closing the pipe early would fail it)
+  case $c in *_worker_*) logs=$("${P[@]}" logs "$c" 2>&1); grep -q "job $job successful" <<<"$logs" && ran_on=$c ;; esac
 done
 [ -n "$ran_on" ] || { log "no worker container logged job $job"; exit 1; }
 rows=$(curl -fsS "$url/jobs/$job/outputs/energy.csv" | wc -l)
 [ "$rows" -gt 5 ] || { log "energy.csv from the API node has $rows lines"; exit 1; }
-"${P[@]}" logs "${PROJECT}_api_1" 2>&1 | grep -q "store=postgresql://sphdrop@postgres" \
-  || { log "the API node does not use PostgreSQL"; exit 1; }
+logs=$("${P[@]}" logs "${PROJECT}_api_1" 2>&1)
+grep -q "store=postgresql://sphdrop@postgres" <<<"$logs" || { log "the API node does not use PostgreSQL"; exit 1; }
 log "job $job successful, run by $ran_on; energy.csv ($rows lines) served by the API node from the shared volume"
 
 t=$(date +%s)
 "${PC[@]}" stop >/dev/null 2>&1
 for c in $names; do
   case $c in *_worker_*)
-    "${P[@]}" logs "$c" 2>&1 | grep -q "worker stopped" || { log "$c did not drain on SIGTERM"; exit 1; } ;;
+    logs=$("${P[@]}" logs "$c" 2>&1)
+    grep -q "worker stopped" <<<"$logs" || { log "$c did not drain on SIGTERM"; exit 1; } ;;
   esac
 done
 log "stopped in $(( $(date +%s) - t )) s; workers drained"

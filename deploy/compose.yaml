@@ -3,7 +3,8 @@
 # worker), every node mounts the job directories from one shared volume, nginx in front.
 #
 #   export SPHDROP_DB_PASSWORD=...            (PostgreSQL's password; never in a command line)
-#   podman-compose -f deploy/compose.yaml up -d --scale worker=3      (or: docker compose ...)
+#   docker compose -f deploy/compose.yaml up -d --scale worker=3
+#   SPHDROP_WORKERS=3 podman-compose -f deploy/compose.yaml up -d     (1.0.3 ignores --scale)
 #   curl http://127.0.0.1:8080/health
 #
 # Images: sphdrop from the repository's Dockerfile (SPHDROP_IMAGE); PostgreSQL 15 and nginx
@@ -54,7 +55,9 @@ services:
 
   worker:
     image: ${SPHDROP_IMAGE:-localhost/sphdrop:latest}
-    # one simulation per container with all its cores; scale with --scale worker=N
+    # one simulation per container with all its cores; --scale worker=N, or SPHDROP_WORKERS
+    deploy:
+      replicas: ${SPHDROP_WORKERS:-1}
     command: ["worker", "--data", "/data", "--health-file", "/tmp/worker-health.json",
               "--store-wait", "120"]
     environment: *sphdrop-env
@@ -63,7 +66,8 @@ services:
     depends_on:
       - postgres
     healthcheck:  # the health file is rewritten every 5 s while the store answers
-      test: ["CMD-SHELL", "find /tmp/worker-health.json -mmin -1 | grep -q ."]
+      # (a string: a shell command; podman-compose 1.0.3 loses a list's "CMD-SHELL" on replicas)
+      test: find /tmp/worker-health.json -mmin -1 | grep -q .
       interval: 15s
       timeout: 5s
       retries: 3

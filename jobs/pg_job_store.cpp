@@ -218,7 +218,8 @@ std::unique_ptr<pg::Connection> PgJobStore::borrow() {
     if (dynamic_cast<const pg::PgError*>(&e)) {
       backoff_ = std::min(options_.max_backoff, std::max(std::chrono::milliseconds(100), backoff_ * 2));
       next_connect_ = Clock::now() + backoff_;
-      if (!reported_down_)
+      // (before the store is open, whoever opens it reports; see open_store)
+      if (!reported_down_ && opened_)
         log_line("store", std::string(e.what()) + "; retrying with back-off up to " +
                               std::to_string(options_.max_backoff.count()) + " ms");
       reported_down_ = true;
@@ -311,6 +312,7 @@ PgJobStore::PgJobStore(std::string conninfo, PgStoreOptions options)
     }
     return 0;
   });
+  opened_ = true;
 }
 
 PgJobStore::~PgJobStore() {

@@ -95,6 +95,7 @@ class PgJobStore final : public JobStore {
   std::chrono::steady_clock::time_point next_connect_{};
   std::chrono::milliseconds backoff_{0};
   bool reported_down_ = false;
+  bool opened_ = false;  // the schema is in place; from now on outages are logged here
 
   std::mutex listener_mutex_;
   std::function<void()> listener_;

@@ -20,4 +20,9 @@ SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
+# the tests start their own PostgreSQL servers: no system cluster (port 5432) is wanted
+if [[ " ${missing[*]} " == *" postgresql-15 "* ]]; then
+  $SUDO apt-get install -y -qq --no-install-recommends postgresql-common >/dev/null
+  $SUDO sed -ri 's/^#?\s*(create_main_cluster)\s*=.*$/\1 = false/' /etc/postgresql-common/createcluster.conf
+fi
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -11,7 +11,7 @@
 3. fail-over with the default lease (30 s): SIGKILL of the worker running a job, until the
    job runs again on another worker.
 
-usage: bench/scale_out.py BUILD_DIR [--jobs 12] [--skip-failover] [--json FILE]
+usage: bench/scale_out.py BUILD_DIR [--jobs 12] [--skip-queue] [--skip-failover] [--json FILE]
 Takes about 3 minutes on 2 cores. Wall-clock figures: run it on a quiet machine.
 """
 import argparse
@@ -109,8 +109,11 @@ def throughput(build, c, n_workers, n_jobs):
     t0 = time.monotonic()
     ids = [s.post(api + "/processes/sph-drop/execution", json={"inputs": SHORT_JOB}, timeout=30).json()["jobID"]
            for _ in range(n_jobs)]
-    wait_for(lambda: all(s.get(api + "/jobs/" + j, timeout=30).json()["status"] == "successful" for j in ids),
-             1800, "the jobs", step=0.25)
+    # one listing per half second (a client polling each job would cost the API and the
+    # database more than the queue itself does)
+    done = lambda: sum(j["status"] == "successful" for j in
+                       s.get(api + "/jobs?limit=100", timeout=30).json()["jobs"]) == n_jobs
+    wait_for(done, 1800, "the jobs", step=0.5)
     wall = time.monotonic() - t0
     cpu = stop(c, names + ["api%d" % n_workers])
     time.sleep(0.5)  # the backends of the closed connections are reaped
@@ -169,6 +172,7 @@ def main():
     ap.add_argument("build")
     ap.add_argument("--jobs", type=int, default=12)
     ap.add_argument("--skip-failover", action="store_true")
+    ap.add_argument("--skip-queue", action="store_true")
     ap.add_argument("--json")
     args = ap.parse_args()
     build = os.path.abspath(args.build)
@@ -178,7 +182,8 @@ def main():
     report = {"load_average_at_start": os.getloadavg()}
     try:
         c = Cluster(os.path.join(build, "app", "sphdrop"), root)
-        report["queue"] = queue_bench(build, c, root)
+        if not args.skip_queue:
+            report["queue"] = queue_bench(build, c, root)
         report["throughput"] = [direct(build, root, args.jobs)]
         for n in (1, 2, 3):
             report["throughput"].append(throughput(build, c, n, args.jobs))

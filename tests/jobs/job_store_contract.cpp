@@ -469,6 +469,7 @@ TEMPLATE_TEST_CASE("concurrent workers in two processes never claim the same job
   for (int i = 0; i < n; ++i) REQUIRE(first->submit(make_job(hex_id(i + 1)), kNoLimits).job);
   std::mutex m;
   std::vector<std::string> claimed;
+  std::atomic<int> lost_finishes{0};  // checked after the join (Catch2 asserts on one thread)
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
     threads.emplace_back([&, t] {
@@ -479,7 +480,7 @@ TEMPLATE_TEST_CASE("concurrent workers in two processes never claim the same job
           std::lock_guard<std::mutex> lock(m);
           claimed.push_back(j->id);
         }
-        REQUIRE(store.finish(lease_of(*j), ending(JobStatus::Successful)));
+        if (!store.finish(lease_of(*j), ending(JobStatus::Successful))) ++lost_finishes;
       }
     });
   // readers poll at the same time
@@ -490,6 +491,7 @@ TEMPLATE_TEST_CASE("concurrent workers in two processes never claim the same job
   for (auto& t : threads) t.join();
   stop = true;
   reader.join();
+  CHECK(lost_finishes == 0);
   REQUIRE(claimed.size() == static_cast<size_t>(n));
   CHECK(std::set<std::string>(claimed.begin(), claimed.end()).size() == static_cast<size_t>(n));
   CHECK(first->count(CountQuery{}).successful == n);

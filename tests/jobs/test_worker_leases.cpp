@@ -154,11 +154,11 @@ TEST_CASE("a store outage shorter than 3/4 of the lease is ridden out: one attem
           "[pool][lease]") {
   Rig rig;
   rig.script.steps = 600;
-  rig.start(800);
+  rig.start(2000);  // margins for a loaded machine: the outage is 250 ms, the fence 1.5 s
   const auto id = rig.submit("00000000000000a1");
   REQUIRE(eventually([&] { return rig.script.step >= 50; }, 5));
   rig.store.down = true;
-  std::this_thread::sleep_for(std::chrono::milliseconds(250));  // well inside 600 ms
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));  // well inside 1.5 s
   rig.store.down = false;
   REQUIRE(eventually([&] { return rig.job(id).status == JobStatus::Successful; }, 10));
   CHECK(rig.store.failed_calls > 0);  // heartbeats did fail meanwhile
@@ -171,14 +171,14 @@ TEST_CASE("an unrenewable lease stops the run at a checkpoint; the job resumes a
           "[pool][lease]") {
   Rig rig;
   rig.script.steps = 100000;
-  rig.start(400);
+  rig.start(1000);
   const auto id = rig.submit("00000000000000b1");
   REQUIRE(eventually([&] { return rig.script.step >= 20; }, 5));
   rig.store.down = true;
   const auto t0 = Clock::now();
   REQUIRE(eventually([&] { return rig.script.stopped == 1; }, 5));  // stop-time checkpoint
   const double stopped_after = std::chrono::duration<double>(Clock::now() - t0).count();
-  CHECK(stopped_after < 0.4);  // before the lease could end
+  CHECK(stopped_after < 1.0);  // before the lease could end
   REQUIRE(eventually([&] { return rig.pool->busy() == 0; }, 5));  // gave up releasing it
   CHECK(rig.job(id).status == JobStatus::Running);  // not released: the store was away
   rig.script.steps = 50;
@@ -198,9 +198,11 @@ TEST_CASE("a lease found lost aborts the run without its stop-time writes", "[po
   rig.start(60'000);
   const auto id = rig.submit("00000000000000c1");
   REQUIRE(eventually([&] { return rig.script.step >= 20; }, 5));
-  // meanwhile the job was re-queued and another worker holds it (as after a long partition)
+  // during a partition the job is re-queued and another worker takes it
+  rig.store.heartbeats_down = true;
   REQUIRE(rig.real.requeue_all_running("taken over") == 1);
   REQUIRE(rig.real.claim(ClaimRequest{"intruder", 60'000, {}}));
+  rig.store.heartbeats_down = false;  // the next heartbeat learns it
   REQUIRE(eventually([&] { return rig.pool->busy() == 0; }, 5));
   CHECK(rig.script.stopped == 0);    // no checkpoint written into the intruder's directory
   CHECK(rig.script.completed == 0);
@@ -217,15 +219,16 @@ TEST_CASE("a lease found lost aborts the run without its stop-time writes", "[po
 TEST_CASE("a lease left unrenewed for its whole length aborts at the next step", "[pool][lease]") {
   Rig rig;
   rig.script.steps = 1000;
-  rig.script.long_step_at = 5;    // a step (or a frozen process) longer than the lease
-  rig.script.long_step_ms = 700;
+  rig.script.long_step_at = 1;    // a step (or a frozen process) longer than the lease
+  rig.script.long_step_ms = 2500;
   rig.store.heartbeats_down = true;
-  rig.start(400);
+  rig.start(1500, 1, /*max_jobs=*/1);  // once aborted, the worker does not claim it again
   const auto id = rig.submit("00000000000000d1");
-  REQUIRE(eventually([&] { return rig.script.calls == 1 && rig.pool->busy() == 0; }, 5));
+  REQUIRE(eventually([&] { return rig.script.calls >= 1 && rig.pool->busy() == 0; }, 10));
+  CHECK(rig.script.calls == 1);
   CHECK(rig.script.stopped == 0);
   CHECK(rig.script.completed == 0);
-  CHECK(rig.script.step == 6);  // aborted right after the long step
+  CHECK(rig.script.step == 2);  // aborted right after the long step
   CHECK(rig.job(id).status != JobStatus::Successful);
 }
 

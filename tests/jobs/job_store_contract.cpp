@@ -2,6 +2,7 @@
 // in store_factories.h: atomic submit, idempotency, limits and quotas, claim exactly once under
 // concurrency, leases and their expiry, fencing by attempt, cancel, owners and viewers,
 // tombstones, retention, counts and queue positions, sweeps, claim history.
+#include "eventually.h"
 #include "store_factories.h"
 
 #include <catch2/catch.hpp>
@@ -61,16 +62,6 @@ std::vector<std::string> ids_of(const ListPage& page) {
   std::vector<std::string> out;
   for (const auto& j : page.jobs) out.push_back(j.id);
   return out;
-}
-
-template <class Pred>
-bool eventually(Pred pred, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return pred();
 }
 
 void pause_ms(int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }

@@ -5,6 +5,7 @@
 // unreachable database does (StoreError).
 #include "jobs/sqlite_job_store.h"
 #include "jobs/worker_pool.h"
+#include "eventually.h"
 #include "temp_dir.h"
 
 #include <catch2/catch.hpp>
@@ -15,21 +16,12 @@
 
 using namespace sphdrop;
 using namespace sphdrop::jobs;
+using sphdrop::testing::eventually;
 using sphdrop::testing::TempDir;
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-template <class Pred>
-bool eventually(Pred pred, double seconds) {
-  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-  while (Clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return pred();
-}
 
 /// The real store, with switches that make calls throw as if the database were unreachable.
 class SwitchedStore final : public JobStore {

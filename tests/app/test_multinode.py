@@ -96,22 +96,6 @@ def main():
         check(report["failover_seconds"] < LEASE_S + 3,
               "re-claimed within lease + reaper period (%.2f s)" % report["failover_seconds"])
 
-        # --- cancel reaches a job on any (remaining) worker within 2 s ---------------------
-        # both remaining workers busy with one long job each, then both cancelled
-        targets = [submit(LONG), submit(LONG)]
-        wait_for(lambda: all(status(j)["status"] == "running" for j in targets), 120,
-                 "both cancel targets to run")
-        cancels = []
-        for job in targets:
-            on = c.sql("SELECT worker FROM jobs WHERE id = '%s'" % job)[0][0]
-            t0 = time.monotonic()
-            s.delete(api + "/jobs/" + job, timeout=10)
-            wait_for(lambda: status(job)["status"] == "dismissed", 2.0, "cancel within 2 s")
-            cancels.append({"worker": on, "seconds": round(time.monotonic() - t0, 3)})
-        report["cancel"] = cancels
-        check(len({x["worker"] for x in cancels}) == 2 and all(x["seconds"] <= 2.0 for x in cancels),
-              "cancel from the API stopped jobs on two workers within 2 s: %s" % cancels)
-
         # --- everything ends successful exactly once ----------------------------------------
         wait_for(lambda: all(status(j)["status"] in ("successful", "failed", "dismissed") for j in jobs),
                  240, "all 30 jobs to end", step=0.5)
@@ -148,6 +132,22 @@ def main():
         resumer = next(n for n in workers if n != holder and
                        ("%s running attempt=2" % victim) in c.log(n))
         check("resuming from checkpoint" in c.log(resumer), "%s resumed it" % resumer)
+
+        # --- cancel reaches a job on any worker within 2 s -------------------------------
+        # (now that the 30 are done) both remaining workers get one long job each; both cancelled
+        targets = [submit(LONG), submit(LONG)]
+        wait_for(lambda: all(status(j)["status"] == "running" for j in targets), 120,
+                 "both cancel targets to run")
+        cancels = []
+        for job in targets:
+            on = c.sql("SELECT worker FROM jobs WHERE id = '%s'" % job)[0][0]
+            t0 = time.monotonic()
+            s.delete(api + "/jobs/" + job, timeout=10)
+            wait_for(lambda: status(job)["status"] == "dismissed", 2.0, "cancel within 2 s")
+            cancels.append({"worker": on, "seconds": round(time.monotonic() - t0, 3)})
+        report["cancel"] = cancels
+        check(len({x["worker"] for x in cancels}) == 2 and all(x["seconds"] <= 2.0 for x in cancels),
+              "cancel from the API stopped jobs on two workers within 2 s: %s" % cancels)
 
         # --- PostgreSQL stopped and started again under a running job ------------------------
         # the short-lease workers drain (SIGTERM: exit 0); one with a production-like lease runs it
@@ -190,6 +190,12 @@ def main():
         if args.report:
             with open(args.report, "w") as f:
                 json.dump(report, f, indent=1)
+    except BaseException:
+        if c:  # what the nodes said, for the CTest log
+            for name in sorted(c.procs):
+                print("--- %s.log (last lines)" % name)
+                print("\n".join(c.log(name).splitlines()[-15:]))
+        raise
     finally:
         if c:
             c.stop_all()

@@ -36,10 +36,12 @@ cleanup() {
     awk -v w="$WORK/" 'index($2, w) == 1 {print $2}' /proc/mounts | sort -r | xargs -r umount -l 2>/dev/null || true
     rm -rf "$WORK/storage" "$WORK/runroot"
   fi
-  [ $rc -eq 0 ] && log "PASS ($(( $(date +%s) - T0 )) s)" || log "FAIL rc=$rc"
+  if [ "${CLEANUP_ONLY:-0}" = 1 ]; then log "removed what the smoke test kept in $WORK"
+  elif [ $rc -eq 0 ]; then log "PASS ($(( $(date +%s) - T0 )) s)"
+  else log "FAIL rc=$rc"; fi
 }
 trap cleanup EXIT
-[ "${1:-}" = --cleanup ] && { log "cleaning up $WORK"; exit 0; }
+if [ "${1:-}" = --cleanup ]; then CLEANUP_ONLY=1; exit 0; fi
 
 command -v podman-compose >/dev/null || { apt-get install -y -qq podman-compose >/dev/null; }
 # container names on the compose network resolve through the CNI dnsname plugin

@@ -6,6 +6,9 @@ packages=(
   build-essential cmake pkg-config git curl ca-certificates
   libeigen3-dev libosmesa6-dev libpng-dev nlohmann-json3-dev libcpp-httplib-dev
   catch2 libsqlite3-dev libfreetype-dev fonts-dejavu-core
+  libpq-dev
+  # tests: a real PostgreSQL server for the shared job store (initdb + pg_ctl in a temp dir)
+  postgresql-15 postgresql-client-15 python3-requests
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -17,4 +20,9 @@ SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
+# the tests start their own PostgreSQL servers: no system cluster (port 5432) is wanted
+if [[ " ${missing[*]} " == *" postgresql-15 "* ]]; then
+  $SUDO apt-get install -y -qq --no-install-recommends postgresql-common >/dev/null
+  $SUDO sed -ri 's/^#?\s*(create_main_cluster)\s*=.*$/\1 = false/' /etc/postgresql-common/createcluster.conf
+fi
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -115,10 +115,16 @@ int cmd_run(int argc, char** argv) {
   const bool tty = isatty(fileno(stderr));
   double last_print = -1e9;
   if (!args.quiet) {
-    hooks.on_progress = [&](const Progress& p) {
-      const double pct = p.total_steps ? 100.0 * p.step / p.total_steps : 100.0;
-      if (!tty && p.wall_seconds - last_print < 10.0 && p.step < p.total_steps) return;
+    hooks.on_progress = [&](const Progress& p) {  // called after every step of every phase
+      const bool last = p.phase == RunPhase::Run && p.step == p.total_steps;
+      if (p.wall_seconds - last_print < (tty ? 0.25 : 10.0) && !last) return;
       last_print = p.wall_seconds;
+      if (p.phase == RunPhase::Deformation) {
+        std::fprintf(stderr, "%sdeformation: step %ld of at most %ld%s", tty ? "\r" : "",
+                     p.phase_step, p.phase_steps, tty ? "   " : "\n");
+        return;
+      }
+      const double pct = p.total_steps ? 100.0 * p.step / p.total_steps : 100.0;
       const double eta = p.steps_per_second > 0 ? (p.total_steps - p.step) / p.steps_per_second
                                                 : -1;
       std::fprintf(stderr, "%sstep %ld/%ld (%5.1f%%) t = %.2f  %.0f steps/s  ETA %s  E_kin %.3e"

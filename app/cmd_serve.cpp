@@ -5,9 +5,11 @@
 #include "app/commands.h"
 #include "app/node_roles.h"
 #include "jobs/artifacts.h"
+#include "jobs/disk_reserve.h"
 #include "jobs/job_service.h"
 #include "jobs/log.h"
 #include "jobs/lease_reaper.h"
+#include "jobs/retention.h"
 #include "jobs/worker_pool.h"
 #include "render/frame_sink.h"
 #include "server/http_server.h"
@@ -22,6 +24,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -56,14 +59,31 @@ const char* kServeHelp =
     "  --workers N              simulations at once (default 1; 0: API only, a shared store)\n"
     "  --threads-per-job N      OpenMP threads per simulation (default cores / workers)\n"
     "  --http-threads N         HTTP connections served at once (default 32)\n"
-    "  --token-file F           require Authorization: Bearer <token>; F holds one token\n"
-    "                           per line ('#' comments). /health stays open\n"
+    "  --token-file F           require Authorization: Bearer <token>; F holds one token per\n"
+    "                           line: TOKEN [name=NAME] [admin] ('#' comments). Each principal\n"
+    "                           (NAME, else token-<line>) sees only its own jobs; admin sees\n"
+    "                           all. /health stays open\n"
+    "  --retention-days X       remove finished jobs (records and files) X days after they\n"
+    "                           finished; they answer 410 for X days more (default: keep)\n"
     "limits (listed at /service-info):\n"
     "  --max-body-bytes N       request body limit (default 262144)\n"
     "  --max-particles N        particles per job (default 20000)\n"
     "  --max-particle-steps X   particles x steps per job (default 2e9)\n"
     "  --max-queued N           accepted jobs waiting; more get 503 + Retry-After (default 100)\n"
-    "  --max-wall-seconds S     wall time per job; then failed, kind timeout (default 21600)\n";
+    "  --max-wall-seconds S     wall time per job; then failed, kind timeout (default 21600)\n"
+    "  --max-job-bytes N        estimated outputs per job at submission, and its disk quota\n"
+    "                           while it runs; then failed, kind resource (default 2147483648)\n"
+    "  --max-frame-pixels N     width x height of a frame (default 8294400, 3840 x 2160)\n"
+    "  --max-frame-paint X      pixels painted per frame, canvas plus discs (default 2.5e8)\n"
+    "  --max-render-pixels X    pixels painted over all frames of a job (default 1e11)\n"
+    "  --min-free-bytes N       submissions get 507 while the data directory has less free\n"
+    "                           (default 67108864)\n"
+    "  --disk-reserve-bytes N   space kept in DIR/.disk-reserve so that a job's end is recorded\n"
+    "                           on a full disk (default 8388608; 0 = none)\n"
+    "quotas per principal (429 + Retry-After; default: none):\n"
+    "  --quota-queued N         accepted jobs\n"
+    "  --quota-active N         accepted and running jobs\n"
+    "  --quota-bytes N          disk taken by its jobs' folders plus the new job's estimate\n";
 
 struct Args {
   fs::path data;
@@ -75,6 +95,8 @@ struct Args {
   int workers = 1;
   int threads_per_job = 0;
   std::string token_file, port_file;
+  std::uintmax_t disk_reserve_bytes = 8ull << 20;
+  double retention_days = 0;  // 0: keep
 };
 
 long long to_integer(const std::string& name, const std::string& v, long long lo, long long hi) {
@@ -141,6 +163,26 @@ bool parse(int argc, char** argv, Args& a) {
       a.limits.max_queued = static_cast<long>(to_integer(arg, value(), 1, 1'000'000));
     } else if (arg == "--max-wall-seconds") {
       a.limits.max_wall_seconds = to_number(arg, value());
+    } else if (arg == "--max-job-bytes") {
+      a.limits.max_job_bytes = static_cast<double>(to_integer(arg, value(), 1 << 16, 1LL << 50));
+    } else if (arg == "--max-frame-pixels") {
+      a.limits.max_frame_pixels = static_cast<double>(to_integer(arg, value(), 256, 8192LL * 8192));
+    } else if (arg == "--max-frame-paint") {
+      a.limits.max_frame_paint = to_number(arg, value());
+    } else if (arg == "--max-render-pixels") {
+      a.limits.max_render_pixels = to_number(arg, value());
+    } else if (arg == "--min-free-bytes") {
+      a.limits.min_free_bytes = static_cast<std::uintmax_t>(to_integer(arg, value(), 0, 1LL << 50));
+    } else if (arg == "--retention-days") {
+      a.retention_days = to_number(arg, value());
+    } else if (arg == "--quota-queued") {
+      a.limits.owner_max_queued = static_cast<long>(to_integer(arg, value(), 1, 1'000'000));
+    } else if (arg == "--quota-active") {
+      a.limits.owner_max_active = static_cast<long>(to_integer(arg, value(), 1, 1'000'000));
+    } else if (arg == "--quota-bytes") {
+      a.limits.owner_max_bytes = static_cast<double>(to_integer(arg, value(), 1 << 16, 1LL << 50));
+    } else if (arg == "--disk-reserve-bytes") {
+      a.disk_reserve_bytes = static_cast<std::uintmax_t>(to_integer(arg, value(), 0, 1LL << 40));
     } else {
       throw std::runtime_error("unknown option " + arg + " (see sphdrop serve --help)");
     }
@@ -198,6 +240,11 @@ int cmd_serve(int argc, char** argv) {
     const int threads =
         a.threads_per_job > 0 ? a.threads_per_job : std::max(1, hw / std::max(1, a.workers));
 
+    // Taken before the store opens, so that the store can always record how a job ended.
+    jobs::DiskReserve reserve(a.data / ".disk-reserve", a.disk_reserve_bytes);
+    if (a.disk_reserve_bytes > 0 && !reserve.held())
+      jobs::log_line("serve", "warning: no room for the disk reserve of " +
+                                  std::to_string(a.disk_reserve_bytes) + " bytes in " + a.data.string());
     OpenedStore opened = open_store(a.store, a.data, 8 + a.workers, a.store_wait);
     jobs::JobStore& store = *opened.store;
     // An embedded store belongs to this process alone: lock the directory, and whatever was
@@ -212,6 +259,8 @@ int cmd_serve(int argc, char** argv) {
     wo.workers = a.workers;
     wo.threads_per_job = threads;
     wo.max_wall_seconds = a.limits.max_wall_seconds;
+    wo.max_job_bytes = static_cast<std::uintmax_t>(a.limits.max_job_bytes);
+    wo.reserve = &reserve;
     wo.node = node_name();
     if (a.lease_seconds > 0) wo.lease_ms = static_cast<jobs::Millis>(a.lease_seconds * 1000);
     else if (opened.shared) wo.lease_ms = 30'000;
@@ -232,6 +281,8 @@ int cmd_serve(int argc, char** argv) {
       service.set_on_submitted([p = pool.get()] { p->wake(); });
       service.set_on_cancel([p = pool.get()](const std::string& id) { p->cancel(id); });
     }
+    std::optional<jobs::Retention> retention;
+    if (a.retention_days > 0) retention.emplace(service, a.retention_days);
 
     server::WorkerFacts facts;
     facts.configured = a.workers;

@@ -6,6 +6,7 @@
 #include "app/commands.h"
 #include "app/node_roles.h"
 #include "jobs/artifacts.h"
+#include "jobs/job_service.h"
 #include "jobs/log.h"
 #include "jobs/pg_connection.h"
 #include "jobs/worker_pool.h"
@@ -51,6 +52,8 @@ const char* kWorkerHelp =
     "  --lease-seconds S        lease length: a worker silent this long loses its job to\n"
     "                           another (default 30)\n"
     "  --max-wall-seconds S     wall time per job; then failed, kind timeout (default 21600)\n"
+    "  --max-job-bytes N        disk quota of one job's folder; then failed, kind resource\n"
+    "                           (default 2147483648, as serve's --max-job-bytes)\n"
     "  --store-wait S           wait up to S s for PostgreSQL at start (default 60)\n"
     "  --health-file F          rewritten every 5 s while the store answers (health checks)\n";
 
@@ -60,6 +63,7 @@ struct Args {
   int threads = 0, workers = 1;
   long max_jobs = 0;
   double idle_exit = 0, lease_seconds = 30, max_wall_seconds = 6 * 3600.0, store_wait = 60;
+  double max_job_bytes = jobs::Limits{}.max_job_bytes;
 };
 
 double to_seconds(const std::string& name, const std::string& v, double lo, double hi) {
@@ -106,6 +110,8 @@ bool parse(int argc, char** argv, Args& a) {
       a.lease_seconds = to_seconds(arg, value(), 2, 3600);
     } else if (arg == "--max-wall-seconds") {
       a.max_wall_seconds = to_seconds(arg, value(), 1, 1e9);
+    } else if (arg == "--max-job-bytes") {
+      a.max_job_bytes = to_seconds(arg, value(), 1 << 16, 1e15);
     } else if (arg == "--store-wait") {
       a.store_wait = to_seconds(arg, value(), 0, 86400);
     } else if (arg == "--health-file") {
@@ -161,6 +167,7 @@ int cmd_worker(int argc, char** argv) {
     wo.workers = a.workers;
     wo.threads_per_job = a.threads > 0 ? a.threads : std::max(1, hw / a.workers);
     wo.max_wall_seconds = a.max_wall_seconds;
+    wo.max_job_bytes = static_cast<std::uintmax_t>(a.max_job_bytes);
     wo.node = node_name();
     wo.lease_ms = static_cast<jobs::Millis>(a.lease_seconds * 1000);
     wo.reap_every_ms = std::min<jobs::Millis>(5000, wo.lease_ms / 4);

@@ -11,6 +11,8 @@ add_library(sphdrop_core
   scenarios.cpp
   deformation.cpp
   run/run_driver.cpp
+  run/output_manifest.cpp
+  run/work_estimate.cpp
   analysis/analysis.cpp
   right_hand_side.cpp
   simulation.cpp

@@ -17,8 +17,8 @@ struct Trial {
 
 template <int D>
 Trial stretch_once(const PhysicsParams& params, const Particles<D>& start, double alpha,
-                   Particles<D>* at_max) {
-  constexpr long kMaxSteps = 40000, kCheckEvery = 10, kFallingChecks = 20;
+                   Particles<D>* at_max, const DeformationStepHook& after_step) {
+  constexpr long kMaxSteps = kImpulseMaxStepsPerTrial, kCheckEvery = 10, kFallingChecks = 20;
   Particles<D> p = start;
   for (std::size_t a = 0; a < p.size(); ++a) {
     p.v[a].setZero();
@@ -32,6 +32,7 @@ Trial stretch_once(const PhysicsParams& params, const Particles<D>& start, doubl
     int falling = 0;
     for (long s = 1; s <= kMaxSteps; ++s) {
       sim.step();
+      if (after_step) after_step();
       if (s % kCheckEvery) continue;
       const double ab = measure(sim).aspect_ratio;
       if (ab > t.max_aspect) {
@@ -60,26 +61,27 @@ nlohmann::json ImpulseRelease::to_json() const {
 }
 
 template <int D>
-ImpulseRelease release_by_impulse(Simulation<D>& sim, double target, double tolerance) {
+ImpulseRelease release_by_impulse(Simulation<D>& sim, double target, double tolerance,
+                                  const DeformationStepHook& after_step) {
   Particles<D> start = sim.particles();
   move_to_rest_frame(start);
   const PhysicsParams& params = sim.params();
   ImpulseRelease out;
   auto run = [&](double alpha, Particles<D>* at_max) {
     ++out.trials;
-    return stretch_once<D>(params, start, alpha, at_max);
+    return stretch_once<D>(params, start, alpha, at_max, after_step);
   };
   // bracket: a/b grows with alpha; a blow-up counts as too far
   double lo = 0.0, hi = 0.02;
   Trial t_hi = run(hi, nullptr);
-  while (!t_hi.failed && t_hi.max_aspect < target && out.trials < 8) {
+  while (!t_hi.failed && t_hi.max_aspect < target && out.trials < kImpulseBracketTrials) {
     lo = hi;
     hi *= 2;
     t_hi = run(hi, nullptr);
   }
   double best = hi;
   double best_err = t_hi.failed ? 1e300 : std::fabs(t_hi.max_aspect - target);
-  for (int i = 0; i < 14 && best_err > tolerance * target; ++i) {
+  for (int i = 0; i < kImpulseBisections && best_err > tolerance * target; ++i) {
     const double mid = 0.5 * (lo + hi);
     const Trial t = run(mid, nullptr);
     if (!t.failed && std::fabs(t.max_aspect - target) < best_err) {
@@ -105,7 +107,9 @@ ImpulseRelease release_by_impulse(Simulation<D>& sim, double target, double tole
   return out;
 }
 
-template ImpulseRelease release_by_impulse<2>(Simulation<2>&, double, double);
-template ImpulseRelease release_by_impulse<3>(Simulation<3>&, double, double);
+template ImpulseRelease release_by_impulse<2>(Simulation<2>&, double, double,
+                                              const DeformationStepHook&);
+template ImpulseRelease release_by_impulse<3>(Simulation<3>&, double, double,
+                                              const DeformationStepHook&);
 
 }  // namespace sphdrop

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
+
 namespace sphdrop {
 
 struct ImpulseRelease {
@@ -22,9 +24,21 @@ struct ImpulseRelease {
   nlohmann::json to_json() const;
 };
 
+/// Bounds of the search: trials (bracketing, bisecting, one final) and steps per trial.
+inline constexpr int kImpulseBracketTrials = 8, kImpulseBisections = 14;
+inline constexpr int kImpulseMaxTrials = kImpulseBracketTrials + kImpulseBisections + 1;
+inline constexpr long kImpulseMaxStepsPerTrial = 40000;
+/// Upper bound of the time steps release_by_impulse runs (what a job's step limit counts).
+inline constexpr long kImpulseMaxSteps = kImpulseMaxTrials * kImpulseMaxStepsPerTrial;
+
+/// Called after every time step of the search; it may throw to abandon the release (a stop
+/// request), and the exception propagates to the caller.
+using DeformationStepHook = std::function<void()>;
+
 /// Replaces `sim`'s particles by the drop at rest at a/b = target (within `tolerance`, relative),
 /// centred on its centre of mass. Throws NumericalFailure if even small impulses blow up.
 template <int D>
-ImpulseRelease release_by_impulse(Simulation<D>& sim, double target, double tolerance = 0.005);
+ImpulseRelease release_by_impulse(Simulation<D>& sim, double target, double tolerance = 0.005,
+                                  const DeformationStepHook& after_step = {});
 
 }  // namespace sphdrop

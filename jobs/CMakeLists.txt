@@ -12,6 +12,9 @@ add_library(sphdrop_jobs
   pg_connection.cpp
   pg_job_store.cpp
   artifacts.cpp
+  disk_reserve.cpp
+  job_log.cpp
+  retention.cpp
   worker_pool.cpp
   lease_reaper.cpp
   job_service.cpp

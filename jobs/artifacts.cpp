@@ -1,7 +1,13 @@
 #include "jobs/artifacts.h"
 
+#include "core/run/output_manifest.h"
+#include "jobs/job_log.h"
+
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cctype>
+#include <set>
 #include <system_error>
 
 namespace sphdrop::jobs {
@@ -19,7 +25,7 @@ std::string media_type_for(const fs::path& file) {
 }
 
 bool is_job_id(const std::string& id) {
-  return id.size() == 16 && std::all_of(id.begin(), id.end(), [](char c) {
+  return (id.size() == 32 || id.size() == 16) && std::all_of(id.begin(), id.end(), [](char c) {
            return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
          });
 }
@@ -57,6 +63,19 @@ bool hidden_or_temporary(const fs::path& p) {
   return n.empty() || n[0] == '.' || p.extension() == ".tmp";
 }
 
+/// A regular file with exactly one link (not a symbolic link, not a second name of a file).
+bool single_regular_file(const fs::path& p) {
+  struct stat st {};
+  return ::lstat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_nlink == 1;
+}
+
+/// Which names of the job's folder the run wrote: its manifest, or none (no restriction) for a
+/// folder without one.
+std::optional<std::set<std::string>> written_names(const fs::path& dir) {
+  if (!OutputManifest::exists(dir)) return std::nullopt;
+  return OutputManifest::read(dir);
+}
+
 }  // namespace
 
 ArtifactStore::ArtifactStore(fs::path jobs_root) : root_(std::move(jobs_root)) {}
@@ -69,6 +88,7 @@ std::vector<OutputEntry> ArtifactStore::list(const std::string& id) const {
   const fs::path dir = job_dir(id);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
+  const auto written = written_names(dir);
   fs::recursive_directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec), end;
   for (; !ec && it != end; it.increment(ec)) {
     const fs::path& p = it->path();
@@ -76,9 +96,10 @@ std::vector<OutputEntry> ArtifactStore::list(const std::string& id) const {
       if (it->is_directory(ec)) it.disable_recursion_pending();
       continue;
     }
-    if (!it->is_regular_file(ec) || it->is_symlink(ec)) continue;
+    if (it->is_symlink(ec) || !single_regular_file(p)) continue;
     OutputEntry e;
     e.name = p.lexically_relative(dir).generic_string();
+    if (written && !written->count(e.name)) continue;
     e.kind = kind_of(e.name);
     e.media_type = media_type_for(p);
     e.bytes = it->file_size(ec);
@@ -110,8 +131,8 @@ ArtifactStore::Lookup ArtifactStore::resolve(const std::string& id, const std::s
   const fs::path dir = job_dir(id);
   const fs::path candidate = dir / fs::path(name);
   std::error_code ec;
-  const auto st = fs::symlink_status(candidate, ec);
-  if (ec || !fs::is_regular_file(st) || hidden_or_temporary(candidate)) return Lookup::NotFound;
+  if (!single_regular_file(candidate) || hidden_or_temporary(candidate)) return Lookup::NotFound;
+  if (const auto written = written_names(dir); written && !written->count(name)) return Lookup::NotFound;
   // Belt and braces: the real path must still lie inside the job directory (a linked folder).
   const fs::path real = fs::canonical(candidate, ec);
   if (ec) return Lookup::NotFound;
@@ -121,6 +142,28 @@ ArtifactStore::Lookup ArtifactStore::resolve(const std::string& id, const std::s
   if (rel.empty() || *rel.begin() == "..") return Lookup::NotFound;
   out = real;
   return Lookup::Found;
+}
+
+std::uintmax_t ArtifactStore::disk_usage(const std::string& id) const {
+  std::uintmax_t total = 0;
+  if (!is_job_id(id)) return total;
+  std::error_code ec;
+  fs::recursive_directory_iterator it(job_dir(id), fs::directory_options::skip_permission_denied, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    struct stat st {};
+    if (::lstat(it->path().c_str(), &st) == 0 && S_ISREG(st.st_mode))
+      total += static_cast<std::uintmax_t>(st.st_blocks) * 512;
+  }
+  return total;
+}
+
+fs::path ArtifactStore::log_file(const std::string& id) const { return job_dir(id) / JobLog::kFileName; }
+
+bool ArtifactStore::remove(const std::string& id) const {
+  if (!is_job_id(id)) return false;
+  std::error_code ec;
+  fs::remove_all(job_dir(id), ec);
+  return !ec;
 }
 
 }  // namespace sphdrop::jobs

@@ -20,6 +20,14 @@ Millis now_ms();
 /// RFC 3339 UTC with second precision: "2025-01-01T10:00:00Z".
 std::string format_time(Millis t);
 
+/// "512 bytes", "3.2 MiB", "1.5 GiB" (binary units, 3 significant digits).
+std::string format_bytes(double bytes);
+
+/// A new job ID: 128 bits from the kernel's CSPRNG (getrandom(2)) as 32 lowercase hex digits,
+/// so that IDs can be neither guessed nor predicted from others. Throws std::system_error when
+/// the kernel gives no randomness.
+std::string new_job_id();
+
 enum class JobStatus { Accepted, Running, Successful, Failed, Dismissed };
 const char* to_string(JobStatus s);
 std::optional<JobStatus> parse_status(std::string_view s);

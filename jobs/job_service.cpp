@@ -1,6 +1,8 @@
 #include "jobs/job_service.h"
 
 #include "core/config/run_config.h"
+#include "core/run/work_estimate.h"
+#include "jobs/disk_reserve.h"
 #include "jobs/log.h"
 
 #include <cmath>
@@ -46,17 +48,16 @@ std::string format_count(double v) {
   return os.str();
 }
 
+/// "<what> = <value> exceeds this service's limit of <limit> (<name>)".
+std::string over_limit(const std::string& what, const std::string& value, const std::string& limit,
+                       const char* name) {
+  return what + " = " + value + " exceeds this service's limit of " + limit + " (" + name + ")";
+}
+
 }  // namespace
 
 JobService::JobService(JobStore& store, const ArtifactStore& artifacts, Limits limits)
-    : store_(store), artifacts_(artifacts), limits_(limits), rng_(std::random_device{}()) {}
-
-std::string JobService::new_id() {
-  std::lock_guard<std::mutex> lock(rng_mutex_);
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(rng_()));
-  return buf;
-}
+    : store_(store), artifacts_(artifacts), limits_(limits) {}
 
 std::string JobService::request_hash(const json& canonical_request) {
   std::uint64_t h = 1469598103934665603ULL;
@@ -113,7 +114,9 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
     const std::string pid = fj->get<std::string>();
     const std::string ptr = "/inputs/initial/from_job";
     std::filesystem::path cp;
-    if (!is_job_id(pid) || !(parent = store_.get(pid, Viewer::all()))) {
+    if (!is_job_id(pid)) {
+      problems.push_back({ptr, "not a jobID of this service"});
+    } else if (!(parent = store_.get(pid, Viewer::of(req.principal, req.admin)))) {
       problems.push_back({ptr, "no such job: " + pid});
     } else if (parent->status != JobStatus::Successful) {
       problems.push_back({ptr, "job " + pid + " is " + to_string(parent->status) +
@@ -125,7 +128,7 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
     }
   }
 
-  // Limits, checked on whatever could be read so that they are reported with the rest.
+  // The particle limit, checked on whatever could be read so that it is reported with the rest.
   double particles = 0;
   if (parent) {
     particles = static_cast<double>(parent->particles);
@@ -140,34 +143,43 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
                           format_count(particles) + " particles exceed this service's limit of " +
                               std::to_string(limits_.max_particles)});
   }
-  if (particles > 0 && !has_problem_at(problems, "/inputs/time/steps")) {
-    const json* st = find_path(req.inputs, {"time", "steps"});
-    const double steps = st ? st->get<double>() : config::defaults()["time"]["steps"].get<double>();
-    if (particles <= static_cast<double>(limits_.max_particles) &&
-        particles * steps > limits_.max_particle_steps)
-      problems.push_back({"/inputs/time/steps",
-                          "particles x steps = " + format_count(particles * steps) +
-                              " exceeds this service's limit of " +
-                              format_count(limits_.max_particle_steps)});
-  }
   if (!problems.empty()) return out;
 
-  // Valid: normalise, keep the request canonical, resolve the chain into from_checkpoint.
-  NewJob job;
-  job.id = new_id();
-  job.process_id = kProcessId;
+  // Valid: normalise and keep the request canonical. A chained job keeps from_job (a job ID);
+  // the worker finds the other job's checkpoint, so no server path is ever in its documents.
   json normalised = config::normalise(req.inputs);
-  job.request = {{"inputs", normalised}, {"tags", tags}};
-  json cfg = normalised;
+  const RunConfig run = RunConfig::from_json(normalised);  // the exact document the worker runs
   if (parent) {
-    job.parent_id = parent->id;
-    cfg["initial"]["from_job"] = nullptr;
-    cfg["initial"]["from_checkpoint"] =
-        std::filesystem::absolute(artifacts_.job_dir(parent->id) / "checkpoint.bin").string();
+    const json parent_dimension = parent->config.value("dimension", json(2));
+    if (parent_dimension != normalised["dimension"])
+      problems.push_back({"/inputs/dimension",
+                          "job " + parent->id + " is a " + parent_dimension.dump() +
+                              "-D run; a job continuing it must have the same dimension"});
   }
-  const RunConfig run = RunConfig::from_json(cfg);  // the exact document the worker will run
+  check_work(run, static_cast<long>(particles), problems);
+  if (!problems.empty()) return out;
+  if (const auto free = free_bytes(artifacts_.root()); free < limits_.min_free_bytes) {
+    out.kind = SubmitResponse::Kind::InsufficientStorage;
+    out.problems.push_back({"", "the service's disk has " + format_bytes(static_cast<double>(free)) +
+                                    " free, less than the " +
+                                    format_bytes(static_cast<double>(limits_.min_free_bytes)) +
+                                    " it keeps for running jobs (min_free_bytes)"});
+    return out;
+  }
+
+  if (const auto quota = check_owner_disk(req.principal, run, particles)) {
+    out.kind = SubmitResponse::Kind::QuotaExceeded;
+    out.problems.push_back({"", *quota});
+    return out;
+  }
+
+  NewJob job;
+  job.id = new_job_id();
+  job.process_id = kProcessId;
+  job.request = {{"inputs", normalised}, {"tags", tags}};
   job.config = run.normalised;
   job.tags = tags;
+  if (parent) job.parent_id = parent->id;
   job.particles = parent ? parent->particles : run.particle_count();
   job.steps = run.steps;
   job.owner = req.principal;
@@ -176,7 +188,17 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
 
   SubmitLimits limits;
   limits.max_queued = limits_.max_queued;
-  const SubmitResult r = store_.submit(job, limits);
+  limits.owner_max_queued = limits_.owner_max_queued;
+  limits.owner_max_active = limits_.owner_max_active;
+  SubmitResult r;
+  try {
+    r = store_.submit(job, limits);
+  } catch (const StoreError&) {
+    if (free_bytes(artifacts_.root()) >= limits_.min_free_bytes) throw;
+    out.kind = SubmitResponse::Kind::InsufficientStorage;
+    out.problems.push_back({"", "the job store cannot be written: the service's disk is full"});
+    return out;
+  }
   switch (r.outcome) {
     case SubmitResult::Outcome::Created:
       out.kind = SubmitResponse::Kind::Created;
@@ -193,24 +215,179 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
     case SubmitResult::Outcome::KeyConflict: out.kind = SubmitResponse::Kind::KeyConflict; break;
     case SubmitResult::Outcome::QueueFull: out.kind = SubmitResponse::Kind::QueueFull; break;
     case SubmitResult::Outcome::OwnerQueuedQuota:
+      out.kind = SubmitResponse::Kind::QuotaExceeded;
+      out.problems.push_back({"", req.principal + " has " + std::to_string(limits_.owner_max_queued) +
+                                      " accepted jobs, its quota (owner_max_queued); retry when "
+                                      "one has started"});
+      break;
     case SubmitResult::Outcome::OwnerActiveQuota:
-      throw std::logic_error("job store refused an owner quota that was not set");
+      out.kind = SubmitResponse::Kind::QuotaExceeded;
+      out.problems.push_back({"", req.principal + " has " + std::to_string(limits_.owner_max_active) +
+                                      " accepted and running jobs, its quota (owner_max_active); "
+                                      "retry when one has finished"});
+      break;
   }
   return out;
 }
 
-std::optional<JobRecord> JobService::cancel(const std::string& id) {
+void JobService::check_work(const RunConfig& run, long particles,
+                            std::vector<config::Problem>& problems) const {
+  const WorkEstimate w = estimate_work(run, particles);
+  const double n = static_cast<double>(particles);
+
+  // Every time step of every phase counts; the deformation's steps are charged where they are set.
+  const double particle_steps = n * static_cast<double>(w.total_steps());
+  if (particle_steps > limits_.max_particle_steps) {
+    const bool deforming = w.deformation_steps > w.run_steps;
+    const std::string where =
+        !deforming ? "/inputs/time/steps"
+        : run.initial.deformation == DeformationMethod::Impulse ? "/inputs/initial/deformation"
+                                                                 : "/inputs/initial/deformation_relax_steps";
+    problems.push_back({where, over_limit("particles x steps (" + format_count(n) + " x (" +
+                                              std::to_string(w.deformation_steps) + " deformation + " +
+                                              std::to_string(w.run_steps) + " run))",
+                                          format_count(particle_steps),
+                                          format_count(limits_.max_particle_steps), "max_particle_steps")});
+  }
+
+  // Outputs: charged to the output that writes the most.
+  if (w.output_bytes() > limits_.max_job_bytes) {
+    struct Part { double bytes; const char* pointer; const char* name; };
+    const Part parts[] = {{w.snapshot_bytes, "/inputs/output/snapshot_every", "snapshots"},
+                          {w.checkpoint_bytes, "/inputs/output/keep_checkpoints", "checkpoints"},
+                          {w.frame_bytes, "/inputs/output/frame_every", "frames"},
+                          {w.energy_bytes, "/inputs/output/energy_every", "energy log"}};
+    const Part* top = &parts[0];
+    for (const auto& p : parts)
+      if (p.bytes > top->bytes) top = &p;
+    std::ostringstream what;
+    what << "estimated output bytes (snapshots " << format_bytes(w.snapshot_bytes) << ", checkpoints "
+         << format_bytes(w.checkpoint_bytes) << ", frames " << format_bytes(w.frame_bytes)
+         << ", energy log " << format_bytes(w.energy_bytes) << "; most from " << top->name << ")";
+    problems.push_back({top->pointer, over_limit(what.str(), format_bytes(w.output_bytes()),
+                                                 format_bytes(limits_.max_job_bytes), "max_job_bytes")});
+  }
+
+  // Rendering: the canvas, the discs on one frame, all frames.
+  if (w.frames == 0) return;
+  if (w.frame_pixels > limits_.max_frame_pixels)
+    problems.push_back({"/inputs/output/frame/width",
+                        over_limit("frame pixels (" + std::to_string(run.output.frame.width) + " x " +
+                                       std::to_string(run.output.frame.height) + ")",
+                                   format_count(w.frame_pixels), format_count(limits_.max_frame_pixels),
+                                   "max_frame_pixels")});
+  else if (w.frame_paint_pixels > limits_.max_frame_paint)
+    problems.push_back({"/inputs/output/frame/particle_radius",
+                        over_limit("estimated pixels painted per frame (" + format_count(n) +
+                                       " discs of " + format_count(std::round(w.disc_pixels)) +
+                                       " pixels on " + format_count(w.frame_pixels) + ")",
+                                   format_count(w.frame_paint_pixels),
+                                   format_count(limits_.max_frame_paint), "max_frame_paint")});
+  else if (w.render_pixels() > limits_.max_render_pixels)
+    problems.push_back({"/inputs/output/frame_every",
+                        over_limit("estimated pixels painted over the run (" + std::to_string(w.frames) +
+                                       " frames of " + format_count(w.frame_paint_pixels) + ")",
+                                   format_count(w.render_pixels()),
+                                   format_count(limits_.max_render_pixels), "max_render_pixels")});
+}
+
+std::optional<std::string> JobService::check_owner_disk(const std::string& owner, const RunConfig& run,
+                                                        double particles) {
+  if (limits_.owner_max_bytes <= 0) return std::nullopt;
+  const double used = owner_disk_usage(owner);
+  const double adding = estimate_work(run, static_cast<long>(particles)).output_bytes();
+  if (used + adding <= limits_.owner_max_bytes) return std::nullopt;
+  return owner + "'s jobs take " + format_bytes(used) + " and this one may write " +
+         format_bytes(adding) + ", over its disk quota of " + format_bytes(limits_.owner_max_bytes) +
+         " (owner_max_bytes); delete finished jobs to make room";
+}
+
+double JobService::owner_disk_usage(const std::string& owner) {
+  double total = 0;
+  ListQuery q(Viewer::of(owner));
+  q.limit = 1000;
+  for (;;) {
+    const ListPage page = store_.list(q);
+    for (const auto& j : page.jobs) total += static_cast<double>(artifacts_.disk_usage(j.id));
+    if (!page.next_before) return total;
+    q.before_seq = page.next_before;
+  }
+}
+
+std::optional<JobRecord> JobService::get(const std::string& id, const Viewer& viewer) {
   if (!is_job_id(id)) return std::nullopt;
-  const auto before = store_.get(id, Viewer::all());
+  return store_.get(id, viewer);
+}
+
+std::optional<Tombstone> JobService::tombstone(const std::string& id, const Viewer& viewer) {
+  if (!is_job_id(id)) return std::nullopt;
+  return store_.tombstone(id, viewer);
+}
+
+std::optional<long> JobService::queue_position(const std::string& id, const Viewer& viewer) {
+  if (!is_job_id(id)) return std::nullopt;
+  return store_.queue_position(id, viewer);
+}
+
+std::optional<JobRecord> JobService::cancel(const std::string& id, const Viewer& viewer) {
+  if (!is_job_id(id)) return std::nullopt;
+  const auto before = store_.get(id, viewer);
   if (!before) return std::nullopt;
   if (is_final(before->status)) return before;
-  auto after = store_.request_cancel(id, Viewer::all());
+  auto after = store_.request_cancel(id, viewer);
   if (after && !before->cancel_requested) {
     log_line("job", id + (after->status == JobStatus::Dismissed ? " dismissed before it started"
                                                                  : " cancel requested"));
   }
   if (after && after->status == JobStatus::Running && on_cancel_) on_cancel_(id);
   return after;
+}
+
+DismissResult JobService::dismiss(const std::string& id, const Viewer& viewer) {
+  DismissResult out;
+  if (!is_job_id(id)) return out;
+  const auto job = store_.get(id, viewer);
+  if (!job) {
+    if (store_.tombstone(id, viewer)) out.outcome = DismissResult::Outcome::Gone;
+    return out;
+  }
+  if (!is_final(job->status)) {
+    out.outcome = DismissResult::Outcome::Cancelled;
+    out.job = cancel(id, viewer);
+    if (!out.job) out.outcome = DismissResult::Outcome::NotFound;
+    return out;
+  }
+  const RemoveResult r = store_.remove(id, viewer);
+  switch (r.outcome) {
+    case RemoveResult::Outcome::Removed:
+      remove_folders(r.removed, "removed by its owner");
+      out.outcome = DismissResult::Outcome::Removed;
+      out.job = job;
+      break;
+    case RemoveResult::Outcome::NotFinal: out.outcome = DismissResult::Outcome::Busy; break;
+    case RemoveResult::Outcome::NotFound: out.outcome = DismissResult::Outcome::NotFound; break;
+  }
+  return out;
+}
+
+int JobService::purge_finished(Millis finished_before) {
+  constexpr int kBatch = 100;
+  int total = 0;
+  for (;;) {
+    const auto ids = store_.purge_finished(finished_before, kBatch);
+    remove_folders(ids, "retention");
+    total += static_cast<int>(ids.size());
+    if (static_cast<int>(ids.size()) < kBatch) return total;
+  }
+}
+
+void JobService::remove_folders(const std::vector<std::string>& ids, const std::string& why) {
+  for (const auto& id : ids) {
+    if (artifacts_.remove(id))
+      log_line("job", id + " removed (" + why + ")");
+    else
+      log_line("job", id + " removed (" + why + "), but its folder could not be deleted");
+  }
 }
 
 }  // namespace sphdrop::jobs

@@ -1,11 +1,13 @@
 #include "jobs/worker_pool.h"
 
+#include "jobs/job_log.h"
 #include "jobs/log.h"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <sstream>
 #include <thread>
 
@@ -13,13 +15,14 @@ namespace sphdrop::jobs {
 
 namespace {
 
+namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-enum class StopReason { None, Cancel, Shutdown, Timeout, Unrenewable };
+enum class StopReason { None, Cancel, Shutdown, Timeout, DiskQuota, Unrenewable };
 
 std::string seconds_text(Millis ms) {
   char buf[32];
@@ -58,14 +61,23 @@ struct Tracker {
   std::mutex mutex;
   bool have = false;
   Progress latest;
+  json energies;  // of the latest report that had them (diagnostic steps)
   double dt = 0;
-  // EWMA of simulation steps per wall second, for eta_seconds (an estimate).
+  // EWMA of steps (of any phase) per wall second, for eta_seconds (an estimate).
   double rate = 0;
-  long rate_step = -1;
+  long rate_work = -1;
   double rate_wall = 0;
 
+  void take(const Progress& p) {
+    latest = p;  // no allocation: only diagnostic steps' reports carry energies
+    if (!p.energies.is_null()) energies = p.energies;
+    have = true;
+  }
   json sim_json() const {
-    json j = {{"step", latest.step},
+    json j = {{"phase", to_string(latest.phase)},
+              {"phase_step", latest.phase_step},
+              {"phase_steps", latest.phase_steps},
+              {"step", latest.step},
               {"total_steps", latest.total_steps},
               {"time", latest.time},
               {"t_end", latest.t_end},
@@ -73,32 +85,38 @@ struct Tracker {
               {"particles", latest.particles},
               {"energy_rel_drift", latest.energy_rel_drift},
               {"steps_per_second", rate > 0 ? rate : latest.steps_per_second}};
-    if (latest.energies.is_object()) j.update(latest.energies);  // the energy.csv names
+    if (energies.is_object()) j.update(energies);  // the energy.csv names
     return j;
   }
+  /// Steps of all phases done over their bound; below 100 until the run has ended.
   int percent() const {
-    double f = latest.t_end > 0 ? latest.time / latest.t_end
-               : latest.total_steps > 0
-                   ? static_cast<double>(latest.step) / static_cast<double>(latest.total_steps)
+    double f = latest.work_total > 0
+                   ? static_cast<double>(latest.work_done) / static_cast<double>(latest.work_total)
                    : 0.0;
     if (!std::isfinite(f)) f = 0;
     return static_cast<int>(std::floor(100.0 * std::clamp(f, 0.0, 0.99)));
   }
+  std::string message() const {
+    if (latest.phase == RunPhase::Deformation)
+      return "deformation: step " + std::to_string(latest.phase_step) + " of at most " +
+             std::to_string(latest.phase_steps);
+    return "step " + std::to_string(latest.step) + " of " + std::to_string(latest.total_steps);
+  }
   void update_rate() {
-    if (rate_step >= 0 && latest.step > rate_step && latest.wall_seconds > rate_wall) {
-      const double inst = static_cast<double>(latest.step - rate_step) /
+    if (rate_work >= 0 && latest.work_done > rate_work && latest.wall_seconds > rate_wall) {
+      const double inst = static_cast<double>(latest.work_done - rate_work) /
                           (latest.wall_seconds - rate_wall);
       rate = rate > 0 ? 0.7 * rate + 0.3 * inst : inst;
     }
-    if (rate_step < 0 || latest.step > rate_step) {
-      rate_step = latest.step;
+    if (rate_work < 0 || latest.work_done > rate_work) {
+      rate_work = latest.work_done;
       rate_wall = latest.wall_seconds;
     }
     if (rate <= 0 && latest.steps_per_second > 0) rate = latest.steps_per_second;
   }
   std::optional<double> eta() const {
-    if (rate <= 0 || latest.total_steps <= 0) return std::nullopt;
-    return std::max(0.0, static_cast<double>(latest.total_steps - latest.step) / rate);
+    if (rate <= 0 || latest.work_total <= 0) return std::nullopt;
+    return std::max(0.0, static_cast<double>(latest.work_total - latest.work_done) / rate);
   }
 };
 
@@ -186,6 +204,8 @@ void WorkerPool::loop(int index) {
           store_failed("lease reaper", e);
         }
       }
+      if (options_.reserve && !options_.reserve->held() && options_.reserve->restore())
+        log_line("worker", "disk reserve restored");
       if (!reserve_claim()) break;  // max_jobs reached
       std::optional<JobRecord> job;
       const auto claimed_at = Clock::now();
@@ -218,9 +238,19 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job,
                          Clock::time_point claimed_at) {
   const std::string& id = job.id;
   const Lease lease = lease_of(job);
-  const bool resume = job.attempts > 1;
+  const fs::path dir = artifacts_.job_dir(id);
+  JobLog job_log(artifacts_.log_file(id), 1 << 20, options_.log_progress_every_ms);
+  // A later attempt continues from the checkpoint when the earlier one left one; without it
+  // (killed before its first checkpoint, checkpoint_every 0, stopped while deforming) it
+  // starts again from step 0 and says so.
+  std::error_code ec;
+  const bool resume = job.attempts > 1 && fs::is_regular_file(dir / "checkpoint.bin", ec);
+  const std::string start = job.attempts <= 1 ? "starting"
+                            : resume          ? "resuming from its checkpoint"
+                                              : "restarting from step 0 (no checkpoint was written)";
   log_line("job", id + " running attempt=" + std::to_string(job.attempts) + " worker=" + worker +
-                      (resume ? " (resuming from checkpoint)" : ""));
+                      " (" + start + ")");
+  job_log.event("attempt " + std::to_string(job.attempts) + " on " + worker + ": " + start);
   auto cancel_flag = std::make_shared<std::atomic<bool>>(job.cancel_requested);
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -235,11 +265,34 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job,
   Clock::time_point renewed_at = claimed_at;
   auto lease_end = [&] { return renewed_at + lease_length; };
   auto fence_time = [&] { return renewed_at + lease_length * 3 / 4; };
+  // Messages clients see name files relative to the job's folder and never the data directory.
+  auto client_text = [&](std::string text) {
+    return hide_path(hide_path(std::move(text), dir, ""), artifacts_.root(), "<data>");
+  };
+  // A store write that records how the run ended: when it fails (a full disk), the disk
+  // reserve is released once and the write tried again at once; other retries are the caller's.
+  bool reserve_released = false;
+  auto recording = [&](const std::function<void()>& write) {
+    return [&, write] {
+      try {
+        write();
+      } catch (const std::exception& e) {
+        if (reserve_released || !options_.reserve || !options_.reserve->release()) throw;
+        reserve_released = true;
+        log_line("job", id + " cannot record the end of the run (" + e.what() +
+                            "): released the disk reserve, trying again");
+        write();
+      }
+    };
+  };
 
   auto finish = [&](Outcome o, const std::string& what) {
     o.wall_seconds = total_wall();
+    if (o.failure_reason) o.failure_reason = client_text(*o.failure_reason);
+    o.message = client_text(o.message);
+    job_log.event(o.message);
     bool held = false;
-    if (!until_answered([&] { held = store_.finish(lease, o); }, lease_end(),
+    if (!until_answered(recording([&] { held = store_.finish(lease, o); }), lease_end(),
                         id + " cannot record the end of the run (" + what + ")"))
       log_line("job", id + " left for the lease reaper: it resumes from its checkpoint elsewhere");
     else if (held)
@@ -250,6 +303,7 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job,
 
   Tracker tracker;
   StopReason reason = StopReason::None;
+  std::uintmax_t quota_used = 0;
   RunResult result;
   try {
     const RunConfig config = RunConfig::from_json(job.config);
@@ -260,10 +314,55 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job,
     RunHooks hooks;
     hooks.on_progress = [&](const Progress& p) {
       std::lock_guard<std::mutex> lock(tracker.mutex);
-      tracker.latest = p;
-      tracker.have = true;
+      tracker.take(p);
     };
     bool heartbeat_failing = false;
+    // Every heartbeat_ms: the disk quota, the disk reserve, progress to the store and the log.
+    auto beat = [&] {
+      last_beat = Clock::now();
+      if (options_.max_job_bytes > 0) {
+        quota_used = artifacts_.disk_usage(id);
+        if (quota_used > options_.max_job_bytes) {
+          reason = StopReason::DiskQuota;
+          return;
+        }
+      }
+      if (options_.reserve && !options_.reserve->held() && options_.reserve->restore())
+        log_line("worker", "disk reserve restored");
+      ProgressUpdate u;
+      {
+        std::lock_guard<std::mutex> lock(tracker.mutex);
+        if (tracker.have) {
+          tracker.update_rate();
+          u.progress = tracker.percent();
+          u.message = tracker.message();
+          u.sim = tracker.sim_json();
+          u.eta_seconds = tracker.eta();
+        } else {
+          u.progress = job.progress;
+          u.message = start;
+        }
+      }
+      u.wall_seconds = total_wall();
+      job_log.progress(u.message + " (" + std::to_string(u.progress) + "%)");
+      const auto sent = Clock::now();
+      LeaseState state;
+      try {
+        state = store_.heartbeat(lease, options_.lease_ms, u);
+      } catch (const std::exception& e) {
+        if (!heartbeat_failing)
+          log_line("job", id + " heartbeat failed, the run goes on (it stops at a checkpoint if "
+                               "the lease stays unrenewed for " +
+                               seconds_text(options_.lease_ms * 3 / 4) + "): " + e.what());
+        heartbeat_failing = true;
+        return;
+      }
+      if (!state.held) throw LeaseLost{"the store says another worker holds it now"};
+      if (heartbeat_failing) log_line("job", id + " heartbeat renewed again");
+      heartbeat_failing = false;
+      renewed_at = sent;
+      if (state.cancel_requested) reason = StopReason::Cancel;
+    };
     hooks.should_stop = [&]() -> bool {
       if (Clock::now() > lease_end())
         throw LeaseLost{"not renewed for the lease's whole length"};
@@ -275,53 +374,22 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job,
       if (reason == StopReason::None && Clock::now() > fence_time())
         reason = StopReason::Unrenewable;
       if (reason == StopReason::None &&
-          seconds_since(last_beat) * 1000 >= static_cast<double>(options_.heartbeat_ms)) {
-        last_beat = Clock::now();
-        ProgressUpdate u;
-        {
-          std::lock_guard<std::mutex> lock(tracker.mutex);
-          if (tracker.have) {
-            tracker.update_rate();
-            u.progress = tracker.percent();
-            u.message = "step " + std::to_string(tracker.latest.step) + " of " +
-                        std::to_string(tracker.latest.total_steps);
-            u.sim = tracker.sim_json();
-            u.eta_seconds = tracker.eta();
-          } else {
-            u.progress = job.progress;
-            u.message = resume ? "resuming from checkpoint" : "starting";
-          }
-        }
-        u.wall_seconds = total_wall();
-        const auto sent = Clock::now();
-        LeaseState state;
-        try {
-          state = store_.heartbeat(lease, options_.lease_ms, u);
-        } catch (const std::exception& e) {
-          if (!heartbeat_failing)
-            log_line("job", id + " heartbeat failed, the run goes on (it stops at a checkpoint if "
-                                 "the lease stays unrenewed for " +
-                                 seconds_text(options_.lease_ms * 3 / 4) + "): " + e.what());
-          heartbeat_failing = true;
-          return false;
-        }
-        if (!state.held) throw LeaseLost{"the store says another worker holds it now"};
-        if (heartbeat_failing) log_line("job", id + " heartbeat renewed again");
-        heartbeat_failing = false;
-        renewed_at = sent;
-        if (state.cancel_requested) reason = StopReason::Cancel;
-      }
+          seconds_since(last_beat) * 1000 >= static_cast<double>(options_.heartbeat_ms))
+        beat();
       return reason != StopReason::None;
     };
     hooks.frames = sink.get();
     hooks.threads = options_.threads_per_job;
     hooks.resume = resume;
-    result = runner_(config, artifacts_.job_dir(id), hooks);
+    if (config.initial.from_job)
+      hooks.start_checkpoint = artifacts_.job_dir(*config.initial.from_job) / "checkpoint.bin";
+    result = runner_(config, dir, hooks);
   } catch (const LeaseLost& lost) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       active_.erase(id);
     }
+    job_log.event("stopped: its lease was lost (" + lost.why + "); it resumes elsewhere");
     log_line("job", id + " aborted by " + worker + ", lease lost (" + lost.why +
                         "): nothing more written; it resumes elsewhere from its checkpoint");
     return;
@@ -351,6 +419,24 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job,
   std::ostringstream summary;
   summary << "steps=" << result.steps_done << " t=" << result.time << " wall="
           << result.wall_seconds << "s";
+  auto fail = [&](const std::string& kind, const std::string& why) {
+    o.status = JobStatus::Failed;
+    o.failure_kind = kind;
+    o.failure_reason = why;
+    o.message = "failed: " + why;
+    finish(o, "kind=" + kind + " reason=" + why + " " + summary.str());
+  };
+  // A release at shutdown or when the store is out of reach: where the next attempt starts.
+  auto release = [&](const std::string& why, Clock::time_point deadline) {
+    const std::string next = fs::is_regular_file(dir / "checkpoint.bin", ec)
+                                 ? "resumes from its last checkpoint"
+                                 : "starts again from step 0 (no checkpoint yet)";
+    job_log.event(why + "; " + next);
+    bool held = false;
+    return until_answered(recording([&] { held = store_.release(lease, why + "; " + next, total_wall()); }),
+                          deadline, id + " cannot release") &&
+           held;
+  };
   switch (result.status) {
     case RunStatus::Completed:
       o.status = JobStatus::Successful;
@@ -358,13 +444,7 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job,
       o.message = result.message.empty() ? "completed" : result.message;
       finish(o, summary.str());
       return;
-    case RunStatus::Failed:
-      o.status = JobStatus::Failed;
-      o.failure_kind = to_string(result.failure_kind);
-      o.failure_reason = result.message;
-      o.message = "failed: " + result.message;
-      finish(o, "kind=" + *o.failure_kind + " reason=" + result.message);
-      return;
+    case RunStatus::Failed: return fail(to_string(result.failure_kind), result.message);
     case RunStatus::Stopped: break;
   }
   switch (reason) {
@@ -377,42 +457,26 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job,
       std::ostringstream why;
       why << "wall-time limit of " << options_.max_wall_seconds << " s exceeded at step "
           << result.steps_done;
-      o.status = JobStatus::Failed;
-      o.failure_kind = "timeout";
-      o.failure_reason = why.str();
-      o.message = "failed: " + why.str();
-      finish(o, "kind=timeout " + summary.str());
-      return;
+      return fail("timeout", why.str());
     }
-    case StopReason::Shutdown: {
-      bool held = false;
-      const auto deadline = std::min(lease_end(), Clock::now() + std::chrono::seconds(5));
-      if (until_answered([&] {
-            held = store_.release(lease, "interrupted by server shutdown; resumes from its last "
-                                         "checkpoint", total_wall());
-          }, deadline, id + " cannot release at shutdown") && held)
+    case StopReason::DiskQuota:
+      return fail("resource", "the job's files reached " + format_bytes(static_cast<double>(quota_used)) +
+                                  ", over its disk quota of " +
+                                  format_bytes(static_cast<double>(options_.max_job_bytes)) + " (step " +
+                                  std::to_string(result.steps_done) + ")");
+    case StopReason::Shutdown:
+      if (release("interrupted by server shutdown",
+                  std::min(lease_end(), Clock::now() + std::chrono::seconds(5))))
         log_line("job", id + " accepted (released at shutdown, resumable) " + summary.str());
       return;
-    }
-    case StopReason::Unrenewable: {
-      bool held = false;
-      if (until_answered([&] {
-            held = store_.release(lease, "its worker lost the job store; resumes from its last "
-                                         "checkpoint", total_wall());
-          }, lease_end(), id + " cannot release") && held)
+    case StopReason::Unrenewable:
+      if (release("its worker lost the job store", lease_end()))
         log_line("job", id + " released: the lease could not be renewed " + summary.str());
       else
         log_line("job", id + " stopped at a checkpoint, lease unrenewable: left for the lease "
                              "reaper " + summary.str());
       return;
-    }
-    case StopReason::None:
-      o.status = JobStatus::Failed;
-      o.failure_kind = "internal";
-      o.failure_reason = "the run stopped without being asked to";
-      o.message = "failed: " + *o.failure_reason;
-      finish(o, "kind=internal " + summary.str());
-      return;
+    case StopReason::None: return fail("internal", "the run stopped without being asked to");
   }
 }
 

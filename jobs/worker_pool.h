@@ -1,7 +1,10 @@
 // The worker pool: `workers` threads (never HTTP threads) that claim jobs from the JobStore and
-// run each with run_simulation in its artifact directory. While a job runs its worker renews
-// the lease and stores progress every `heartbeat_ms`, and stops the run (should_stop, polled
-// every step) on cancel, on the wall-time limit, on shutdown, or when the lease was lost.
+// run each with run_simulation in its artifact directory. While a job runs (in every phase, the
+// deformation included) its worker renews the lease, stores progress and checks the job's disk
+// quota every `heartbeat_ms`, and stops the run (should_stop, polled every step) on cancel, on
+// the wall-time limit, on the disk quota, on shutdown, or when the lease was lost. Each job's
+// own log (job_log.h) gets its attempts, progress and end. When the store cannot record how a
+// job ended because the disk is full, the worker releases the disk reserve and tries again.
 //
 // When the store cannot be reached the run goes on and the lease is renewed once it answers
 // again. A lease that could not be renewed for 3/4 of its length stops the run at a checkpoint
@@ -12,6 +15,7 @@
 
 #include "core/run/run_driver.h"
 #include "jobs/artifacts.h"
+#include "jobs/disk_reserve.h"
 #include "jobs/job_store.h"
 
 #include <atomic>
@@ -46,6 +50,9 @@ struct WorkerOptions {
   std::string node = "local";     // prefix of worker names (host:pid:boot)
   std::vector<std::string> processes = {"sph-drop"};  // the process ids these workers run
   long max_jobs = 0;              // claims in all; then the threads end (batch pilots). 0: no end
+  std::uintmax_t max_job_bytes = 0;  // disk quota of one job's folder; 0 = unlimited
+  DiskReserve* reserve = nullptr;    // released to record a job's end on a full disk; may be null
+  Millis log_progress_every_ms = 10'000;  // progress lines in the job's log
 };
 
 class WorkerPool {

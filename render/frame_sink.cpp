@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace sphdrop::render {
 
@@ -29,12 +31,24 @@ class PngFrameSink final : public FrameSink {
       writer_.emplace(options_, out_dir / "frames");
       dir_ = out_dir;
     }
-    writer_->write(frame, frame_index(frame.step, frame_every_));
+    const auto path = writer_->write(frame, frame_index(frame.step, frame_every_));
+    written_.push_back("frames/" + path.filename().string());
+    if (!state_listed_ && std::filesystem::exists(frame_state_path(out_dir / "frames"))) {
+      written_.push_back("frames/" + frame_state_path(out_dir / "frames").filename().string());
+      state_listed_ = true;
+    }
   }
 
   void finish(const std::filesystem::path& out_dir) override {
     if (!font_) font_.emplace();
     write_run_plots(out_dir, *font_);
+    written_.insert(written_.end(), {"energy.png", "shape.png"});
+  }
+
+  std::vector<std::string> take_written() override {
+    std::vector<std::string> out;
+    out.swap(written_);
+    return out;
   }
 
  private:
@@ -43,6 +57,8 @@ class PngFrameSink final : public FrameSink {
   std::filesystem::path dir_;
   std::optional<FrameWriter> writer_;
   std::optional<Font> font_;
+  std::vector<std::string> written_;  // since the last take_written()
+  bool state_listed_ = false;
 };
 
 }  // namespace

@@ -16,13 +16,24 @@ std::string ApiContext::base(const httplib::Request& req) const {
   return "http://" + (ok ? host : opt.host + ":" + std::to_string(port));
 }
 
-std::string ApiContext::principal(const httplib::Request& req) const {
-  if (!opt.tokens.enabled()) return "anonymous";
-  return opt.tokens.authenticate(req.get_header_value("Authorization")).value_or("anonymous");
+Principal ApiContext::principal(const httplib::Request& req) const {
+  if (!opt.tokens.enabled()) return {"anonymous", false};
+  return opt.tokens.identify(req.get_header_value("Authorization")).value_or(Principal{"anonymous", false});
+}
+
+jobs::Viewer ApiContext::viewer(const httplib::Request& req) const {
+  if (!opt.tokens.enabled()) return jobs::Viewer::all();
+  const Principal p = principal(req);
+  return jobs::Viewer::of(p.name, p.admin);
 }
 
 void ApiContext::no_such_job(httplib::Response& res, const std::string& id,
                              const httplib::Request& req) const {
+  if (const auto gone = svc.tombstone(id, viewer(req)))
+    return send_problem(res, 410, our_type("job-gone"), "Job gone",
+                        "job " + gone->id + " was removed (" + gone->reason + ") at " +
+                            jobs::format_time(gone->removed),
+                        req.path, {{"jobID", gone->id}});
   send_problem(res, 404, ogc_type("no-such-job"), "No such job",
                "job " + loggable(id) + " does not exist", req.path);
 }
@@ -30,8 +41,7 @@ void ApiContext::no_such_job(httplib::Response& res, const std::string& id,
 std::optional<jobs::JobRecord> ApiContext::find_job(const httplib::Request& req,
                                                     httplib::Response& res) const {
   const std::string id = req.matches[1];
-  std::optional<jobs::JobRecord> job;
-  if (jobs::is_job_id(id)) job = svc.get(id);
+  std::optional<jobs::JobRecord> job = svc.get(id, viewer(req));
   if (!job) no_such_job(res, id, req);
   return job;
 }

@@ -27,10 +27,15 @@ struct ApiContext {
 
   /// "scheme://host[:port]" that links in documents start with.
   std::string base(const httplib::Request& req) const;
-  /// The token's principal name, or "anonymous" without authentication.
-  std::string principal(const httplib::Request& req) const;
-  /// The job of path parameter 1, or nothing after answering 404 no-such-job.
+  /// The token's principal, or "anonymous" without authentication.
+  Principal principal(const httplib::Request& req) const;
+  /// Whose jobs the request may see: the token's principal's (all of them for an admin token);
+  /// without authentication the service has one user, who sees every job.
+  jobs::Viewer viewer(const httplib::Request& req) const;
+  /// The job of path parameter 1 as the request's viewer sees it, or nothing after answering
+  /// 404 no-such-job (also for another principal's job) or 410 job-gone (removed).
   std::optional<jobs::JobRecord> find_job(const httplib::Request& req, httplib::Response& res) const;
+  /// 410 when the viewer's job `id` was removed, 404 otherwise.
   void no_such_job(httplib::Response& res, const std::string& id, const httplib::Request& req) const;
   ServiceFacts facts() const;
 };

@@ -166,7 +166,10 @@ json status_info(const JobRecord& j, const std::string& base) {
   s["sim"]["total_steps"] = j.steps;
   s["wall_seconds"] = j.wall_seconds;
   s["attempts"] = j.attempts;
-  if (j.cancel_requested && j.status == JobStatus::Running) s["cancelling"] = true;
+  if (j.cancel_requested && j.status == JobStatus::Running) {  // until its worker has stopped
+    s["cancelling"] = true;
+    s["message"] = "cancelling";
+  }
   s["tags"] = j.tags;
   if (j.parent_id) s["from_job"] = *j.parent_id;
   if (j.status == JobStatus::Failed)
@@ -175,7 +178,8 @@ json status_info(const JobRecord& j, const std::string& base) {
   json links = json::array({link(self, "self", kJson, "this job"),
                             link(self + "/results", std::string(ogc::kRel) + "results", kJson,
                                  "results"),
-                            link(self + "/outputs", "alternate", kJson, "output files (any state)")});
+                            link(self + "/outputs", "alternate", kJson, "output files (any state)"),
+                            link(self + "/log", "log", "text/plain", "the job's log")});
   if (j.parent_id)
     links.push_back(link(base + "/jobs/" + *j.parent_id, "derived-from", kJson, "parent job"));
   s["links"] = links;
@@ -245,6 +249,14 @@ json service_info(const std::string& base, const ServiceFacts& f) {
         {"max_particle_steps_per_job", f.limits.max_particle_steps},
         {"max_queued_jobs", f.limits.max_queued},
         {"max_wall_seconds_per_job", f.limits.max_wall_seconds},
+        {"max_job_bytes", f.limits.max_job_bytes},
+        {"max_frame_pixels", f.limits.max_frame_pixels},
+        {"max_frame_paint", f.limits.max_frame_paint},
+        {"max_render_pixels", f.limits.max_render_pixels},
+        {"min_free_bytes", f.limits.min_free_bytes},
+        {"quota_queued_per_principal", f.limits.owner_max_queued},
+        {"quota_active_per_principal", f.limits.owner_max_active},
+        {"quota_bytes_per_principal", f.limits.owner_max_bytes},
         {"max_concurrent_jobs", f.workers},
         {"threads_per_job", f.threads_per_job},
         {"http_threads", f.http_threads},

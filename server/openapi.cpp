@@ -72,7 +72,11 @@ json component_schemas() {
           {"updated", {{"type", "string"}, {"format", "date-time"}}},
           {"progress", {{"type", "integer"}, {"minimum", 0}, {"maximum", 100}}},
           {"eta_seconds", {{"type", "integer"}}},
-          {"sim", {{"type", "object"}}},
+          {"queue_position", {{"type", "integer"}, {"minimum", 1},
+                              {"description", "accepted jobs: 1 is the next to start"}}},
+          {"sim", {{"type", "object"},
+                   {"description", "phase (deformation or run), phase_step, phase_steps, step, "
+                                   "total_steps, time, energies, steps_per_second"}}},
           {"tags", {{"type", "object"}}},
           {"failure", {{"type", "object"},
                        {"properties", {{"kind", {{"type", "string"},

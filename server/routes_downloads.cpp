@@ -113,6 +113,7 @@ void add_download_routes(ApiContext& ctx) {
           .response("206", {{"description", "partial content"}})
           .response("400", oas::problem("invalid output name"))
           .response("404", oas::problem("no-such-job or no such output"))
+          .response("410", oas::problem("the job was removed"))
           .response("416", oas::problem("range not satisfiable"))
           .handled_by(with_context(ctx, &download)));
 }

@@ -4,6 +4,8 @@
 #include "server/http_util.h"
 #include "server/openapi.h"
 
+#include "jobs/job_log.h"
+
 #include <chrono>
 #include <sstream>
 #include <thread>
@@ -18,7 +20,7 @@ using jobs::JobStatus;
 using Clock = std::chrono::steady_clock;
 
 void list_jobs(ApiContext& ctx, const Request& req, Response& res) {
-  jobs::ListQuery q;
+  jobs::ListQuery q(ctx.viewer(req));
   std::vector<config::Problem> problems;
   if (req.has_param("limit")) {
     const auto v = parse_integer(req.get_param_value("limit"));
@@ -79,20 +81,50 @@ void job_status(ApiContext& ctx, const Request& req, Response& res) {
   const auto job = ctx.find_job(req, res);
   if (!job) return;
   if (!jobs::is_final(job->status)) res.set_header("Retry-After", "2");  // polling hint
-  send_json(res, 200, status_info(*job, ctx.base(req)));
+  json s = status_info(*job, ctx.base(req));
+  if (job->status == JobStatus::Accepted)
+    if (const auto position = ctx.svc.queue_position(job->id, ctx.viewer(req)))
+      s["queue_position"] = *position;
+  send_json(res, 200, s);
 }
 
+// Answers at once: a running job's worker stops at its next step, and its status says
+// "cancelling" until then.
 void dismiss(ApiContext& ctx, const Request& req, Response& res) {
   const std::string id = req.matches[1];
-  auto job = ctx.svc.cancel(id);
-  if (!job) return ctx.no_such_job(res, id, req);
-  // The worker stops at its next step; give it a moment so that the answer is usually final.
-  const auto deadline = Clock::now() + std::chrono::milliseconds(2000);
-  while (job->status == JobStatus::Running && Clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    if (auto now = ctx.svc.get(id)) job = now;
+  const jobs::DismissResult r = ctx.svc.dismiss(id, ctx.viewer(req));
+  switch (r.outcome) {
+    case jobs::DismissResult::Outcome::Cancelled:
+      return send_json(res, 200, status_info(*r.job, ctx.base(req)));
+    case jobs::DismissResult::Outcome::Removed: {
+      json s = status_info(*r.job, ctx.base(req));
+      s["status"] = "dismissed";
+      s["message"] = "removed with its outputs; /jobs/" + r.job->id + " answers 410 Gone from now on";
+      s["links"] = json::array();
+      return send_json(res, 200, s);
+    }
+    case jobs::DismissResult::Outcome::Busy:
+      return send_problem(res, 409, our_type("job-busy"), "Job busy",
+                          "job " + id + " has jobs that still run; cancel them first", req.path);
+    case jobs::DismissResult::Outcome::Gone:
+    case jobs::DismissResult::Outcome::NotFound: return ctx.no_such_job(res, id, req);
   }
-  send_json(res, 200, status_info(*job, ctx.base(req)));
+}
+
+void job_log(ApiContext& ctx, const Request& req, Response& res) {
+  const auto job = ctx.find_job(req, res);
+  if (!job) return;
+  std::size_t tail = 0;
+  if (req.has_param("tail")) {
+    const auto v = parse_integer(req.get_param_value("tail"));
+    if (!v || *v < 1 || *v > 100000)
+      return send_problem(res, 400, our_type("invalid-parameter"), "Invalid parameter",
+                          "tail must be an integer in [1, 100000]", req.path);
+    tail = static_cast<std::size_t>(*v);
+  }
+  res.status = 200;
+  res.set_content(jobs::JobLog::tail(ctx.svc.artifacts().log_file(job->id), tail),
+                  "text/plain; charset=utf-8");
 }
 
 void results(ApiContext& ctx, const Request& req, Response& res) {
@@ -187,17 +219,32 @@ void add_job_routes(ApiContext& ctx) {
             .parameter(oas::job_id_parameter())
             .response("200", oas::json_response("statusInfo", oas::ref("statusInfo")))
             .response("404", oas::problem("no-such-job"))
+            .response("410", oas::problem("the job was removed"))
             .handled_by(with_context(ctx, &job_status)));
-  t.add(Route::del("/jobs/{jobID}", "dismiss", "Cancel (dismiss); idempotent, the record is kept")
+  t.add(Route::del("/jobs/{jobID}", "dismiss",
+                   "Dismiss: cancels an accepted or running job (record kept); removes a finished "
+                   "or dismissed one with its outputs (then 410 Gone)")
             .parameter(oas::job_id_parameter())
             .response("200", oas::json_response("statusInfo", oas::ref("statusInfo")))
             .response("404", oas::problem("no-such-job"))
+            .response("409", oas::problem("jobs of this one still run"))
+            .response("410", oas::problem("the job was removed"))
             .handled_by(with_context(ctx, &dismiss)));
+  t.add(Route::get("/jobs/{jobID}/log", "getLog", "The job's log: attempts, progress, warnings, its end")
+            .parameter(oas::job_id_parameter())
+            .parameter(oas::query_parameter("tail", {{"type", "integer"}, {"minimum", 1}, {"maximum", 100000}},
+                                            "only the last lines"))
+            .response("200", {{"description", "plain text, one event per line"},
+                              {"content", {{"text/plain", {{"schema", {{"type", "string"}}}}}}}})
+            .response("400", oas::problem("bad parameter"))
+            .response("404", oas::problem("no-such-job"))
+            .response("410", oas::problem("the job was removed"))
+            .handled_by(with_context(ctx, &job_log)));
   t.add(Route::get("/jobs/{jobID}/results", "getResult", "Links to the results of a successful job")
             .parameter(oas::job_id_parameter())
             .response("200", oas::json_response("results", {{"type", "object"}}))
             .response("404", oas::problem("no-such-job or result-not-ready"))
-            .response("410", oas::problem("the job was dismissed"))
+            .response("410", oas::problem("the job was dismissed or removed"))
             .response("422", oas::problem("the job failed (input, numerical, timeout)"))
             .response("500", oas::problem("the job failed (resource, internal)"))
             .handled_by(with_context(ctx, &results)));
@@ -208,6 +255,7 @@ void add_job_routes(ApiContext& ctx) {
             .parameter(oas::query_parameter("cursor", string))
             .response("200", oas::json_response("listing", oas::ref("outputList")))
             .response("404", oas::problem("no-such-job"))
+            .response("410", oas::problem("the job was removed"))
             .handled_by(with_context(ctx, &outputs)));
 }
 

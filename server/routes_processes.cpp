@@ -74,7 +74,9 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
   }
   sr.inputs = body.value("inputs", json());
   sr.tags = body.value("tags", json());
-  sr.principal = ctx.principal(req);
+  const Principal who = ctx.principal(req);
+  sr.principal = who.name;
+  sr.admin = who.admin || !ctx.opt.tokens.enabled();
 
   const jobs::SubmitResponse out = ctx.svc.submit(sr);
   const jobs::Limits& limits = ctx.svc.limits();
@@ -97,6 +99,16 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
       return send_problem(res, 503, our_type("queue-full"), "Queue full",
                           "the queue holds " + std::to_string(limits.max_queued) +
                               " accepted jobs, the limit; retry later",
+                          req.path);
+    case jobs::SubmitResponse::Kind::QuotaExceeded:
+      res.set_header("Retry-After", std::to_string(limits.retry_after_seconds));
+      return send_problem(res, 429, our_type("quota-exceeded"), "Quota exceeded",
+                          out.problems.empty() ? "a quota of this principal is used up" : out.problems[0].detail,
+                          req.path);
+    case jobs::SubmitResponse::Kind::InsufficientStorage:
+      res.set_header("Retry-After", std::to_string(limits.retry_after_seconds));
+      return send_problem(res, 507, our_type("insufficient-storage"), "Insufficient storage",
+                          out.problems.empty() ? "the service's disk is full" : out.problems[0].detail,
                           req.path);
     case jobs::SubmitResponse::Kind::Invalid:
       return send_problem(res, 400, our_type("invalid-input"), "Invalid input",

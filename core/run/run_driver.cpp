@@ -6,8 +6,12 @@
 #include "core/io/energy_log.h"
 #include "core/io/fields.h"
 #include "core/io/vtp.h"
+#include "core/run/output_manifest.h"
+#include "core/run/work_estimate.h"
 #include "core/scenarios.h"
 #include "core/simulation.h"
+
+#include <sys/statvfs.h>
 
 #include <omp.h>
 
@@ -34,6 +38,36 @@ const char* to_string(FailureKind kind) {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// Every occurrence of `from` in `text` replaced by `to`.
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  if (from.empty()) return text;
+  for (auto pos = text.find(from); pos != std::string::npos; pos = text.find(from, pos + to.size()))
+    text.replace(pos, from.size(), to);
+  return text;
+}
+
+}  // namespace
+
+std::string hide_path(std::string text, const std::filesystem::path& path, const std::string& shown_as) {
+  std::error_code ec;
+  for (const fs::path& p : {fs::absolute(path, ec), path}) {
+    std::string name = p.string();
+    while (name.size() > 1 && name.back() == '/') name.pop_back();
+    if (name.empty() || name == "." || name == "/") continue;
+    text = replace_all(text, name + "/", shown_as.empty() ? "" : shown_as + "/");
+    text = replace_all(text, name, shown_as.empty() ? "." : shown_as);
+  }
+  return text;
+}
+
+const char* to_string(RunPhase phase) {
+  return phase == RunPhase::Deformation ? "deformation" : "run";
+}
+
+namespace {
+
+namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 /// A failure that carries its kind up to run_simulation.
@@ -41,6 +75,24 @@ struct RunFailure : std::runtime_error {
   RunFailure(FailureKind k, const std::string& what) : std::runtime_error(what), kind(k) {}
   FailureKind kind;
 };
+
+/// should_stop() said yes during the deformation phase: unwinds out of it.
+struct StopRequested {};
+
+/// The message with the run's own folder left out of the paths it names (files read
+/// "particles/particles_00000100.vtp") and the checkpoint it started from named by its role.
+std::string without_paths(std::string message, const fs::path& dir, const fs::path& start_checkpoint) {
+  if (!start_checkpoint.empty()) message = hide_path(message, start_checkpoint, "the parent job's checkpoint");
+  return hide_path(message, dir, "");
+}
+
+/// True when the file system holding `dir` has (almost) no space left for an unprivileged
+/// writer, i.e. a failed write was most likely a full disk.
+bool disk_full(const fs::path& dir) {
+  struct statvfs st {};
+  if (::statvfs(dir.c_str(), &st) != 0) return false;
+  return static_cast<double>(st.f_bavail) * static_cast<double>(st.f_frsize) < 1024.0 * 1024.0;
+}
 
 template <int D>
 io::Snapshot make_snapshot(const Simulation<D>& sim) {
@@ -84,7 +136,7 @@ void write_text_atomic(const fs::path& path, const std::string& text) {
   {
     std::ofstream out(tmp);
     out << text;
-    if (!out.flush()) throw RunFailure(FailureKind::Resource, path.string() + ": write failed");
+    if (!out.flush()) throw std::runtime_error("write failed");
   }
   fs::rename(tmp, path);
 }
@@ -93,27 +145,47 @@ template <int D>
 class Runner {
  public:
   Runner(const RunConfig& config, fs::path out, const RunHooks& hooks)
-      : cfg_(config), out_(std::move(out)), hooks_(hooks) {}
+      : cfg_(config), out_(std::move(out)), hooks_(hooks) {
+    progress_.phase_steps = deformation_steps(cfg_.initial);
+    progress_.work_total = progress_.phase_steps + cfg_.steps;
+    progress_.total_steps = cfg_.steps;
+    progress_.t_end = cfg_.steps * cfg_.physics.dt;
+  }
 
   RunResult run() {
     start_ = Clock::now();
-    fs::create_directories(out_ / "particles");
+    writing("particles/", [&] { fs::create_directories(out_ / "particles"); });
+    writing(OutputManifest::kFileName, [&] { manifest_ = std::make_unique<OutputManifest>(out_); });
     const fs::path ckpt = out_ / "checkpoint.bin";
     const bool resuming = hooks_.resume && fs::exists(ckpt);
-    if (resuming)
+    RunResult result;
+    if (resuming) {
       resume_from(ckpt);
-    else
-      start_fresh();
+    } else {
+      try {
+        start_fresh();
+      } catch (const StopRequested&) {  // nothing worth keeping: the next attempt starts afresh
+        result.status = RunStatus::Stopped;
+        result.message = "stopped in the deformation phase at step " +
+                         std::to_string(progress_.phase_step) + " of " +
+                         std::to_string(progress_.phase_steps);
+        result.wall_seconds = seconds();
+        write_run_json("stopped", &result);
+        return result;
+      }
+    }
     first_step_ = sim_->step_count();
+    enter_run_phase();
     write_run_json("running", nullptr);
-    log_ = std::make_unique<io::EnergyLog>(out_ / "energy.csv",
-                                           resuming ? sim_->step_count() : -1);
+    writing("energy.csv", [&] {
+      log_ = std::make_unique<io::EnergyLog>(out_ / "energy.csv", resuming ? sim_->step_count() : -1);
+    });
+    record("energy.csv");
     if (!resuming) {
       record_diagnostics();
       write_snapshot();
       write_frame();
     }
-    RunResult result;
     try {
       while (sim_->step_count() < cfg_.steps) {
         if (hooks_.should_stop && hooks_.should_stop()) {
@@ -161,32 +233,59 @@ class Runner {
     return std::fabs(d.e_total - e0_) / std::max(std::fabs(e0_), 1e-300);
   }
 
+  /// Runs `write`, which writes the output `name`; any failure of it becomes a resource failure
+  /// naming the output (and the full disk, when that is why).
+  template <class Write>
+  void writing(const std::string& name, Write&& write) {
+    try {
+      write();
+    } catch (const RunFailure&) {
+      throw;
+    } catch (const std::exception& e) {
+      const std::string why = disk_full(out_) ? "the disk is full" : e.what();
+      throw RunFailure(FailureKind::Resource, name + " cannot be written: " + why);
+    }
+  }
+
+  /// Lists `name` in the output manifest.
+  void record(const std::string& name) {
+    writing(OutputManifest::kFileName, [&] { manifest_->add(name); });
+  }
+
   void start_fresh() {
-    if (cfg_.initial.from_checkpoint) {
-      const fs::path src = *cfg_.initial.from_checkpoint;
+    const bool chained = !hooks_.start_checkpoint.empty();
+    if (cfg_.initial.from_job && !chained)
+      throw RunFailure(FailureKind::Input, "initial.from_job names a job of the service; runs outside "
+                                           "it start from initial.from_checkpoint");
+    if (chained || cfg_.initial.from_checkpoint) {
+      const fs::path src = chained ? hooks_.start_checkpoint : fs::path(*cfg_.initial.from_checkpoint);
+      const char* key = chained ? "initial.from_job" : "initial.from_checkpoint";
       Checkpoint<D> c;
       try {
         c = read_checkpoint<D>(src);
       } catch (const std::exception& e) {
-        throw RunFailure(FailureKind::Input, std::string("initial.from_checkpoint: ") + e.what());
+        throw RunFailure(FailureKind::Input, std::string(key) + ": " + e.what());
       }
       Particles<D> p = std::move(c.particles);
       sim_ = std::make_unique<Simulation<D>>(cfg_.physics, std::move(p));
       sim_->refresh();
-      if (cfg_.initial.aspect_ratio > 1.0) deform();
     } else {
       sim_ = std::make_unique<Simulation<D>>(cfg_.physics, make_lattice<D>(cfg_.initial));
       sim_->set_uniform_temperature(cfg_.initial.temperature);
-      if (cfg_.initial.aspect_ratio > 1.0) deform();
     }
+    progress_.particles = static_cast<long>(sim_->particles().size());
+    if (cfg_.initial.aspect_ratio > 1.0) deform();
     sim_->set_clock(0.0, 0);
     e0_ = measure(*sim_).e_total;
   }
 
   /// Eq. 16 about the centre of mass, v = 0, each particle keeps its temperature (C15).
   void deform() {
+    progress_.phase = RunPhase::Deformation;
     if (cfg_.initial.deformation == DeformationMethod::Impulse) {
-      deformation_ = release_by_impulse(*sim_, cfg_.initial.aspect_ratio).to_json();
+      deformation_ = release_by_impulse(*sim_, cfg_.initial.aspect_ratio, 0.005,
+                                        [this] { deformation_step_done(); })
+                         .to_json();
       return;
     }
     const double s_total = elongation_factor(cfg_.initial.aspect_ratio);
@@ -199,7 +298,10 @@ class Runner {
       stretch(sim_->mutable_particles(), s_step);
       sim_->set_temperatures(T);
       if (!incremental) break;
-      for (int i = 0; i < cfg_.initial.deformation_relax_steps; ++i) sim_->step();
+      for (int i = 0; i < cfg_.initial.deformation_relax_steps; ++i) {
+        sim_->step();
+        deformation_step_done();
+      }
     }
     if (incremental) {
       const std::vector<double> T = sim_->particles().T;
@@ -208,6 +310,34 @@ class Runner {
     }
     deformation_ = {{"method", incremental ? "incremental" : "instant"},
                     {"aspect_ratio_reached", measure(*sim_).aspect_ratio}};
+  }
+
+  /// One time step of the deformation phase is done: progress, then the stop check.
+  void deformation_step_done() {
+    ++progress_.phase_step;
+    ++progress_.work_done;
+    ++steps_here_;
+    report_progress();
+    if (hooks_.should_stop && hooks_.should_stop()) throw StopRequested{};
+  }
+
+  /// The deformation (whatever it took, at most its bound) is over; the run phase begins.
+  void enter_run_phase() {
+    const long deformation_bound = progress_.work_total - cfg_.steps;
+    progress_.phase = RunPhase::Run;
+    progress_.phase_steps = cfg_.steps;
+    progress_.phase_step = sim_->step_count();
+    progress_.step = sim_->step_count();
+    progress_.time = sim_->time();
+    progress_.work_done = deformation_bound + sim_->step_count();
+    progress_.particles = static_cast<long>(sim_->particles().size());
+  }
+
+  void report_progress() {
+    if (!hooks_.on_progress) return;
+    progress_.wall_seconds = seconds();
+    progress_.steps_per_second = progress_.wall_seconds > 0 ? steps_here_ / progress_.wall_seconds : 0;
+    hooks_.on_progress(progress_);
   }
 
   void resume_from(const fs::path& ckpt) {
@@ -233,7 +363,12 @@ class Runner {
     const long s = sim_->step_count();
     const bool last = s == cfg_.steps;
     const auto& o = cfg_.output;
+    progress_.step = progress_.phase_step = s;
+    progress_.time = sim_->time();
+    ++progress_.work_done;
+    ++steps_here_;
     if (s % o.energy_every == 0 || last) record_diagnostics();
+    else report_progress();
     if ((o.snapshot_every > 0 && s % o.snapshot_every == 0) || last) write_snapshot();
     if ((o.frame_every > 0 && s % o.frame_every == 0) || last) write_frame();
     if ((o.checkpoint_every > 0 && s % o.checkpoint_every == 0) || last) write_checkpoint_now();
@@ -241,25 +376,18 @@ class Runner {
 
   void record_diagnostics() {
     const Diagnostics d = measure(*sim_);
-    log_->write(d, seconds());
-    if (hooks_.on_progress) {
-      Progress pr;
-      pr.step = d.step;
-      pr.total_steps = cfg_.steps;
-      pr.time = d.time;
-      pr.t_end = cfg_.steps * cfg_.physics.dt;
-      pr.e_kinetic = d.e_kinetic;
-      pr.e_thermal = d.e_thermal;
-      pr.e_cohesive = d.e_cohesive;
-      pr.e_total = d.e_total;
-      pr.energies = energies_json(d);
-      pr.energy_rel_drift = relative_drift(d);
-      pr.particles = static_cast<long>(sim_->particles().size());
-      pr.wall_seconds = seconds();
-      const long done = d.step - first_step_;
-      pr.steps_per_second = pr.wall_seconds > 0 ? done / pr.wall_seconds : 0;
-      hooks_.on_progress(pr);
-    }
+    writing("energy.csv", [&] { log_->write(d, seconds()); });
+    progress_.step = d.step;
+    progress_.time = d.time;
+    progress_.e_kinetic = d.e_kinetic;
+    progress_.e_thermal = d.e_thermal;
+    progress_.e_cohesive = d.e_cohesive;
+    progress_.e_total = d.e_total;
+    progress_.energies = energies_json(d);
+    progress_.energy_rel_drift = relative_drift(d);
+    progress_.particles = static_cast<long>(sim_->particles().size());
+    report_progress();
+    progress_.energies = nullptr;  // only diagnostic steps carry them: other reports stay cheap
   }
 
   void write_snapshot() {
@@ -268,9 +396,11 @@ class Runner {
     last_snapshot_ = s;
     char name[64];
     std::snprintf(name, sizeof name, "particles/particles_%08ld.vtp", s);
-    io::write_vtp(out_ / name, make_snapshot(*sim_));
+    writing(name, [&] { io::write_vtp(out_ / name, make_snapshot(*sim_)); });
+    record(name);
     pvd_.push_back({sim_->time(), name});
-    io::write_pvd(out_ / "particles.pvd", pvd_);
+    writing("particles.pvd", [&] { io::write_pvd(out_ / "particles.pvd", pvd_); });
+    record("particles.pvd");
   }
 
   void write_frame() {
@@ -278,7 +408,20 @@ class Runner {
     const long s = sim_->step_count();
     if (s == last_frame_) return;
     last_frame_ = s;
-    hooks_.frames->frame(make_frame(*sim_), out_);
+    drawing([&] { hooks_.frames->frame(make_frame(*sim_), out_); });
+  }
+
+  /// Runs a call into the frame sink and records what it wrote. A failure is a resource
+  /// failure when the disk is full and keeps its own kind otherwise.
+  template <class Draw>
+  void drawing(Draw&& draw) {
+    try {
+      draw();
+    } catch (const std::exception& e) {
+      if (disk_full(out_)) throw RunFailure(FailureKind::Resource, "frames cannot be written: the disk is full");
+      throw;
+    }
+    for (const auto& name : hooks_.frames->take_written()) record(name);
   }
 
   void write_checkpoint_now() {
@@ -288,18 +431,22 @@ class Runner {
     c.time = sim_->time();
     c.initial_energy = e0_;
     c.config_json = cfg_.normalised.dump();
-    write_checkpoint(out_ / "checkpoint.bin", c);
+    writing("checkpoint.bin", [&] { write_checkpoint(out_ / "checkpoint.bin", c); });
+    record("checkpoint.bin");
     if (cfg_.output.keep_checkpoints) {
       char name[64];
       std::snprintf(name, sizeof name, "checkpoint_%08ld.bin", c.step);
-      fs::copy_file(out_ / "checkpoint.bin", out_ / name, fs::copy_options::overwrite_existing);
+      writing(name, [&] {
+        fs::copy_file(out_ / "checkpoint.bin", out_ / name, fs::copy_options::overwrite_existing);
+      });
+      record(name);
     }
   }
 
   void finish_outputs() {
     write_snapshot();
     write_frame();
-    if (hooks_.frames && cfg_.output.frames) hooks_.frames->finish(out_);
+    if (hooks_.frames && cfg_.output.frames) drawing([&] { hooks_.frames->finish(out_); });
   }
 
   void write_run_json(const std::string& status, const RunResult* result) {
@@ -334,7 +481,8 @@ class Runner {
       j["summary"]["wall_seconds"] = result->wall_seconds;
       j["summary"]["message"] = result->message;
     }
-    write_text_atomic(out_ / "run.json", j.dump(2) + "\n");
+    writing("run.json", [&] { write_text_atomic(out_ / "run.json", j.dump(2) + "\n"); });
+    record("run.json");
   }
 
   const RunConfig& cfg_;
@@ -342,7 +490,10 @@ class Runner {
   const RunHooks& hooks_;
   std::unique_ptr<Simulation<D>> sim_;
   std::unique_ptr<io::EnergyLog> log_;
+  std::unique_ptr<OutputManifest> manifest_;
   std::vector<io::PvdEntry> pvd_;
+  Progress progress_;
+  long steps_here_ = 0;  // time steps this process ran, over all phases
   Clock::time_point start_;
   double e0_ = 0.0;
   config::json deformation_;  // how the initial elongation was reached (fresh runs only)
@@ -381,9 +532,10 @@ RunResult run_simulation(const RunConfig& config, const fs::path& out_dir, const
   } catch (const fs::filesystem_error& e) {
     result = failed(FailureKind::Resource, e.what());
   } catch (const std::exception& e) {
-    result = failed(FailureKind::Internal, e.what());
+    result = failed(disk_full(out_dir) ? FailureKind::Resource : FailureKind::Internal, e.what());
   }
   if (result.status == RunStatus::Failed) {
+    result.message = without_paths(result.message, out_dir, hooks.start_checkpoint);
     result.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     try {
       config::json j = {{"program", "sphdrop"}, {"version", SPHDROP_VERSION},
@@ -392,6 +544,7 @@ RunResult run_simulation(const RunConfig& config, const fs::path& out_dir, const
                                      {"reason", result.message}}}};
       fs::create_directories(out_dir);
       write_text_atomic(out_dir / "run.json", j.dump(2) + "\n");
+      OutputManifest(out_dir).add("run.json");
     } catch (...) {
       // the failure itself is reported through the result
     }

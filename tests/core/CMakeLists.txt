@@ -6,4 +6,5 @@ sphdrop_add_test(test_core_physics SOURCES physics/test_lattice_state.cpp physic
   physics/test_second_derivatives.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_config SOURCES config/test_schema.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_analysis SOURCES analysis/test_analysis.cpp LIBS sphdrop_core LABELS core)
-sphdrop_add_test(test_core_run SOURCES run/test_run_driver.cpp io/test_checkpoint.cpp io/test_fields.cpp LIBS sphdrop_core LABELS core)
+sphdrop_add_test(test_core_run SOURCES run/test_run_driver.cpp run/test_work_estimate.cpp io/test_checkpoint.cpp
+  io/test_fields.cpp LIBS sphdrop_core LABELS core)

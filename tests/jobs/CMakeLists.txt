@@ -1,6 +1,7 @@
 find_package(SQLite3 REQUIRED)
 sphdrop_add_test(test_jobs SOURCES test_worker_pool.cpp test_job_service.cpp
-  test_sqlite_job_store.cpp test_worker_leases.cpp LIBS sphdrop_jobs SQLite::SQLite3 LABELS jobs)
+  test_sqlite_job_store.cpp test_worker_leases.cpp test_artifacts.cpp LIBS sphdrop_jobs SQLite::SQLite3
+  LABELS jobs)
 
 # The JobStore contract: one list of cases (TEMPLATE_TEST_CASE) run against every store of
 # store_factories.h. The SQLite cases run anywhere; the PostgreSQL cases need the real server

@@ -5,8 +5,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <fstream>
+#include <limits>
+#include <set>
 
+using namespace sphdrop;
 using namespace sphdrop::jobs;
 using sphdrop::testing::TempDir;
 
@@ -121,9 +125,10 @@ TEST_CASE("server-side paths are refused, from_job must name a successful job", 
   REQUIRE(child.kind == SubmitResponse::Kind::Created);
   CHECK(child.job->parent_id == parent.job->id);
   CHECK(child.job->particles == 64);  // from the parent
-  CHECK(child.job->config["initial"]["from_job"].is_null());
-  const std::string cp = child.job->config["initial"]["from_checkpoint"];
-  CHECK(cp == std::filesystem::absolute(rig.artifacts.job_dir(parent.job->id) / "checkpoint.bin").string());
+  // the stored configuration names the parent by its ID, never by a server path (#11)
+  CHECK(child.job->config["initial"]["from_job"] == parent.job->id);
+  CHECK(child.job->config["initial"]["from_checkpoint"].is_null());
+  CHECK(child.job->config.dump().find(rig.dir.path().string()) == std::string::npos);
   CHECK(child.job->request["inputs"]["initial"]["from_job"] == parent.job->id);
 }
 
@@ -175,4 +180,155 @@ TEST_CASE("artifact names: traversal and hidden files are refused", "[artifacts]
   CHECK(list[1].kind == "snapshot");
   CHECK(list[1].step == 100);
   CHECK(list[1].media_type == "application/xml");
+}
+
+namespace {
+
+const config::Problem* problem_at(const SubmitResponse& r, const std::string& ptr) {
+  for (const auto& p : r.problems)
+    if (p.pointer == ptr) return &p;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("job IDs: 128 bits from the CSPRNG, 32 hex digits, never repeated", "[service][ids]") {
+  std::set<std::string> ids;
+  std::array<std::set<char>, 32> digits_seen;
+  for (int i = 0; i < 2000; ++i) {
+    const std::string id = new_job_id();
+    REQUIRE(id.size() == 32);
+    REQUIRE(is_job_id(id));
+    ids.insert(id);
+    for (int k = 0; k < 32; ++k) digits_seen[k].insert(id[k]);
+  }
+  CHECK(ids.size() == 2000);
+  // every one of the 32 positions takes (nearly) all 16 digits over 2000 IDs: no fixed half
+  for (int k = 0; k < 32; ++k) CHECK(digits_seen[k].size() >= 14);
+  Rig rig;
+  auto r = rig.submit(small());
+  REQUIRE(r.kind == SubmitResponse::Kind::Created);
+  CHECK(r.job->id.size() == 32);
+  CHECK(is_job_id("0123456789abcdef"));  // IDs stored before 128-bit IDs still resolve
+  CHECK_FALSE(is_job_id("0123456789abcdef0"));
+  CHECK_FALSE(is_job_id("0123456789ABCDEF0123456789ABCDEF"));
+}
+
+TEST_CASE("every step of every phase counts against the particle-step limit", "[service][limits]") {
+  Rig rig;  // limits: 1000 particles, 1e6 particle-steps
+  // the issue's reproduction: 10^4 increments x 10^5 relaxation steps, one time step
+  auto huge = rig.submit({{"initial", {{"lattice", {10, 10}}, {"aspect_ratio", 3.0},
+                                       {"deformation", "incremental"}, {"deformation_increments", 10000},
+                                       {"deformation_relax_steps", 100000}}},
+                          {"time", {{"steps", 1}}}});
+  REQUIRE(huge.kind == SubmitResponse::Kind::Invalid);
+  const auto* p = problem_at(huge, "/inputs/initial/deformation_relax_steps");
+  REQUIRE(p);
+  CHECK(p->detail.find("1000000000 deformation + 1 run") != std::string::npos);
+  CHECK(p->detail.find("max_particle_steps") != std::string::npos);
+  CHECK(p->detail.find("1e+06") != std::string::npos);  // the limit itself
+
+  auto impulse = rig.submit({{"initial", {{"lattice", {10, 10}}, {"aspect_ratio", 2.0},
+                                          {"deformation", "impulse"}}},
+                             {"time", {{"steps", 1}}}});
+  REQUIRE(impulse.kind == SubmitResponse::Kind::Invalid);
+  CHECK(problem_at(impulse, "/inputs/initial/deformation"));
+
+  // just under the limit with both phases: 100 x (5000 + 4999) < 1e6; one more run step is over
+  json fits = {{"initial", {{"lattice", {10, 10}}, {"aspect_ratio", 2.0}, {"deformation", "incremental"},
+                            {"deformation_increments", 50}, {"deformation_relax_steps", 100}}},
+               {"time", {{"steps", 5000}}}};
+  CHECK(rig.submit(fits).kind == SubmitResponse::Kind::Created);
+  fits["time"]["steps"] = 5001;
+  auto over = rig.submit(fits);
+  REQUIRE(over.kind == SubmitResponse::Kind::Invalid);
+  CHECK(problem_at(over, "/inputs/time/steps"));
+  // without elongation the deformation settings cost nothing
+  fits["initial"]["aspect_ratio"] = 1.0;
+  fits["time"]["steps"] = 9000;
+  CHECK(rig.submit(fits).kind == SubmitResponse::Kind::Created);
+}
+
+TEST_CASE("output bytes and render cost are estimated and refused over the limits", "[service][limits]") {
+  Rig rig;
+  rig.limits.max_particle_steps = 1e12;
+  rig.limits.max_job_bytes = 1e9;
+  rig.service = std::make_unique<JobService>(rig.store, rig.artifacts, rig.limits);
+  // the issue's 263 MB in 7.7 s: every step a snapshot and a kept checkpoint
+  auto disk = rig.submit({{"initial", {{"lattice", {30, 30}}}}, {"time", {{"steps", 100000}}},
+                          {"output", {{"snapshot_every", 1}, {"checkpoint_every", 1}, {"keep_checkpoints", true}}}});
+  REQUIRE(disk.kind == SubmitResponse::Kind::Invalid);
+  const auto* p = problem_at(disk, "/inputs/output/snapshot_every");
+  REQUIRE(p);
+  CHECK(p->detail.find("max_job_bytes") != std::string::npos);
+  CAPTURE(p->detail);
+  CHECK(p->detail.find("limit of 954 MiB") != std::string::npos);  // the limit, 1e9 bytes
+
+  auto kept = rig.submit({{"initial", {{"lattice", {30, 30}}}}, {"time", {{"steps", 100000}}},
+                          {"output", {{"checkpoint_every", 1}, {"keep_checkpoints", true}}}});
+  REQUIRE(kept.kind == SubmitResponse::Kind::Invalid);
+  CHECK(problem_at(kept, "/inputs/output/keep_checkpoints"));
+
+  auto canvas = rig.submit({{"initial", {{"lattice", {30, 30}}}}, {"time", {{"steps", 1}}},
+                            {"output", {{"frame", {{"width", 8192}, {"height", 8192}}}}}});
+  REQUIRE(canvas.kind == SubmitResponse::Kind::Invalid);
+  p = problem_at(canvas, "/inputs/output/frame/width");
+  REQUIRE(p);
+  CHECK(p->detail.find("max_frame_pixels") != std::string::npos);
+
+  auto discs = rig.submit({{"initial", {{"lattice", {30, 30}}}}, {"time", {{"steps", 1}}},
+                           {"output", {{"frame", {{"width", 2048}, {"height", 2048}, {"particle_radius", 20}}}}}});
+  REQUIRE(discs.kind == SubmitResponse::Kind::Invalid);
+  p = problem_at(discs, "/inputs/output/frame/particle_radius");
+  REQUIRE(p);
+  CHECK(p->detail.find("max_frame_paint") != std::string::npos);
+
+  auto many = rig.submit({{"initial", {{"lattice", {30, 30}}}}, {"time", {{"steps", 1000000}}},
+                          {"output", {{"frame_every", 1}, {"snapshot_every", 0}}}});
+  REQUIRE(many.kind == SubmitResponse::Kind::Invalid);
+  p = problem_at(many, "/inputs/output/frame_every");
+  REQUIRE(p);
+  CHECK((p->detail.find("max_render_pixels") != std::string::npos ||
+         p->detail.find("max_job_bytes") != std::string::npos));
+
+  // the defaults of a paper run pass
+  CHECK(rig.submit({{"initial", {{"lattice", {30, 30}}}}}).kind == SubmitResponse::Kind::Created);
+  // no frames: no render cost, however large the frame settings
+  CHECK(rig.submit({{"initial", {{"lattice", {30, 30}}}}, {"time", {{"steps", 1}}},
+                    {"output", {{"frames", false}, {"frame", {{"width", 8192}, {"height", 8192}}}}}})
+            .kind == SubmitResponse::Kind::Created);
+}
+
+TEST_CASE("from_job of another dimension is refused at submission", "[service]") {
+  Rig rig;
+  auto parent = rig.submit(small());
+  REQUIRE(parent.kind == SubmitResponse::Kind::Created);
+  auto c = rig.store.claim(ClaimRequest{"w", 60000, {}});
+  Outcome o;
+  o.status = JobStatus::Successful;
+  REQUIRE(rig.store.finish(lease_of(*c), o));
+  std::filesystem::create_directories(rig.artifacts.job_dir(parent.job->id));
+  std::ofstream(rig.artifacts.job_dir(parent.job->id) / "checkpoint.bin") << "x";
+
+  auto three = rig.submit({{"dimension", 3}, {"initial", {{"from_job", parent.job->id}, {"lattice", {4, 4, 4}}}},
+                           {"time", {{"steps", 10}}}});
+  REQUIRE(three.kind == SubmitResponse::Kind::Invalid);
+  const auto* p = problem_at(three, "/inputs/dimension");
+  REQUIRE(p);
+  CHECK(p->detail.find("2-D") != std::string::npos);
+  CHECK(rig.submit({{"initial", {{"from_job", parent.job->id}}}, {"time", {{"steps", 10}}}}).kind ==
+        SubmitResponse::Kind::Created);
+}
+
+TEST_CASE("a disk with less than min_free_bytes free: submissions are refused as storage", "[service][limits]") {
+  Rig rig;
+  rig.limits.min_free_bytes = std::numeric_limits<std::uintmax_t>::max();
+  rig.service = std::make_unique<JobService>(rig.store, rig.artifacts, rig.limits);
+  auto r = rig.submit(small());
+  REQUIRE(r.kind == SubmitResponse::Kind::InsufficientStorage);
+  REQUIRE(r.problems.size() == 1);
+  CHECK(r.problems[0].detail.find("min_free_bytes") != std::string::npos);
+  CHECK(rig.store.list(ListQuery{Viewer::all()}).jobs.empty());
+  // invalid input is still reported as such
+  CHECK(rig.submit({{"time", {{"steps", -1}}}}).kind == SubmitResponse::Kind::Invalid);
 }

@@ -47,6 +47,7 @@ class LiveService {
     wo.workers = o.workers;
     wo.threads_per_job = 1;
     wo.max_wall_seconds = o.limits.max_wall_seconds;
+    wo.max_job_bytes = static_cast<std::uintmax_t>(o.limits.max_job_bytes);
     wo.node = "test";
     pool_ = std::make_unique<jobs::WorkerPool>(
         store_, artifacts_, jobs::default_runner(),
@@ -114,6 +115,13 @@ bool eventually(Pred pred, double seconds, int every_ms = 50) {
     std::this_thread::sleep_for(std::chrono::milliseconds(every_ms));
   }
   return pred();
+}
+
+/// The server answers GET /health with 200 within one second (each hostile case ends with it).
+inline bool healthy_within_1s(httplib::Client& c) {
+  const auto t0 = Clock::now();
+  auto r = c.Get("/health");
+  return r && r->status == 200 && std::chrono::duration<double>(Clock::now() - t0).count() < 1.0;
 }
 
 /// GET /jobs/{id} until its status is one of `wanted` (or `seconds` pass); returns the last body.

@@ -214,6 +214,7 @@ TEST_CASE("a running job serves its energy log and outputs, then a cancel stops 
   REQUIRE(del);
   REQUIRE(del->status == 200);
   json after = json::parse(del->body);
+  if (after["status"] == "running") CHECK(after["message"] == "cancelling");  // answered at once
   if (after["status"] != "dismissed") after = wait_status(c, id, {"dismissed"}, 1.0);
   const double stop_s = std::chrono::duration<double>(Clock::now() - t0).count();
   CHECK(after["status"] == "dismissed");
@@ -226,13 +227,17 @@ TEST_CASE("a running job serves its energy log and outputs, then a cancel stops 
   CHECK(std::filesystem::file_size(svc.artifacts().job_dir(id) / "energy.csv") == size_then);
   CHECK(svc.pool().busy() == 0);
 
-  auto again = c.Delete(("/jobs/" + id).c_str());  // idempotent
+  CHECK(parse_body(c.Get(("/jobs/" + id).c_str()))["status"] == "dismissed");  // record kept
+  CHECK(c.Get(("/jobs/" + id + "/results").c_str())->status == 410);
+  // DELETE on a dismissed (final) job removes it with its files; then everything is 410 Gone
+  auto again = c.Delete(("/jobs/" + id).c_str());
   REQUIRE(again);
   CHECK(again->status == 200);
   CHECK(json::parse(again->body)["status"] == "dismissed");
-  auto gone = c.Get(("/jobs/" + id + "/results").c_str());
-  CHECK(gone->status == 410);
-  CHECK(parse_body(c.Get(("/jobs/" + id).c_str()))["status"] == "dismissed");  // record kept
+  CHECK_FALSE(std::filesystem::exists(svc.artifacts().job_dir(id)));
+  for (const char* path : {"", "/results", "/outputs", "/outputs/energy.csv", "/log"})
+    CHECK(c.Get(("/jobs/" + id + std::string(path)).c_str())->status == 410);
+  CHECK(c.Delete(("/jobs/" + id).c_str())->status == 410);
 }
 
 TEST_CASE("a job chained with from_job starts from the other job's final state", "[http]") {

@@ -6,19 +6,12 @@
 #include "core/run/run_driver.h"
 #include "jobs/sqlite_job_store.h"
 #include "live_service.h"
+#include "server_process.h"
 
 #include <catch2/catch.hpp>
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-
 #include <fstream>
 #include <sstream>
-
-#ifndef SPHDROP_BIN
-#error "SPHDROP_BIN (path of the sphdrop executable) must be defined"
-#endif
 
 using namespace sphdrop;
 using namespace sphdrop::testing;
@@ -32,73 +25,6 @@ std::string slurp(const fs::path& p) {
   ss << in.rdbuf();
   return ss.str();
 }
-
-/// `sphdrop serve` as a child process on a free port.
-class ServerProcess {
- public:
-  ServerProcess(const fs::path& data, const fs::path& log) : data_(data) {
-    const fs::path port_file = data.parent_path() / "port";
-    fs::remove(port_file);
-    std::vector<std::string> args = {SPHDROP_BIN, "serve", "--data", data.string(), "--port", "0",
-                                     "--port-file", port_file.string(), "--workers", "1",
-                                     "--threads-per-job", "1"};
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    REQUIRE(pid_ > 0);
-    REQUIRE(eventually([&] { return fs::exists(port_file) || !alive(); }, 20));
-    REQUIRE(alive());
-    std::ifstream(port_file) >> port_;
-    REQUIRE(port_ > 0);
-  }
-  ~ServerProcess() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool alive() {
-    if (pid_ <= 0) return false;
-    int st = 0;
-    if (::waitpid(pid_, &st, WNOHANG) == pid_) {
-      pid_ = -1;
-      status_ = st;
-      return false;
-    }
-    return true;
-  }
-  void kill9() {
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, &status_, 0);
-    pid_ = -1;
-  }
-  /// SIGTERM; returns the exit code (-1: did not exit within `seconds`, or died by a signal).
-  int terminate(double seconds) {
-    ::kill(pid_, SIGTERM);
-    if (!eventually([&] { return !alive(); }, seconds, 20)) return -1;
-    return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
-  }
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port_);
-    c.set_connection_timeout(5);
-    c.set_read_timeout(10);
-    return c;
-  }
-
- private:
-  fs::path data_;
-  pid_t pid_ = -1;
-  int status_ = 0;
-  int port_ = 0;
-};
 
 /// energy.csv rows without the wall-clock column (the last one).
 std::vector<std::string> rows_without_wall(const std::string& csv) {
@@ -236,8 +162,9 @@ TEST_CASE("SIGTERM drains: exit 0, the running job back in the queue, resumed at
     return j["status"] == "running" && j["attempts"] == 2 && j["sim"].value("step", 0L) > ck_step + 200;
   }, 60));
   CHECK(rows_up_to(slurp(job_dir / "energy.csv"), ck_step) == rows_before);  // resumed
-  auto d = c.Delete(("/jobs/" + id).c_str());
+  auto d = c.Delete(("/jobs/" + id).c_str());  // answers at once; the worker stops right after
   REQUIRE(d);
-  CHECK(json::parse(d->body)["status"] == "dismissed");
+  CHECK(d->status == 200);
+  CHECK(wait_status(c, id, {"dismissed"}, 10)["status"] == "dismissed");
   CHECK(again.terminate(20) == 0);
 }

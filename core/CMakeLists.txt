@@ -13,6 +13,8 @@ add_library(sphdrop_core
   scenarios.cpp
   deformation.cpp
   run/run_driver.cpp
+  run/output_manifest.cpp
+  run/work_estimate.cpp
   analysis/analysis.cpp
   analysis/final_state.cpp
   right_hand_side.cpp

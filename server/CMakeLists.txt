@@ -6,9 +6,12 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_library(sphdrop_server
   api_context.cpp
   auth.cpp
+  connection_stream.cpp
   documents.cpp
+  guarded_server.cpp
   http_server.cpp
   http_util.cpp
+  json_body.cpp
   openapi.cpp
   request_gate.cpp
   route_table.cpp

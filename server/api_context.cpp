@@ -45,6 +45,12 @@ ServiceFacts ApiContext::facts() const {
   f.threads_per_job = workers.threads_per_job;
   f.http_threads = opt.http_threads;
   f.auth_required = opt.tokens.enabled();
+  f.max_json_depth = opt.max_json_depth;
+  f.max_header_bytes = opt.max_header_bytes;
+  f.max_header_fields = opt.max_header_fields;
+  f.idle_timeout_seconds = opt.keep_alive_seconds;
+  f.head_timeout_seconds = opt.head_timeout_seconds;
+  f.request_timeout_seconds = opt.request_timeout_seconds;
   const auto c = svc.counts();
   f.queued = c.accepted;
   f.running = c.running;

@@ -248,6 +248,13 @@ json service_info(const std::string& base, const ServiceFacts& f) {
         {"max_concurrent_jobs", f.workers},
         {"threads_per_job", f.threads_per_job},
         {"http_threads", f.http_threads},
+        {"max_connections", f.http_threads},
+        {"max_json_depth", f.max_json_depth},
+        {"max_header_bytes", f.max_header_bytes},
+        {"max_header_fields", f.max_header_fields},
+        {"idle_timeout_seconds", f.idle_timeout_seconds},
+        {"head_timeout_seconds", f.head_timeout_seconds},
+        {"request_timeout_seconds", f.request_timeout_seconds},
         {"request_body", "application/json with Content-Length; chunked (411) and "
                          "Content-Encoding (415) request bodies are refused"}}},
       {"queue",

@@ -27,6 +27,9 @@ struct ServiceFacts {
   int workers = 1, workers_alive = 0, workers_busy = 0, threads_per_job = 1, http_threads = 32;
   long queued = 0, running = 0;
   bool auth_required = false;
+  // the HTTP layer's own limits
+  std::size_t max_json_depth = 32, max_header_bytes = 64 * 1024, max_header_fields = 100;
+  int idle_timeout_seconds = 5, head_timeout_seconds = 10, request_timeout_seconds = 60;
 };
 
 json landing_page(const std::string& base);

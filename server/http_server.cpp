@@ -3,11 +3,10 @@
 #include "jobs/log.h"
 #include "server/api_context.h"
 #include "server/http_util.h"
+#include "server/guarded_server.h"
 #include "server/request_gate.h"
 
 #include <httplib.h>
-
-#include <sys/socket.h>
 
 #include <atomic>
 #include <chrono>
@@ -28,17 +27,17 @@ using Clock = std::chrono::steady_clock;
 thread_local Clock::time_point t_start;
 thread_local bool t_timed = false;
 
-/// httplib::Server with access to its listening socket: 0.11.4 listens with a compiled-in
-/// backlog of 5 (CPPHTTPLIB_LISTEN_BACKLOG), so a burst of pollers overflows it and the kernel
-/// drops SYNs, which clients retry only after 1 s. Linux lets listen() be called again on a
-/// listening socket to enlarge the backlog.
-class Listener : public httplib::Server {
- public:
-  void widen_backlog(int backlog) {
-    const auto fd = svr_sock_.load();
-    if (fd != INVALID_SOCKET) ::listen(fd, backlog);
-  }
-};
+ConnectionOptions connection_options(const ServerOptions& o) {
+  using std::chrono::seconds;
+  ConnectionOptions c;
+  c.max_connections = static_cast<std::size_t>(std::max(4, o.http_threads));
+  c.limits.idle = seconds(std::max(1, o.keep_alive_seconds));
+  c.limits.head = seconds(std::max(1, o.head_timeout_seconds));
+  c.limits.request = seconds(std::max(1, o.request_timeout_seconds));
+  c.limits.max_head_bytes = o.max_header_bytes;
+  c.limits.max_header_fields = o.max_header_fields;
+  return c;
+}
 
 /// Answers an exception that escaped a handler with a problem document; the detail stays in
 /// the log (0.11.4 would otherwise put e.what() into an EXCEPTION_WHAT header).
@@ -69,6 +68,15 @@ void answer_exception(const Request& req, Response& res, std::exception_ptr ep) 
 /// Fills in a problem document for errors the library produced itself (unknown route,
 /// malformed request or Range header, payload limit); never replaces one of ours.
 Handled answer_library_error(const Request& req, Response& res) {
+  if (const ConnectionStream* s = GuardedServer::current_stream(); s && s->deadline_passed()) {
+    res.status = 408;  // the body did not arrive in time; the rest of it must not be parsed
+    res.body.clear();
+    GuardedServer::close_after_response();
+    send_problem(res, 408, our_type("request-timeout"), "Request timeout",
+                 "the request body did not arrive within the request deadline", req.path);
+    res.set_header("Connection", "close");
+    return Handled::Handled;
+  }
   if (res.content_provider_) return Handled::Unhandled;
   if (!res.body.empty()) return Handled::Handled;
   struct Known {
@@ -112,12 +120,13 @@ void log_request(const Request& req, const Response& res) {
 
 struct HttpServer::Impl {
   ApiContext ctx;
-  Listener http;
+  GuardedServer http;
   std::thread thread;
   std::atomic<bool> listening{false};
   std::atomic<bool> listen_returned{false};
 
-  Impl(jobs::JobService& s, ServerOptions o, WorkerFacts w) : ctx(s, std::move(o), std::move(w)) {
+  Impl(jobs::JobService& s, ServerOptions o, WorkerFacts w)
+      : ctx(s, std::move(o), std::move(w)), http(connection_options(ctx.opt)) {
     add_process_routes(ctx);
     add_job_routes(ctx);
     add_download_routes(ctx);
@@ -127,11 +136,6 @@ struct HttpServer::Impl {
   }
 
   void configure() {
-    const ServerOptions& opt = ctx.opt;
-    const int threads = std::max(4, opt.http_threads);
-    http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
-    http.set_keep_alive_timeout(std::max(1, opt.keep_alive_seconds));
-    http.set_keep_alive_max_count(20);
     http.set_read_timeout(5, 0);
     http.set_write_timeout(5, 0);
     http.set_payload_max_length(ctx.svc.limits().max_body_bytes);
@@ -148,6 +152,10 @@ struct HttpServer::Impl {
     http.set_exception_handler(answer_exception);
     http.set_error_handler(httplib::Server::HandlerWithResponse(answer_library_error));
     http.set_logger(log_request);
+    // a response that says Connection: close (an unread body is on the wire) ends the connection
+    http.set_post_routing_handler([](const Request&, Response& res) {
+      if (res.get_header_value("Connection") == "close") GuardedServer::close_after_response();
+    });
   }
 };
 

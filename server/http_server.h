@@ -12,6 +12,7 @@
 #include "server/auth.h"
 #include "server/route_table.h"
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -21,8 +22,13 @@ namespace sphdrop::server {
 struct ServerOptions {
   std::string host = "127.0.0.1";
   int port = 8080;        // 0: any free port (see HttpServer::port())
-  int http_threads = 32;  // connections served at once; keep-alive holds one each
-  int keep_alive_seconds = 1;
+  int http_threads = 512;  // connections served at once, one thread each; more get 503
+  int keep_alive_seconds = 5;      // a connection without a request starting is closed
+  int head_timeout_seconds = 10;   // a request's line and headers must arrive within this
+  int request_timeout_seconds = 60;  // ... and its body within this (from its first byte)
+  std::size_t max_header_bytes = 64 * 1024;  // request line + header fields; more: 431
+  std::size_t max_header_fields = 100;       // more: 431
+  std::size_t max_json_depth = 32;           // nested arrays/objects in a body; deeper: 400
   std::string base_url;   // "http://host:port" for links; empty: from the Host header
   TokenSet tokens;        // empty: no authentication
 };

@@ -2,6 +2,7 @@
 // submission (POST /processes/{processID}/execution).
 #include "server/api_context.h"
 #include "server/http_util.h"
+#include "server/json_body.h"
 #include "server/openapi.h"
 
 #include <stdexcept>
@@ -45,17 +46,13 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
                             loggable(req.get_header_value("Content-Type")) + "'",
                         req.path);
   json body;
-  try {
-    body = json::parse(req.body);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
-    const auto* pe = dynamic_cast<const json::parse_error*>(&e);
-    return send_problem(res, 400, our_type("invalid-json"), "Invalid JSON",
-                        "the body is not valid JSON: " + std::string(e.what()), req.path,
-                        {{"errors", json::array({{{"pointer", ""},
-                                                  {"detail", pe ? "not valid JSON at byte " +
-                                                                      std::to_string(pe->byte)
-                                                                : std::string(e.what())}}})}});
-  }
+  JsonBodyError bad;
+  if (!parse_json_body(req.body, ctx.opt.max_json_depth, body, bad))
+    return send_problem(res, 400, our_type(bad.too_deep ? "json-too-deep" : "invalid-json"),
+                        bad.too_deep ? "JSON nested too deeply" : "Invalid JSON", bad.detail,
+                        req.path,
+                        {{"errors", json::array({{{"pointer", bad.pointer},
+                                                  {"detail", bad.pointer_detail}}})}});
   if (!body.is_object())
     return send_problem(res, 400, our_type("invalid-input"), "Invalid input",
                         "the body must be an object {\"inputs\": <run configuration>}", req.path,
@@ -72,8 +69,9 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
                           "the key must be 1 to 255 visible ASCII characters", req.path);
     sr.idempotency_key = key;
   }
-  sr.inputs = body.value("inputs", json());
-  sr.tags = body.value("tags", json());
+  // the request document is moved into the submission, never copied
+  if (auto in = body.find("inputs"); in != body.end()) sr.inputs = std::move(*in);
+  if (auto tags = body.find("tags"); tags != body.end()) sr.tags = std::move(*tags);
   sr.principal = ctx.principal(req);
 
   const jobs::SubmitResponse out = ctx.svc.submit(sr);
@@ -144,7 +142,8 @@ void add_process_routes(ApiContext& ctx) {
             .response("201", {{"description", "job accepted; Location: /jobs/{jobID}"},
                               {"headers", {{"Location", {{"schema", {{"type", "string"}}}}}}},
                               {"content", {{kJson, {{"schema", oas::ref("statusInfo")}}}}}})
-            .response("400", oas::problem("invalid input: every problem in `errors` with a JSON pointer"))
+            .response("400", oas::problem("invalid input: every problem in `errors` with a JSON "
+                                          "pointer (also: not JSON, or nested too deeply)"))
             .response("401", oas::problem("missing or invalid bearer token"))
             .response("404", oas::problem("no-such-process"))
             .response("411", oas::problem("chunked request body"))

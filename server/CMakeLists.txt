@@ -11,6 +11,7 @@ add_library(sphdrop_server
   guarded_server.cpp
   http_server.cpp
   http_util.cpp
+  input_schema.cpp
   json_body.cpp
   openapi.cpp
   request_gate.cpp

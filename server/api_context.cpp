@@ -3,17 +3,15 @@
 #include "jobs/artifacts.h"
 #include "server/http_util.h"
 
-#include <cctype>
-
 namespace sphdrop::server {
 
 std::string ApiContext::base(const httplib::Request& req) const {
   if (!opt.base_url.empty()) return opt.base_url;
-  const std::string host = req.get_header_value("Host");
-  bool ok = !host.empty() && host.size() < 256;
-  for (unsigned char c : host)
-    if (!(std::isalnum(c) || c == '.' || c == '-' || c == ':' || c == '[' || c == ']')) ok = false;
-  return "http://" + (ok ? host : opt.host + ":" + std::to_string(port));
+  // The address this connection reached, never the client's Host header (issue 9, #10).
+  std::string host = req.local_addr.empty() ? opt.host : req.local_addr;
+  const int p = req.local_addr.empty() ? port : req.local_port;
+  if (host.find(':') != std::string::npos) host = "[" + host + "]";
+  return "http://" + host + ":" + std::to_string(p);
 }
 
 std::string ApiContext::principal(const httplib::Request& req) const {

@@ -25,7 +25,8 @@ struct ApiContext {
   ApiContext(jobs::JobService& s, ServerOptions o, WorkerFacts w)
       : svc(s), opt(std::move(o)), workers(std::move(w)) {}
 
-  /// "scheme://host[:port]" that links in documents start with.
+  /// "scheme://host:port" that links in documents start with: --base-url, else the address
+  /// the request's connection reached (the Host header is never used).
   std::string base(const httplib::Request& req) const;
   /// The token's principal name, or "anonymous" without authentication.
   std::string principal(const httplib::Request& req) const;

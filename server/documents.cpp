@@ -1,6 +1,7 @@
 #include "server/documents.h"
 
 #include "core/config/schema.h"
+#include "server/input_schema.h"
 #include "server/openapi.h"
 
 #include <cctype>
@@ -39,6 +40,21 @@ const std::map<std::string, std::string>& group_titles() {
 }
 
 }  // namespace
+
+const std::vector<DeclaredOutput>& declared_outputs() {
+  static const std::vector<DeclaredOutput> list = {
+      {"energy_log", "Energy log (energy.csv), one row per diagnostic step", "text/csv", "energy.csv"},
+      {"snapshots", "Particle snapshots: particles.pvd time series of .vtp files (count: how many)",
+       "application/xml", "particles.pvd"},
+      {"final_snapshot", "The last particle snapshot (.vtp)", "application/xml", nullptr},
+      {"frames", "Listing of the rendered frames (frames/frame_NNNNN.png; count: how many)",
+       "application/json", nullptr},
+      {"run", "run.json: normalised configuration, units, versions", "application/json", "run.json"},
+      {"checkpoint", "Final state (checkpoint.bin); continue with initial.from_job",
+       "application/octet-stream", "checkpoint.bin"},
+  };
+  return list;
+}
 
 std::string encode_path(const std::string& name) {
   static const char* hex = "0123456789ABCDEF";
@@ -113,7 +129,7 @@ json process_list(const std::string& base) {
 
 json process_description(const std::string& base) {
   json d = process_summary(base);
-  const json schema = config::json_schema();
+  const json schema = service_input_schema_oas30();
   json inputs = json::object();
   for (auto it = schema["properties"].begin(); it != schema["properties"].end(); ++it) {
     const auto title = group_titles().find(it.key());
@@ -125,22 +141,12 @@ json process_description(const std::string& base) {
     inputs[it.key()] = in;
   }
   d["inputs"] = inputs;
-  auto file_output = [](const char* title, const char* media) {
-    return json{{"title", title},
-                {"schema", {{"type", "string"}, {"contentMediaType", media}}}};
-  };
-  d["outputs"] = {
-      {"energy_log", file_output("Energy log (energy.csv), one row per diagnostic step", "text/csv")},
-      {"snapshots", file_output("Particle snapshots: particles.pvd time series of .vtp files",
-                                "application/xml")},
-      {"frames", file_output("Rendered frames (frames/frame_NNNNN.png)", "image/png")},
-      {"run", file_output("run.json: normalised configuration, units, versions",
-                          "application/json")},
-      {"checkpoint", file_output("Final state (checkpoint.bin); continue with initial.from_job",
-                                 "application/octet-stream")},
-  };
-  // The whole run configuration as one JSON Schema, for clients that validate the body.
-  d["x-inputs-schema"] = schema;
+  json outputs = json::object();
+  for (const auto& o : declared_outputs())
+    outputs[o.id] = {{"title", o.title}, {"schema", {{"type", "string"}, {"contentMediaType", o.media_type}}}};
+  d["outputs"] = outputs;
+  // The whole run configuration as one JSON Schema (2020-12), for clients that validate the body.
+  d["x-inputs-schema"] = service_input_schema();
   return d;
 }
 
@@ -175,7 +181,7 @@ json status_info(const JobRecord& j, const std::string& base) {
   json links = json::array({link(self, "self", kJson, "this job"),
                             link(self + "/results", std::string(ogc::kRel) + "results", kJson,
                                  "results"),
-                            link(self + "/outputs", "alternate", kJson, "output files (any state)")});
+                            link(self + "/outputs", "related", kJson, "output files (any state)")});
   if (j.parent_id)
     links.push_back(link(base + "/jobs/" + *j.parent_id, "derived-from", kJson, "parent job"));
   s["links"] = links;
@@ -195,27 +201,31 @@ json output_entry(const jobs::OutputEntry& e, const std::string& job_href) {
 json results_document(const JobRecord& j, const std::vector<jobs::OutputEntry>& outputs,
                       const std::string& base) {
   const std::string job_href = base + "/jobs/" + j.id;
-  json r = json::object();
+  auto file_link = [&](const jobs::OutputEntry& e) {
+    return json{{"href", job_href + "/outputs/" + encode_path(e.name)}, {"type", e.media_type}};
+  };
   long frames = 0, snapshots = 0;
   const jobs::OutputEntry* last_snapshot = nullptr;
+  std::map<std::string, json> found;  // declared output id -> link
   for (const auto& e : outputs) {
     if (e.kind == "frame") ++frames;
     if (e.kind == "snapshot") {
       ++snapshots;
       last_snapshot = &e;
     }
-    const std::string href = job_href + "/outputs/" + encode_path(e.name);
-    if (e.name == "energy.csv") r["energy_log"] = {{"href", href}, {"type", e.media_type}};
-    if (e.name == "particles.pvd") r["snapshots"] = {{"href", href}, {"type", e.media_type}};
-    if (e.name == "run.json") r["run"] = {{"href", href}, {"type", e.media_type}};
-    if (e.name == "checkpoint.bin") r["checkpoint"] = {{"href", href}, {"type", e.media_type}};
+    for (const auto& o : declared_outputs())
+      if (o.file && e.name == o.file) found[o.id] = file_link(e);
   }
-  if (r.contains("snapshots")) r["snapshots"]["count"] = snapshots;
-  if (last_snapshot)
-    r["final_snapshot"] = {{"href", job_href + "/outputs/" + encode_path(last_snapshot->name)},
-                           {"type", last_snapshot->media_type}};
-  r["frames"] = {{"href", job_href + "/outputs?kind=frame"}, {"type", kJson}, {"count", frames}};
-  r["outputs"] = {{"href", job_href + "/outputs"}, {"type", kJson}};
+  if (last_snapshot) found["final_snapshot"] = file_link(*last_snapshot);
+  if (found.count("snapshots")) found["snapshots"]["count"] = snapshots;
+  found["frames"] = {{"href", job_href + "/outputs?kind=frame"}, {"type", kJson}, {"count", frames}};
+  json r = json::object();
+  for (const auto& o : declared_outputs()) {  // only declared outputs, with the declared type
+    auto it = found.find(o.id);
+    if (it == found.end()) continue;
+    it->second["type"] = o.media_type;
+    r[o.id] = it->second;
+  }
   return r;
 }
 

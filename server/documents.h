@@ -40,8 +40,17 @@ json process_list(const std::string& base);
 json process_description(const std::string& base);
 json service_info(const std::string& base, const ServiceFacts& facts);
 
+/// The process's outputs: declared in its description, and the only keys of a results document.
+struct DeclaredOutput {
+  const char* id;
+  const char* title;
+  const char* media_type;
+  const char* file;  // the output file that is this result; nullptr: derived (listing, latest)
+};
+const std::vector<DeclaredOutput>& declared_outputs();
+
 json status_info(const jobs::JobRecord& job, const std::string& base);
-/// The results document of a successful job: links to its outputs.
+/// The results document of a successful job: a link for each declared output it produced.
 json results_document(const jobs::JobRecord& job, const std::vector<jobs::OutputEntry>& outputs,
                       const std::string& base);
 json output_entry(const jobs::OutputEntry& e, const std::string& job_href);

@@ -67,7 +67,17 @@ void answer_exception(const Request& req, Response& res, std::exception_ptr ep) 
 
 /// Fills in a problem document for errors the library produced itself (unknown route,
 /// malformed request or Range header, payload limit); never replaces one of ours.
-Handled answer_library_error(const Request& req, Response& res) {
+/// "GET, HEAD, DELETE": the methods served at a path (HEAD wherever GET is).
+std::string allow_header(const std::vector<std::string>& methods) {
+  std::string out;
+  for (const auto& m : methods) {
+    out += (out.empty() ? "" : ", ") + m;
+    if (m == "GET") out += ", HEAD";
+  }
+  return out;
+}
+
+Handled answer_library_error(const RouteTable& routes, const Request& req, Response& res) {
   if (const ConnectionStream* s = GuardedServer::current_stream(); s && s->deadline_passed()) {
     res.status = 408;  // the body did not arrive in time; the rest of it must not be parsed
     res.body.clear();
@@ -79,6 +89,13 @@ Handled answer_library_error(const Request& req, Response& res) {
   }
   if (res.content_provider_) return Handled::Unhandled;
   if (!res.body.empty()) return Handled::Handled;
+  if (res.status == 404) {  // no route took it: a known path with another method is a 405
+    const auto methods = routes.methods_at(req.path);
+    if (!methods.empty()) {
+      res.status = 405;
+      res.set_header("Allow", allow_header(methods));
+    }
+  }
   struct Known {
     int status;
     const char* type;
@@ -150,7 +167,8 @@ struct HttpServer::Impl {
       return gate(req, res) == Handled::Handled ? res.status : 100;
     });
     http.set_exception_handler(answer_exception);
-    http.set_error_handler(httplib::Server::HandlerWithResponse(answer_library_error));
+    http.set_error_handler(httplib::Server::HandlerWithResponse(
+        [this](const Request& req, Response& res) { return answer_library_error(ctx.routes, req, res); }));
     http.set_logger(log_request);
     // a response that says Connection: close (an unread body is on the wire) ends the connection
     http.set_post_routing_handler([](const Request&, Response& res) {

@@ -1,11 +1,11 @@
 #include "server/openapi.h"
 
-#include "core/config/schema.h"
+#include "server/input_schema.h"
 #include "server/http_util.h"
 
 namespace sphdrop::server {
 
-const char* const kOpenApiMediaType = "application/vnd.oai.openapi+json;version=3.1";
+const char* const kOpenApiMediaType = "application/vnd.oai.openapi+json;version=3.0";
 
 namespace oas {
 
@@ -43,8 +43,7 @@ namespace {
 /// The schemas that operations refer to with #/components/schemas/<name>.
 json component_schemas() {
   using oas::ref;
-  json run_schema = config::json_schema();
-  run_schema.erase("$schema");
+  const json run_schema = service_input_schema_oas30();
   return {
       {"runConfiguration", run_schema},
       {"execute",
@@ -104,7 +103,7 @@ json component_schemas() {
 
 json openapi(const std::string& base, bool auth_required, const RouteTable& routes) {
   json schemas = component_schemas();
-  json doc = {{"openapi", "3.1.0"},
+  json doc = {{"openapi", "3.0.3"},
               {"info", {{"title", "sphdrop - OGC API - Processes"}, {"version", SPHDROP_VERSION}}},
               {"servers", json::array({{{"url", base}}})},
               {"paths", routes.openapi_paths()},

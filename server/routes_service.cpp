@@ -52,7 +52,7 @@ void add_service_routes(ApiContext& ctx) {
             .response("200", oas::json_response("service info", object))
             .handled_by(with_context(ctx, &info)));
   t.add(Route::get("/openapi.json", "getOpenApi", "This document")
-            .response("200", {{"description", "OpenAPI 3.1"}})
+            .response("200", {{"description", "OpenAPI 3.0"}})
             .handled_by(with_context(ctx, &openapi_document)));
 }
 

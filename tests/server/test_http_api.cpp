@@ -1,6 +1,7 @@
 // The HTTP API end to end over 127.0.0.1 with the real simulation: submit, poll, download,
 // cancel, chaining, documents, paging, idempotency and the queue limit.
 #include "core/config/schema.h"
+#include "server/input_schema.h"
 #include "live_service.h"
 
 #include <catch2/catch.hpp>
@@ -298,17 +299,19 @@ TEST_CASE("the landing page, conformance, process description, OpenAPI and servi
   CHECK(procs["processes"][0]["id"] == "sph-drop");
   const json desc = parse_body(c.Get("/processes/sph-drop"));
   CHECK(desc["jobControlOptions"] == json({"async-execute", "dismiss"}));
-  // the inputs are the run-configuration schema itself, generated from one table
-  const json schema = config::json_schema();
+  // the inputs are the run-configuration schema itself, generated from one table (as OpenAPI
+  // 3.0 Schema Objects, without the server-side from_checkpoint)
+  const json schema = server::service_input_schema_oas30();
   for (auto it = schema["properties"].begin(); it != schema["properties"].end(); ++it)
     CHECK(desc["inputs"][it.key()]["schema"] == *it);
   CHECK(desc["inputs"]["initial"]["schema"]["properties"].contains("lattice"));
+  CHECK_FALSE(desc["inputs"]["initial"]["schema"]["properties"].contains("from_checkpoint"));
 
   auto oa = c.Get("/openapi.json");
   REQUIRE(oa);
   CHECK(oa->status == 200);
   const json api = json::parse(oa->body);
-  CHECK(api["openapi"] == "3.1.0");
+  CHECK(api["openapi"] == "3.0.3");
   for (const char* p : {"/processes/{processID}/execution", "/jobs", "/jobs/{jobID}",
                         "/jobs/{jobID}/results", "/jobs/{jobID}/outputs/{name}", "/health"})
     CHECK(api["paths"].contains(p));

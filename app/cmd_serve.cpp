@@ -41,10 +41,12 @@ const char* kServeHelp =
     "  --port N                 TCP port (default 8080; 0 picks a free one)\n"
     "  --host H                 address to listen on (default 127.0.0.1)\n"
     "  --port-file F            write the bound port to F once listening\n"
-    "  --base-url URL           public URL for links (default: from the Host header)\n"
+    "  --base-url URL           public URL for links, e.g. https://sph.example.org (default:\n"
+    "                           the address each connection reached; never the Host header)\n"
     "  --workers N              simulations at once (default 1)\n"
     "  --threads-per-job N      OpenMP threads per simulation (default cores / workers)\n"
-    "  --http-threads N         HTTP connections served at once (default 32)\n"
+    "  --http-threads N         HTTP connections served at once, one thread each; more are\n"
+    "                           answered 503 (default 512)\n"
     "  --token-file F           require Authorization: Bearer <token>; F holds one token\n"
     "                           per line ('#' comments). /health stays open\n"
     "limits (listed at /service-info):\n"
@@ -52,7 +54,14 @@ const char* kServeHelp =
     "  --max-particles N        particles per job (default 20000)\n"
     "  --max-particle-steps X   particles x steps per job (default 2e9)\n"
     "  --max-queued N           accepted jobs waiting; more get 503 + Retry-After (default 100)\n"
-    "  --max-wall-seconds S     wall time per job; then failed, kind timeout (default 21600)\n";
+    "  --max-wall-seconds S     wall time per job; then failed, kind timeout (default 21600)\n"
+    "HTTP connections (hostile clients; a proxy in front should be stricter):\n"
+    "  --keep-alive-seconds S   idle connection closed after S (default 5)\n"
+    "  --head-timeout S         request line and headers within S, else 408 (default 10)\n"
+    "  --request-timeout S      whole request body within S of its start, else 408 (default 60)\n"
+    "  --max-header-bytes N     request line + headers; more: 431 (default 65536)\n"
+    "  --max-header-fields N    header fields; more: 431 (default 100)\n"
+    "  --max-json-depth N       nesting of arrays/objects in a body; deeper: 400 (default 32)\n";
 
 struct Args {
   fs::path data;
@@ -101,12 +110,28 @@ bool parse(int argc, char** argv, Args& a) {
     } else if (arg == "--base-url") {
       a.server.base_url = value();
       while (!a.server.base_url.empty() && a.server.base_url.back() == '/') a.server.base_url.pop_back();
+      const std::string& u = a.server.base_url;
+      const bool scheme = u.rfind("http://", 0) == 0 || u.rfind("https://", 0) == 0;
+      if (!scheme || u.find_first_of(" \t\r\n\"<>\\") != std::string::npos || u.size() > 200)
+        throw std::runtime_error("--base-url must be an http:// or https:// URL without spaces");
     } else if (arg == "--workers") {
       a.workers = static_cast<int>(to_integer(arg, value(), 1, 256));
     } else if (arg == "--threads-per-job") {
       a.threads_per_job = static_cast<int>(to_integer(arg, value(), 1, 1024));
     } else if (arg == "--http-threads") {
       a.server.http_threads = static_cast<int>(to_integer(arg, value(), 4, 1024));
+    } else if (arg == "--keep-alive-seconds") {
+      a.server.keep_alive_seconds = static_cast<int>(to_integer(arg, value(), 1, 3600));
+    } else if (arg == "--head-timeout") {
+      a.server.head_timeout_seconds = static_cast<int>(to_integer(arg, value(), 1, 3600));
+    } else if (arg == "--request-timeout") {
+      a.server.request_timeout_seconds = static_cast<int>(to_integer(arg, value(), 1, 86400));
+    } else if (arg == "--max-header-bytes") {
+      a.server.max_header_bytes = static_cast<size_t>(to_integer(arg, value(), 1024, 1 << 20));
+    } else if (arg == "--max-header-fields") {
+      a.server.max_header_fields = static_cast<size_t>(to_integer(arg, value(), 8, 10000));
+    } else if (arg == "--max-json-depth") {
+      a.server.max_json_depth = static_cast<size_t>(to_integer(arg, value(), 8, 1000));
     } else if (arg == "--token-file") {
       a.token_file = value();
     } else if (arg == "--max-body-bytes") {

@@ -62,6 +62,8 @@ class JobService {
   /// Cancel (idempotent); nothing when the job does not exist.
   std::optional<JobRecord> cancel(const std::string& id);
   QueueCounts counts() { return store_.counts(); }
+  /// Jobs by status (every status; for /metrics).
+  JobCounts count(const CountQuery& query) { return store_.count(query); }
 
   const Limits& limits() const { return limits_; }
   const ArtifactStore& artifacts() const { return artifacts_; }

@@ -13,6 +13,7 @@ add_library(sphdrop_server
   http_util.cpp
   input_schema.cpp
   json_body.cpp
+  metrics.cpp
   openapi.cpp
   request_gate.cpp
   route_table.cpp

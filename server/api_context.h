@@ -5,7 +5,9 @@
 
 #include "jobs/job_service.h"
 #include "server/documents.h"
+#include "server/guarded_server.h"
 #include "server/http_server.h"
+#include "server/metrics.h"
 #include "server/route_table.h"
 
 #include <httplib.h>
@@ -20,6 +22,8 @@ struct ApiContext {
   ServerOptions opt;
   WorkerFacts workers;
   RouteTable routes;
+  HttpMetrics metrics;
+  const ConnectionCounters* connections = nullptr;  // of the server, once it exists
   int port = -1;  // the bound port, once bind() ran
 
   ApiContext(jobs::JobService& s, ServerOptions o, WorkerFacts w)

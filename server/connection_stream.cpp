@@ -105,6 +105,13 @@ ConnectionStream::Head ConnectionStream::read_head(const std::function<bool()>& 
   }
 }
 
+void ConnectionStream::edit_head(const std::function<void(std::string& head)>& edit) {
+  std::string head = buffer_.substr(head_begin_, head_end_ - head_begin_);
+  edit(head);
+  buffer_.replace(head_begin_, head_end_ - head_begin_, head);
+  head_end_ = head_begin_ + head.size();
+}
+
 void ConnectionStream::send_and_drain(const std::string& response, milliseconds drain) {
   for (std::size_t sent = 0; sent < response.size();) {
     const ssize_t n = write(response.data() + sent, response.size() - sent);

@@ -47,6 +47,9 @@ class ConnectionStream : public httplib::Stream {
   /// read before the connection closes.
   void send_and_drain(const std::string& response, std::chrono::milliseconds drain);
 
+  /// Lets `edit` rewrite the buffered head (Ready) before cpp-httplib parses it.
+  void edit_head(const std::function<void(std::string& head)>& edit);
+
   /// True once a read failed because the request's deadline passed (the handler answers 408).
   bool deadline_passed() const { return deadline_passed_; }
 

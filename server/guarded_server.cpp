@@ -125,6 +125,31 @@ std::string peer_of(const ConnectionStream& s) {
 
 }  // namespace
 
+void clamp_range_numbers(std::string& head) {
+  static const std::string kNines = "999999999999999999";  // 18 digits: fits ssize_t
+  for (std::size_t line = 0; line < head.size();) {
+    std::size_t end = head.find('\n', line);
+    if (end == std::string::npos) end = head.size();
+    if (end - line > 6 && lower(head.substr(line, 6)) == "range:") {
+      for (std::size_t i = line + 6; i < end;) {
+        if (head[i] < '0' || head[i] > '9') {
+          ++i;
+          continue;
+        }
+        std::size_t j = i;
+        while (j < end && head[j] >= '0' && head[j] <= '9') ++j;
+        if (j - i > kNines.size()) {
+          head.replace(i, j - i, kNines);
+          end -= (j - i) - kNines.size();
+          j = i + kNines.size();
+        }
+        i = j;
+      }
+    }
+    line = end + 1;
+  }
+}
+
 std::string raw_problem_response(int status, const char* reason, const char* type,
                                  const std::string& detail) {
   const json body = {{"type", our_type(type)}, {"title", reason}, {"status", status}, {"detail", detail}};
@@ -178,6 +203,7 @@ void GuardedServer::serve_connection(socket_t sock) {
     if (head == ConnectionStream::Head::Idle) ++counters_.idle_closed;
     if (head == ConnectionStream::Head::Idle || head == ConnectionStream::Head::Closed) return;
     if (head != ConnectionStream::Head::Ready) return refuse_head(stream, head);
+    stream.edit_head(clamp_range_numbers);
     const bool last = served + 1 == options_.max_requests_per_connection;
     bool client_closes = false;
     t_stream = &stream;

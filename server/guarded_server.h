@@ -68,6 +68,12 @@ class GuardedServer : public httplib::Server {
   ConnectionCounters counters_;
 };
 
+/// RFC 9110 14.1.2: a last-byte-pos beyond the representation means "to the end". cpp-httplib
+/// 0.11.4 answers 416 when a Range number does not fit 64 bits; this rewrites every number of
+/// more than 18 digits in a Range header of a request head to 18 nines, which means the same
+/// for any real file (a first-byte-pos stays unsatisfiable, a last-byte-pos is clamped).
+void clamp_range_numbers(std::string& head);
+
 /// A complete HTTP/1.1 response with a problem+json body and Connection: close, for answers
 /// written before the library parsed anything (408, 431, 503).
 std::string raw_problem_response(int status, const char* reason, const char* type,

@@ -121,19 +121,26 @@ Handled answer_library_error(const RouteTable& routes, const Request& req, Respo
 }
 
 /// One line per request: client, request line, status, bytes, time since the gate saw it.
-void log_request(const Request& req, const Response& res) {
+void log_request(const Request& req, const Response& res, double seconds) {
   char ms[32] = "-";
-  if (t_timed) {
-    std::snprintf(ms, sizeof ms, "%.1fms",
-                  std::chrono::duration<double, std::milli>(Clock::now() - t_start).count());
-    t_timed = false;
-  }
+  if (seconds >= 0) std::snprintf(ms, sizeof ms, "%.1fms", seconds * 1000);
   const size_t bytes = res.body.empty() ? res.content_length_ : res.body.size();
   jobs::log_line("http", req.remote_addr + " \"" + req.method + " " + loggable(req.path) + "\" " +
                              std::to_string(res.status) + " " + std::to_string(bytes) + "B " + ms);
 }
 
+/// The metrics label of a request's method: the methods of HTTP/1.1, else "other".
+std::string method_label(const std::string& m) {
+  for (const char* known : {"GET", "HEAD", "POST", "PUT", "PATCH", "DELETE", "OPTIONS"})
+    if (m == known) return m;
+  return "other";
+}
+
 }  // namespace
+
+bool is_loopback(const std::string& host) {
+  return host == "localhost" || host == "::1" || host == "[::1]" || host.rfind("127.", 0) == 0;
+}
 
 struct HttpServer::Impl {
   ApiContext ctx;
@@ -144,12 +151,28 @@ struct HttpServer::Impl {
 
   Impl(jobs::JobService& s, ServerOptions o, WorkerFacts w)
       : ctx(s, std::move(o), std::move(w)), http(connection_options(ctx.opt)) {
+    ctx.connections = &http.counters();
     add_process_routes(ctx);
     add_job_routes(ctx);
     add_download_routes(ctx);
     add_service_routes(ctx);
     configure();
     ctx.routes.install(http);
+  }
+
+  /// After each response: the log line and the metrics (route template, never the raw path).
+  void observe(const Request& req, const Response& res) {
+    double seconds = -1;
+    if (t_timed) {
+      seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+      t_timed = false;
+    }
+    log_request(req, res, seconds);
+    const Route* route = RouteTable::current();
+    if (!route) route = ctx.routes.find(req.method == "HEAD" ? "GET" : req.method, req.path);
+    ctx.metrics.observe(route ? RouteTable::document_path(route->path) : "unmatched",
+                        method_label(req.method), res.status, std::max(0.0, seconds));
+    RouteTable::clear_current();
   }
 
   void configure() {
@@ -160,6 +183,7 @@ struct HttpServer::Impl {
     auto gate = [this](const Request& req, Response& res) {
       t_start = Clock::now();
       t_timed = true;
+      RouteTable::clear_current();
       return gate_request(ctx, req, res);
     };
     http.set_pre_routing_handler(gate);
@@ -169,7 +193,7 @@ struct HttpServer::Impl {
     http.set_exception_handler(answer_exception);
     http.set_error_handler(httplib::Server::HandlerWithResponse(
         [this](const Request& req, Response& res) { return answer_library_error(ctx.routes, req, res); }));
-    http.set_logger(log_request);
+    http.set_logger([this](const Request& req, const Response& res) { observe(req, res); });
     // a response that says Connection: close (an unread body is on the wire) ends the connection
     http.set_post_routing_handler([](const Request&, Response& res) {
       if (res.get_header_value("Connection") == "close") GuardedServer::close_after_response();
@@ -190,6 +214,11 @@ int HttpServer::bind() {
   if (i.ctx.port < 0)
     throw std::runtime_error("cannot listen on " + opt.host + ":" + std::to_string(opt.port));
   i.http.widen_backlog(512);
+  if (!is_loopback(opt.host) && !opt.tokens.enabled())
+    jobs::log_line("http", "warning: listening on " + opt.host + ":" + std::to_string(i.ctx.port) +
+                               " without --token-file: anyone who can reach this address can "
+                               "submit, read and cancel jobs; use tokens and a TLS proxy in front "
+                               "(README: Production deployment)");
   return i.ctx.port;
 }
 

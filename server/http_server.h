@@ -41,6 +41,9 @@ struct WorkerFacts {
   std::function<int()> busy;   // threads running a job
 };
 
+/// True for addresses only this machine can reach (127.0.0.0/8, ::1, localhost).
+bool is_loopback(const std::string& host);
+
 class HttpServer {
  public:
   HttpServer(jobs::JobService& service, ServerOptions options, WorkerFacts workers);
@@ -48,7 +51,8 @@ class HttpServer {
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;
 
-  /// Binds the listening socket; returns the port. Throws std::runtime_error.
+  /// Binds the listening socket; returns the port. Throws std::runtime_error. Logs a warning
+  /// when the address is not loopback and no tokens are configured.
   int bind();
   /// Serves until stop(); call after bind(), on the thread that should accept.
   bool listen();

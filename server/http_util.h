@@ -7,6 +7,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,10 @@ std::string lower(std::string s);
 std::string trim(const std::string& s);
 /// A non-negative decimal integer of at most 18 digits, nothing else.
 std::optional<long long> parse_integer(const std::string& s);
+
+/// An RFC 3339 date-time ("2025-01-01T10:00:00Z", "2025-01-01T11:00:00.250+01:00") as
+/// milliseconds since the Unix epoch; `fraction` tells whether it had fractional seconds.
+std::optional<std::int64_t> parse_rfc3339(const std::string& s, bool* fraction = nullptr);
 
 /// RFC 6901 escaping of one reference token.
 std::string pointer_token(const std::string& key);

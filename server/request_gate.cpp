@@ -53,6 +53,10 @@ Handled gate_request(const ApiContext& ctx, const Request& req, Response& res) {
   if (req.has_header("Content-Encoding"))
     return refuse(req, res, 415, "unsupported-content-encoding", "Unsupported media type",
                   "compressed request bodies (Content-Encoding) are not accepted");
+  const bool sends_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
+  if (sends_body && !req.has_header("Content-Length"))
+    return refuse(req, res, 411, "length-required", "Length required",
+                  "a " + req.method + " request needs Content-Length (0 for no body)");
   if (req.has_header("Content-Length")) {
     const auto n = parse_integer(trim(req.get_header_value("Content-Length")));
     const auto limit = ctx.svc.limits().max_body_bytes;

@@ -79,6 +79,7 @@ Route Route::make(std::string method, std::string path, std::string operation_id
 }
 
 void RouteTable::add(Route route) {
+  if (installed_) throw std::logic_error("route " + route.path + ": the table is installed already");
   if (!known_methods().count(route.method))
     throw std::logic_error("route " + route.path + ": unknown method " + route.method);
   if (route.path.empty() || route.path[0] != '/')
@@ -97,11 +98,22 @@ void RouteTable::add(Route route) {
   routes_.push_back(std::move(route));
 }
 
+namespace {
+thread_local const Route* t_current = nullptr;
+}
+
+const Route* RouteTable::current() { return t_current; }
+void RouteTable::clear_current() { t_current = nullptr; }
+
 void RouteTable::install(httplib::Server& server) const {
+  installed_ = true;
   for (const auto& r : routes_) {
     const std::string pattern = routing_pattern(r.path);
-    const RouteHandler& h = r.handler;
-    auto call = [h](const httplib::Request& req, httplib::Response& res) { h(req, res); };
+    const Route* route = &r;
+    auto call = [route](const httplib::Request& req, httplib::Response& res) {
+      t_current = route;
+      route->handler(req, res);
+    };
     if (r.method == "GET") server.Get(pattern, call);
     else if (r.method == "POST") server.Post(pattern, call);
     else if (r.method == "PUT") server.Put(pattern, call);

@@ -80,13 +80,18 @@ class RouteTable {
   void add(Route route);
   const std::vector<Route>& routes() const { return routes_; }
 
-  /// Registers every route's handler with the server (call once, before listening).
+  /// Registers every route's handler with the server (call once, after the last add(), before
+  /// listening; add() refuses routes afterwards).
   void install(httplib::Server& server) const;
 
   /// The route whose method and path template match a request path; nullptr when none.
   const Route* find(const std::string& method, const std::string& path) const;
   /// Methods that some route serves at this request path (for 405 and Allow), sorted.
   std::vector<std::string> methods_at(const std::string& path) const;
+
+  /// The route whose handler runs (or ran last) on this thread; nullptr after clear_current().
+  static const Route* current();
+  static void clear_current();
 
   /// The OpenAPI "paths" object of the whole table.
   json openapi_paths() const;
@@ -99,6 +104,7 @@ class RouteTable {
  private:
   std::vector<Route> routes_;
   std::vector<std::regex> matchers_;  // routing_pattern() of routes_[i], compiled once
+  mutable bool installed_ = false;    // handlers hold pointers into routes_ from then on
 };
 
 }  // namespace sphdrop::server

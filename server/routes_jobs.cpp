@@ -17,12 +17,49 @@ using httplib::Response;
 using jobs::JobStatus;
 using Clock = std::chrono::steady_clock;
 
-void list_jobs(ApiContext& ctx, const Request& req, Response& res) {
+constexpr int kDefaultJobLimit = 10, kMaxJobLimit = 10000;  // OGC API - Processes job-list
+
+/// `datetime`: an RFC 3339 instant (the second it names, when it has no fraction) or an
+/// interval "start/end" with ".." or "" for an open end; it bounds `created`.
+bool parse_datetime(const std::string& v, jobs::ListQuery& q) {
+  const auto slash = v.find('/');
+  if (slash == std::string::npos) {
+    bool fraction = false;
+    const auto t = parse_rfc3339(v, &fraction);
+    if (!t) return false;
+    q.created_after = *t;
+    q.created_before = *t + (fraction ? 0 : 999);
+    return true;
+  }
+  const std::string a = v.substr(0, slash), b = v.substr(slash + 1);
+  auto open_end = [](const std::string& x) { return x.empty() || x == ".."; };
+  if (open_end(a) && open_end(b)) return true;  // unbounded on both sides
+  if (!open_end(a)) {
+    const auto t = parse_rfc3339(a);
+    if (!t) return false;
+    q.created_after = *t;
+  }
+  if (!open_end(b)) {
+    const auto t = parse_rfc3339(b);
+    if (!t) return false;
+    q.created_before = *t;
+  }
+  return !(q.created_after && q.created_before && *q.created_after > *q.created_before);
+}
+
+/// The filters of GET /jobs from the query string; problems name the parameter. `echo` gets
+/// the filters for the self and next links.
+jobs::ListQuery job_list_query(const Request& req, std::vector<config::Problem>& problems,
+                               std::string& echo, bool& empty_result) {
   jobs::ListQuery q;
-  std::vector<config::Problem> problems;
+  q.limit = kDefaultJobLimit;
+  auto add_echo = [&](const char* name, const std::string& value) {
+    echo += std::string("&") + name + "=" + encode_query(value);
+  };
   if (req.has_param("limit")) {
     const auto v = parse_integer(req.get_param_value("limit"));
-    if (!v || *v < 1 || *v > 1000) problems.push_back({"limit", "must be an integer in [1, 1000]"});
+    if (!v || *v < 1 || *v > kMaxJobLimit)
+      problems.push_back({"limit", "must be an integer in [1, " + std::to_string(kMaxJobLimit) + "]"});
     else q.limit = static_cast<int>(*v);
   }
   if (req.has_param("cursor")) {
@@ -31,7 +68,6 @@ void list_jobs(ApiContext& ctx, const Request& req, Response& res) {
     if (!v) problems.push_back({"cursor", "not a cursor of this service"});
     else q.before_seq = *v;
   }
-  bool empty_result = false;
   std::string status_filter;
   for (size_t i = 0; i < req.get_param_value_count("status"); ++i) {
     std::stringstream ss(req.get_param_value("status", i));
@@ -45,11 +81,44 @@ void list_jobs(ApiContext& ctx, const Request& req, Response& res) {
       status_filter += (status_filter.empty() ? "" : ",") + item;
     }
   }
+  if (!status_filter.empty()) add_echo("status", status_filter);
   if (req.has_param("processID")) {
     q.process_id = req.get_param_value("processID");
     if (*q.process_id != jobs::JobService::kProcessId) empty_result = true;
+    add_echo("processID", *q.process_id);
   }
-  if (req.has_param("type") && req.get_param_value("type") != "process") empty_result = true;
+  if (req.has_param("type")) {
+    if (req.get_param_value("type") != "process") empty_result = true;
+    add_echo("type", req.get_param_value("type"));
+  }
+  if (req.has_param("datetime")) {
+    const std::string v = req.get_param_value("datetime");
+    if (!parse_datetime(v, q))
+      problems.push_back({"datetime", "an RFC 3339 date-time or an interval start/end (open end: ..)"});
+    add_echo("datetime", v);
+  }
+  for (const char* name : {"minDuration", "maxDuration"}) {
+    if (!req.has_param(name)) continue;
+    const auto v = parse_integer(req.get_param_value(name));
+    if (!v) {
+      problems.push_back({name, "must be a whole number of seconds"});
+      continue;
+    }
+    (std::string(name) == "minDuration" ? q.min_duration_seconds : q.max_duration_seconds) =
+        static_cast<double>(*v);
+    add_echo(name, std::to_string(*v));
+  }
+  if (q.min_duration_seconds && q.max_duration_seconds &&
+      *q.min_duration_seconds > *q.max_duration_seconds)
+    problems.push_back({"minDuration", "is larger than maxDuration"});
+  return q;
+}
+
+void list_jobs(ApiContext& ctx, const Request& req, Response& res) {
+  std::vector<config::Problem> problems;
+  std::string filters;
+  bool empty_result = false;
+  const jobs::ListQuery q = job_list_query(req, problems, filters, empty_result);
   if (!problems.empty()) {
     json errors = json::array();
     for (const auto& p : problems) errors.push_back({{"parameter", p.pointer}, {"detail", p.detail}});
@@ -62,14 +131,10 @@ void list_jobs(ApiContext& ctx, const Request& req, Response& res) {
   if (!empty_result) page = ctx.svc.list(q);
   json list = json::array();
   for (const auto& j : page.jobs) list.push_back(status_info(j, b));
-  std::string filters;
-  if (!status_filter.empty()) filters += "&status=" + encode_query(status_filter);
-  if (q.process_id) filters += "&processID=" + encode_query(*q.process_id);
-  json links = json::array(
-      {{{"href", b + "/jobs?limit=" + std::to_string(q.limit) + filters}, {"rel", "self"}, {"type", kJson}}});
+  const std::string self = b + "/jobs?limit=" + std::to_string(q.limit) + filters;
+  json links = json::array({{{"href", self}, {"rel", "self"}, {"type", kJson}}});
   if (page.next_before)
-    links.push_back({{"href", b + "/jobs?limit=" + std::to_string(q.limit) + "&cursor=s" +
-                                  std::to_string(*page.next_before) + filters},
+    links.push_back({{"href", self + "&cursor=s" + std::to_string(*page.next_before)},
                      {"rel", "next"},
                      {"type", kJson}});
   send_json(res, 200, {{"jobs", list}, {"numberReturned", list.size()}, {"links", links}});
@@ -169,8 +234,10 @@ void add_job_routes(ApiContext& ctx) {
   RouteTable& t = ctx.routes;
   const json string = {{"type", "string"}};
   t.add(Route::get("/jobs", "getJobs", "Jobs, newest first, cursor paging")
-            .parameter(oas::query_parameter(
-                "limit", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1000}, {"default", 20}}))
+            .parameter(oas::query_parameter("limit", {{"type", "integer"},
+                                                      {"minimum", 1},
+                                                      {"maximum", kMaxJobLimit},
+                                                      {"default", kDefaultJobLimit}}))
             .parameter(oas::query_parameter("cursor", string, "opaque; from links[rel=next]"))
             .parameter({{"name", "status"}, {"in", "query"},
                         {"schema", {{"type", "array"},
@@ -180,6 +247,13 @@ void add_job_routes(ApiContext& ctx) {
                         {"style", "form"}, {"explode", false}})
             .parameter(oas::query_parameter("processID", string))
             .parameter(oas::query_parameter("type", string))
+            .parameter(oas::query_parameter(
+                "datetime", string,
+                "RFC 3339 date-time or interval start/end (.. for an open end); bounds `created`"))
+            .parameter(oas::query_parameter("minDuration", {{"type", "integer"}, {"minimum", 0}},
+                                            "seconds run at least (started to finished or now)"))
+            .parameter(oas::query_parameter("maxDuration", {{"type", "integer"}, {"minimum", 0}},
+                                            "seconds run at most"))
             .response("200", oas::json_response("job list", oas::ref("jobList")))
             .response("400", oas::problem("bad parameter"))
             .handled_by(with_context(ctx, &list_jobs)));

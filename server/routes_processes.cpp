@@ -104,6 +104,23 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
   throw std::logic_error("submit: unexpected outcome");
 }
 
+void list_processes(ApiContext& ctx, const Request& req, Response& res) {
+  std::size_t limit = 10;
+  if (req.has_param("limit")) {
+    const auto v = parse_integer(req.get_param_value("limit"));
+    if (!v || *v < 1 || *v > 10000)
+      return send_problem(res, 400, our_type("invalid-parameter"), "Invalid parameter",
+                          "limit must be an integer in [1, 10000]", req.path,
+                          {{"errors", json::array({{{"parameter", "limit"},
+                                                    {"detail", "must be an integer in [1, 10000]"}}})}});
+    limit = static_cast<std::size_t>(*v);
+  }
+  json doc = process_list(ctx.base(req));
+  json& list = doc["processes"];
+  if (list.size() > limit) list.erase(list.begin() + static_cast<std::ptrdiff_t>(limit), list.end());
+  send_json(res, 200, doc);
+}
+
 /// A GET route answering 200 with a document built from the links' base URL.
 Route document_route(ApiContext& ctx, const char* path, const char* operation_id,
                      const char* summary, const char* description, json (*make)(const std::string&)) {
@@ -122,7 +139,12 @@ void add_process_routes(ApiContext& ctx) {
   t.add(Route::get("/conformance", "getConformanceClasses", "Conformance classes")
             .response("200", oas::json_response("conformance", {{"type", "object"}}))
             .handled_by([](const Request&, Response& res) { send_json(res, 200, conformance()); }));
-  t.add(document_route(ctx, "/processes", "getProcesses", "Process list", "processes", &process_list));
+  t.add(Route::get("/processes", "getProcesses", "Process list")
+            .parameter(oas::query_parameter(
+                "limit", {{"type", "integer"}, {"minimum", 1}, {"maximum", 10000}, {"default", 10}}))
+            .response("200", oas::json_response("processes", {{"type", "object"}}))
+            .response("400", oas::problem("bad parameter"))
+            .handled_by(with_context(ctx, &list_processes)));
   t.add(Route::get("/processes/{processID}", "getProcessDescription",
                    "Process description; inputs are the run-configuration schema")
             .parameter(oas::process_id_parameter())

@@ -122,7 +122,7 @@ void ConnectionStream::send_and_drain(const std::string& response, milliseconds 
   buffer_.clear();
   read_pos_ = 0;
   char sink[kChunk];
-  const auto end = Clock::now() + drain;
+  const auto end = Clock::now() + 5 * drain;  // bounded in all; each gap at most `drain`
   while (wait(POLLIN, drain, end)) {
     ssize_t n;
     do {

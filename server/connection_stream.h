@@ -43,8 +43,8 @@ class ConnectionStream : public httplib::Stream {
   Head read_head(const std::function<bool()>& serving);
 
   /// Sends a complete response written by the caller (a refusal before parsing), then drains
-  /// what the client still sends for at most `drain`, discarding it, so that the response is
-  /// read before the connection closes.
+  /// what the client still sends, discarding it, until it pauses for `drain` (5 x `drain` at
+  /// most), so that the client reads the response before the connection closes.
   void send_and_drain(const std::string& response, std::chrono::milliseconds drain);
 
   /// Lets `edit` rewrite the buffered head (Ready) before cpp-httplib parses it.

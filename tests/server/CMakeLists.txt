@@ -11,7 +11,7 @@ add_dependencies(test_server_restart sphdrop)
 # The hostile-client suite (issue 9): Python cases against the real `sphdrop serve`, one CTest
 # per file. Debian's /usr/bin/python3 with python3-requests, -pytest, -owslib, -prometheus-client.
 set(SPHDROP_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 of the Debian packages the hostile suite uses")
-foreach(case connections requests conformance metrics)
+foreach(case connections requests conformance metrics proxy)
   add_test(NAME hostile.test_${case}
     COMMAND ${SPHDROP_PYTHON} -m pytest -q -s -p no:cacheprovider test_${case}.py
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/hostile)

@@ -6,6 +6,10 @@ packages=(
   build-essential cmake pkg-config git curl ca-certificates
   libeigen3-dev libosmesa6-dev libpng-dev nlohmann-json3-dev libcpp-httplib-dev
   catch2 libsqlite3-dev libfreetype-dev fonts-dejavu-core
+  # the hostile-client suite (tests/server/hostile): Debian's python3 with these, nginx, openssl
+  python3 python3-requests python3-pytest python3-owslib python3-prometheus-client nginx openssl
+  # the sanitizer and fuzzing stages (.ci/sanitizers.sh)
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev libomp-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -13,6 +13,7 @@
 #include <functional>
 #include <list>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 namespace sphdrop::server {
@@ -38,19 +39,24 @@ class ConnectionThreads : public httplib::TaskQueue {
     join_retired();
     if (busy_ + tasks_.size() >= cap_) {
       lock.unlock();
-      t_over_capacity = true;
-      fn();
-      t_over_capacity = false;
-      return;
+      return refuse(fn);
     }
-    tasks_.push_back(std::move(fn));
-    if (idle_ >= tasks_.size()) {  // a waiting thread for every pending task
+    if (idle_ > tasks_.size()) {  // a waiting thread for every pending task and this one
+      tasks_.push_back(std::move(fn));
       cv_.notify_one();
       return;
     }
     threads_.emplace_back();
     const auto self = std::prev(threads_.end());
-    *self = std::thread([this, self] { work(self); });
+    try {
+      *self = std::thread([this, self] { work(self); });
+    } catch (const std::system_error&) {  // no thread to be had (limits): refuse this one
+      threads_.erase(self);
+      lock.unlock();
+      refuse(fn);
+      return;
+    }
+    tasks_.push_back(std::move(fn));
   }
 
   void shutdown() override {
@@ -68,6 +74,12 @@ class ConnectionThreads : public httplib::TaskQueue {
 
  private:
   static constexpr auto kRetireAfter = 60s;
+
+  static void refuse(const std::function<void()>& fn) {
+    t_over_capacity = true;
+    fn();
+    t_over_capacity = false;
+  }
 
   void work(std::list<std::thread>::iterator self) {
     std::unique_lock<std::mutex> lock(mutex_);

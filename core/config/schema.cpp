@@ -423,6 +423,8 @@ void apply_override(json& doc, const std::string& assignment) {
     value = json::parse(text);
   } catch (const json::parse_error&) {
     value = text;
+  } catch (const json::out_of_range&) {  // 1e999: JSON, but no double holds it
+    throw ConfigError({{pointer_of("", key), "number out of range: " + text}});
   }
   make_slot(doc, key) = value;
 }

@@ -76,6 +76,9 @@ TEST_CASE("key overrides (--set) parse JSON values and reject unknown keys", "[c
   CHECK(c.particle_count() == 64);
   CHECK_THROWS_WITH(config::apply_override(doc, "time.stepz=1"), Catch::Contains("/time/stepz"));
   CHECK_THROWS(config::apply_override(doc, "novalue"));
+  // found by fuzz/fuzz_config: a JSON number no double holds threw json::out_of_range
+  CHECK_THROWS_AS(config::apply_override(doc, "fluid.a=1e999"), config::ConfigError);
+  CHECK_THROWS_WITH(config::apply_override(doc, "fluid.a=-1e999"), Catch::Contains("/fluid/a"));
 }
 
 TEST_CASE("the JSON Schema is generated from the same table", "[config]") {

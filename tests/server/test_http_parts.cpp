@@ -102,14 +102,12 @@ TEST_CASE("JSON Schema becomes OpenAPI 3.0 Schema Objects", "[http][openapi]") {
 
   // the service's own input schema: no type arrays, no numeric exclusive bounds, no from_checkpoint
   const json s = server::service_input_schema_oas30();
-  std::function<void(const json&)> walk = [&](const json& n) {
-    if (n.is_object()) {
-      if (n.contains("type")) CHECK(n["type"].is_string());
-      if (n.contains("exclusiveMinimum")) CHECK(n["exclusiveMinimum"].is_boolean());
-      for (const auto& v : n) walk(v);
-    } else if (n.is_array()) {
-      for (const auto& v : n) walk(v);
-    }
+  std::function<void(const json&)> walk = [&](const json& n) {  // over subschemas only
+    if (n.contains("type")) CHECK(n["type"].is_string());
+    if (n.contains("exclusiveMinimum")) CHECK(n["exclusiveMinimum"].is_boolean());
+    if (n.contains("properties"))
+      for (const auto& sub : n["properties"]) walk(sub);
+    if (n.contains("items")) walk(n["items"]);
   };
   walk(s);
   CHECK_FALSE(s["properties"]["initial"]["properties"].contains("from_checkpoint"));

@@ -197,7 +197,12 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
     refuse_busy(sock);
   } else {
     ++counters_.open;
-    serve_connection(sock);
+    try {
+      serve_connection(sock);
+    } catch (const std::exception& e) {  // outside any handler (e.g. no memory): this connection ends
+      t_stream = nullptr;
+      jobs::log_line("http", std::string("connection ended by an error: ") + loggable(e.what()));
+    }
     --counters_.open;
   }
   ::shutdown(sock, SHUT_RDWR);

@@ -126,8 +126,8 @@ class HealthWatch:
     On exit it asserts that every probe was answered 200 (or, with allow_busy, 503 with
     Retry-After: the connection cap at work) within HEALTH_LIMIT_S and that the server lives."""
 
-    def __init__(self, svc, every=0.2, allow_busy=False):
-        self.svc, self.every, self.allow_busy = svc, every, allow_busy
+    def __init__(self, svc, every=0.2, allow_busy=False, label=None):
+        self.svc, self.every, self.allow_busy, self.label = svc, every, allow_busy, label
         self.latencies, self.failures = [], []
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
@@ -162,6 +162,8 @@ class HealthWatch:
         self._stop.set()
         self._thread.join()
         self._probe()  # and once more after the attack
+        if self.label:
+            print(f"{self.label}: /health {self.summary()}, {len(self.failures)} failed")
         if exc_type is None:
             assert self.svc.alive(), "the server died:\n" + self.svc.log_tail()
             assert not self.failures, (f"/health failed {len(self.failures)} of "

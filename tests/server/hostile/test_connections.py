@@ -73,17 +73,18 @@ class SocketHerd:
 
 def test_200_slow_sockets_do_not_silence_the_server():
     # one header line every 3 s, for longer than the head deadline; refused ones reconnect
-    with Service() as svc, HealthWatch(svc) as watch, SocketHerd(svc, 200, 14, every=3.0) as herd:
+    with Service() as svc, HealthWatch(svc, label="slow sockets (200, 14 s)"), \
+            SocketHerd(svc, 200, 14, every=3.0) as herd:
         time.sleep(14)
-    print(f"slow sockets: 200 for 14 s, {herd.reconnects} reconnects, answers {herd.refusals}; "
-          f"/health {watch.summary()}")
+    print(f"slow sockets: {herd.reconnects} reconnects, answers {herd.refusals}")
     assert herd.refusals.get("408", 0) >= 150  # the head deadline closed them
 
 
 def test_200_idle_reconnecting_sockets_do_not_delay_others():
-    with Service() as svc, HealthWatch(svc) as watch, SocketHerd(svc, 200, 12) as herd:
+    with Service() as svc, HealthWatch(svc, label="idle sockets (200, 12 s)"), \
+            SocketHerd(svc, 200, 12) as herd:
         time.sleep(12)
-    print(f"idle sockets: 200 for 12 s, {herd.reconnects} reconnects; /health {watch.summary()}")
+    print(f"idle sockets: {herd.reconnects} reconnects")
     assert herd.reconnects >= 150  # the idle timeout closed them
 
 

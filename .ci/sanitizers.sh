@@ -9,6 +9,7 @@
 #     a crash, leak or broken invariant fails the stage and leaves its input in build-asan/;
 #  4. one ThreadSanitizer build of the worker-pool and store tests, and those tests.
 # Needs: clang-14 libfuzzer-14-dev libclang-rt-14-dev libomp-14-dev (scripts/install-deps.sh).
+# Warnings are errors in the main (gcc) build only: clang's -Wshadow differs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FUZZ_SECONDS=${FUZZ_SECONDS:-60}
@@ -21,7 +22,7 @@ took() { echo "ci: $1 took $(( $(date +%s) - $2 )) s"; }
 
 t=$(date +%s)
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHDROP_SANITIZE=address,undefined \
-  -DSPHDROP_FUZZ=ON -DSPHDROP_BENCH=OFF -DSPHDROP_WERROR=ON >/dev/null
+  -DSPHDROP_FUZZ=ON -DSPHDROP_BENCH=OFF -DSPHDROP_WERROR=OFF >/dev/null
 cmake --build build-asan -j"$JOBS" --target test_jobs test_job_store_contract test_server \
   fuzz_submit fuzz_config
 took "asan+ubsan build" "$t"
@@ -60,7 +61,7 @@ took "fuzzing (2 x $FUZZ_SECONDS s side by side)" "$t"
 
 t=$(date +%s)
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHDROP_SANITIZE=thread \
-  -DSPHDROP_BENCH=OFF -DSPHDROP_WERROR=ON >/dev/null
+  -DSPHDROP_BENCH=OFF -DSPHDROP_WERROR=OFF >/dev/null
 cmake --build build-tsan -j"$JOBS" --target test_jobs test_job_store_contract
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
   ctest --test-dir build-tsan -R '^test_(jobs|job_store_contract):' -j"$JOBS" --output-on-failure \

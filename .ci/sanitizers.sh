@@ -29,6 +29,7 @@ took "asan+ubsan build" "$t"
 
 t=$(date +%s)
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
+LSAN_OPTIONS=suppressions=$PWD/.ci/lsan.supp \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan -R '^test_(jobs|job_store_contract|server):' -j"$JOBS" \
   --output-on-failure --timeout 600

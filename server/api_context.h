@@ -5,7 +5,9 @@
 
 #include "jobs/job_service.h"
 #include "server/documents.h"
+#include "server/guarded_server.h"
 #include "server/http_server.h"
+#include "server/metrics.h"
 #include "server/route_table.h"
 
 #include <httplib.h>
@@ -20,12 +22,15 @@ struct ApiContext {
   ServerOptions opt;
   WorkerFacts workers;
   RouteTable routes;
+  HttpMetrics metrics;
+  const ConnectionCounters* connections = nullptr;  // of the server, once it exists
   int port = -1;  // the bound port, once bind() ran
 
   ApiContext(jobs::JobService& s, ServerOptions o, WorkerFacts w)
       : svc(s), opt(std::move(o)), workers(std::move(w)) {}
 
-  /// "scheme://host[:port]" that links in documents start with.
+  /// "scheme://host:port" that links in documents start with: --base-url, else the address
+  /// the request's connection reached (the Host header is never used).
   std::string base(const httplib::Request& req) const;
   /// The token's principal, or "anonymous" without authentication.
   Principal principal(const httplib::Request& req) const;

@@ -131,7 +131,7 @@ def main():
               "resumed from its checkpoint: energy rows up to step %d unchanged, run completed" % safe)
         resumer = next(n for n in workers if n != holder and
                        ("%s running attempt=2" % victim) in c.log(n))
-        check("resuming from checkpoint" in c.log(resumer), "%s resumed it" % resumer)
+        check("resuming from its checkpoint" in c.log(resumer), "%s resumed it" % resumer)
 
         # --- cancel reaches a job on any worker within 2 s -------------------------------
         # (now that the 30 are done) both remaining workers get one long job each; both cancelled

@@ -8,7 +8,11 @@ packages=(
   catch2 libsqlite3-dev libfreetype-dev fonts-dejavu-core
   libpq-dev
   # tests: a real PostgreSQL server for the shared job store (initdb + pg_ctl in a temp dir)
-  postgresql-15 postgresql-client-15 python3-requests
+  postgresql-15 postgresql-client-15
+  # the hostile-client suite (tests/server/hostile): Debian's python3 with these, nginx, openssl
+  python3 python3-requests python3-pytest python3-owslib python3-prometheus-client nginx openssl
+  # the sanitizer and fuzzing stages (.ci/sanitizers.sh)
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev libomp-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -3,17 +3,15 @@
 #include "jobs/artifacts.h"
 #include "server/http_util.h"
 
-#include <cctype>
-
 namespace sphdrop::server {
 
 std::string ApiContext::base(const httplib::Request& req) const {
   if (!opt.base_url.empty()) return opt.base_url;
-  const std::string host = req.get_header_value("Host");
-  bool ok = !host.empty() && host.size() < 256;
-  for (unsigned char c : host)
-    if (!(std::isalnum(c) || c == '.' || c == '-' || c == ':' || c == '[' || c == ']')) ok = false;
-  return "http://" + (ok ? host : opt.host + ":" + std::to_string(port));
+  // The address this connection reached, never the client's Host header (issue 9, #10).
+  std::string host = req.local_addr.empty() ? opt.host : req.local_addr;
+  const int p = req.local_addr.empty() ? port : req.local_port;
+  if (host.find(':') != std::string::npos) host = "[" + host + "]";
+  return "http://" + host + ":" + std::to_string(p);
 }
 
 Principal ApiContext::principal(const httplib::Request& req) const {
@@ -55,6 +53,12 @@ ServiceFacts ApiContext::facts() const {
   f.threads_per_job = workers.threads_per_job;
   f.http_threads = opt.http_threads;
   f.auth_required = opt.tokens.enabled();
+  f.max_json_depth = opt.max_json_depth;
+  f.max_header_bytes = opt.max_header_bytes;
+  f.max_header_fields = opt.max_header_fields;
+  f.idle_timeout_seconds = opt.keep_alive_seconds;
+  f.head_timeout_seconds = opt.head_timeout_seconds;
+  f.request_timeout_seconds = opt.request_timeout_seconds;
   const auto c = svc.counts();
   f.queued = c.accepted;
   f.running = c.running;

@@ -27,6 +27,9 @@ struct ServiceFacts {
   int workers = 1, workers_alive = 0, workers_busy = 0, threads_per_job = 1, http_threads = 32;
   long queued = 0, running = 0;
   bool auth_required = false;
+  // the HTTP layer's own limits
+  std::size_t max_json_depth = 32, max_header_bytes = 64 * 1024, max_header_fields = 100;
+  int idle_timeout_seconds = 5, head_timeout_seconds = 10, request_timeout_seconds = 60;
 };
 
 json landing_page(const std::string& base);
@@ -37,8 +40,17 @@ json process_list(const std::string& base);
 json process_description(const std::string& base);
 json service_info(const std::string& base, const ServiceFacts& facts);
 
+/// The process's outputs: declared in its description, and the only keys of a results document.
+struct DeclaredOutput {
+  const char* id;
+  const char* title;
+  const char* media_type;
+  const char* file;  // the output file that is this result; nullptr: derived (listing, latest)
+};
+const std::vector<DeclaredOutput>& declared_outputs();
+
 json status_info(const jobs::JobRecord& job, const std::string& base);
-/// The results document of a successful job: links to its outputs.
+/// The results document of a successful job: a link for each declared output it produced.
 json results_document(const jobs::JobRecord& job, const std::vector<jobs::OutputEntry>& outputs,
                       const std::string& base);
 json output_entry(const jobs::OutputEntry& e, const std::string& job_href);

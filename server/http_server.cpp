@@ -3,11 +3,10 @@
 #include "jobs/log.h"
 #include "server/api_context.h"
 #include "server/http_util.h"
+#include "server/guarded_server.h"
 #include "server/request_gate.h"
 
 #include <httplib.h>
-
-#include <sys/socket.h>
 
 #include <atomic>
 #include <chrono>
@@ -28,17 +27,17 @@ using Clock = std::chrono::steady_clock;
 thread_local Clock::time_point t_start;
 thread_local bool t_timed = false;
 
-/// httplib::Server with access to its listening socket: 0.11.4 listens with a compiled-in
-/// backlog of 5 (CPPHTTPLIB_LISTEN_BACKLOG), so a burst of pollers overflows it and the kernel
-/// drops SYNs, which clients retry only after 1 s. Linux lets listen() be called again on a
-/// listening socket to enlarge the backlog.
-class Listener : public httplib::Server {
- public:
-  void widen_backlog(int backlog) {
-    const auto fd = svr_sock_.load();
-    if (fd != INVALID_SOCKET) ::listen(fd, backlog);
-  }
-};
+ConnectionOptions connection_options(const ServerOptions& o) {
+  using std::chrono::seconds;
+  ConnectionOptions c;
+  c.max_connections = static_cast<std::size_t>(std::max(4, o.http_threads));
+  c.limits.idle = seconds(std::max(1, o.keep_alive_seconds));
+  c.limits.head = seconds(std::max(1, o.head_timeout_seconds));
+  c.limits.request = seconds(std::max(1, o.request_timeout_seconds));
+  c.limits.max_head_bytes = o.max_header_bytes;
+  c.limits.max_header_fields = o.max_header_fields;
+  return c;
+}
 
 /// Answers an exception that escaped a handler with a problem document; the detail stays in
 /// the log (0.11.4 would otherwise put e.what() into an EXCEPTION_WHAT header).
@@ -68,9 +67,35 @@ void answer_exception(const Request& req, Response& res, std::exception_ptr ep) 
 
 /// Fills in a problem document for errors the library produced itself (unknown route,
 /// malformed request or Range header, payload limit); never replaces one of ours.
-Handled answer_library_error(const Request& req, Response& res) {
+/// "GET, HEAD, DELETE": the methods served at a path (HEAD wherever GET is).
+std::string allow_header(const std::vector<std::string>& methods) {
+  std::string out;
+  for (const auto& m : methods) {
+    out += (out.empty() ? "" : ", ") + m;
+    if (m == "GET") out += ", HEAD";
+  }
+  return out;
+}
+
+Handled answer_library_error(const RouteTable& routes, const Request& req, Response& res) {
+  if (const ConnectionStream* s = GuardedServer::current_stream(); s && s->deadline_passed()) {
+    res.status = 408;  // the body did not arrive in time; the rest of it must not be parsed
+    res.body.clear();
+    GuardedServer::close_after_response();
+    send_problem(res, 408, our_type("request-timeout"), "Request timeout",
+                 "the request body did not arrive within the request deadline", req.path);
+    res.set_header("Connection", "close");
+    return Handled::Handled;
+  }
   if (res.content_provider_) return Handled::Unhandled;
   if (!res.body.empty()) return Handled::Handled;
+  if (res.status == 404) {  // no route took it: a known path with another method is a 405
+    const auto methods = routes.methods_at(req.path);
+    if (!methods.empty()) {
+      res.status = 405;
+      res.set_header("Allow", allow_header(methods));
+    }
+  }
   struct Known {
     int status;
     const char* type;
@@ -96,28 +121,37 @@ Handled answer_library_error(const Request& req, Response& res) {
 }
 
 /// One line per request: client, request line, status, bytes, time since the gate saw it.
-void log_request(const Request& req, const Response& res) {
+void log_request(const Request& req, const Response& res, double seconds) {
   char ms[32] = "-";
-  if (t_timed) {
-    std::snprintf(ms, sizeof ms, "%.1fms",
-                  std::chrono::duration<double, std::milli>(Clock::now() - t_start).count());
-    t_timed = false;
-  }
+  if (seconds >= 0) std::snprintf(ms, sizeof ms, "%.1fms", seconds * 1000);
   const size_t bytes = res.body.empty() ? res.content_length_ : res.body.size();
   jobs::log_line("http", req.remote_addr + " \"" + req.method + " " + loggable(req.path) + "\" " +
                              std::to_string(res.status) + " " + std::to_string(bytes) + "B " + ms);
 }
 
+/// The metrics label of a request's method: the methods of HTTP/1.1, else "other".
+std::string method_label(const std::string& m) {
+  for (const char* known : {"GET", "HEAD", "POST", "PUT", "PATCH", "DELETE", "OPTIONS"})
+    if (m == known) return m;
+  return "other";
+}
+
 }  // namespace
+
+bool is_loopback(const std::string& host) {
+  return host == "localhost" || host == "::1" || host == "[::1]" || host.rfind("127.", 0) == 0;
+}
 
 struct HttpServer::Impl {
   ApiContext ctx;
-  Listener http;
+  GuardedServer http;
   std::thread thread;
   std::atomic<bool> listening{false};
   std::atomic<bool> listen_returned{false};
 
-  Impl(jobs::JobService& s, ServerOptions o, WorkerFacts w) : ctx(s, std::move(o), std::move(w)) {
+  Impl(jobs::JobService& s, ServerOptions o, WorkerFacts w)
+      : ctx(s, std::move(o), std::move(w)), http(connection_options(ctx.opt)) {
+    ctx.connections = &http.counters();
     add_process_routes(ctx);
     add_job_routes(ctx);
     add_download_routes(ctx);
@@ -126,12 +160,22 @@ struct HttpServer::Impl {
     ctx.routes.install(http);
   }
 
+  /// After each response: the log line and the metrics (route template, never the raw path).
+  void observe(const Request& req, const Response& res) {
+    double seconds = -1;
+    if (t_timed) {
+      seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+      t_timed = false;
+    }
+    log_request(req, res, seconds);
+    const Route* route = RouteTable::current();
+    if (!route) route = ctx.routes.find(req.method == "HEAD" ? "GET" : req.method, req.path);
+    ctx.metrics.observe(route ? RouteTable::document_path(route->path) : "unmatched",
+                        method_label(req.method), res.status, std::max(0.0, seconds));
+    RouteTable::clear_current();
+  }
+
   void configure() {
-    const ServerOptions& opt = ctx.opt;
-    const int threads = std::max(4, opt.http_threads);
-    http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
-    http.set_keep_alive_timeout(std::max(1, opt.keep_alive_seconds));
-    http.set_keep_alive_max_count(20);
     http.set_read_timeout(5, 0);
     http.set_write_timeout(5, 0);
     http.set_payload_max_length(ctx.svc.limits().max_body_bytes);
@@ -139,6 +183,7 @@ struct HttpServer::Impl {
     auto gate = [this](const Request& req, Response& res) {
       t_start = Clock::now();
       t_timed = true;
+      RouteTable::clear_current();
       return gate_request(ctx, req, res);
     };
     http.set_pre_routing_handler(gate);
@@ -146,8 +191,13 @@ struct HttpServer::Impl {
       return gate(req, res) == Handled::Handled ? res.status : 100;
     });
     http.set_exception_handler(answer_exception);
-    http.set_error_handler(httplib::Server::HandlerWithResponse(answer_library_error));
-    http.set_logger(log_request);
+    http.set_error_handler(httplib::Server::HandlerWithResponse(
+        [this](const Request& req, Response& res) { return answer_library_error(ctx.routes, req, res); }));
+    http.set_logger([this](const Request& req, const Response& res) { observe(req, res); });
+    // a response that says Connection: close (an unread body is on the wire) ends the connection
+    http.set_post_routing_handler([](const Request&, Response& res) {
+      if (res.get_header_value("Connection") == "close") GuardedServer::close_after_response();
+    });
   }
 };
 
@@ -164,6 +214,11 @@ int HttpServer::bind() {
   if (i.ctx.port < 0)
     throw std::runtime_error("cannot listen on " + opt.host + ":" + std::to_string(opt.port));
   i.http.widen_backlog(512);
+  if (!is_loopback(opt.host) && !opt.tokens.enabled())
+    jobs::log_line("http", "warning: listening on " + opt.host + ":" + std::to_string(i.ctx.port) +
+                               " without --token-file: anyone who can reach this address can "
+                               "submit, read and cancel jobs; use tokens and a TLS proxy in front "
+                               "(README: Production deployment)");
   return i.ctx.port;
 }
 

@@ -1,11 +1,11 @@
 #include "server/openapi.h"
 
-#include "core/config/schema.h"
+#include "server/input_schema.h"
 #include "server/http_util.h"
 
 namespace sphdrop::server {
 
-const char* const kOpenApiMediaType = "application/vnd.oai.openapi+json;version=3.1";
+const char* const kOpenApiMediaType = "application/vnd.oai.openapi+json;version=3.0";
 
 namespace oas {
 
@@ -43,8 +43,7 @@ namespace {
 /// The schemas that operations refer to with #/components/schemas/<name>.
 json component_schemas() {
   using oas::ref;
-  json run_schema = config::json_schema();
-  run_schema.erase("$schema");
+  const json run_schema = service_input_schema_oas30();
   return {
       {"runConfiguration", run_schema},
       {"execute",
@@ -83,12 +82,23 @@ json component_schemas() {
                                                  {"enum", {"input", "numerical", "resource",
                                                            "timeout", "internal"}}}},
                                        {"reason", {{"type", "string"}}}}}}},
-          {"links", {{"type", "array"}}}}}}},
+          {"links", {{"type", "array"}, {"items", ref("link")}}}}}}},
       {"jobList",
        {{"type", "object"},
         {"properties", {{"jobs", {{"type", "array"}, {"items", ref("statusInfo")}}},
-                        {"links", {{"type", "array"}}}}}}},
-      {"outputList", {{"type", "object"}, {"properties", {{"outputs", {{"type", "array"}}}}}}},
+                        {"links", {{"type", "array"}, {"items", ref("link")}}}}}}},
+      {"outputList",
+       {{"type", "object"},
+        {"properties",
+         {{"outputs", {{"type", "array"}, {"items", {{"type", "object"}}}}},
+          {"links", {{"type", "array"}, {"items", ref("link")}}}}}}},
+      {"link",
+       {{"type", "object"},
+        {"required", json::array({"href"})},
+        {"properties", {{"href", {{"type", "string"}}},
+                        {"rel", {{"type", "string"}}},
+                        {"type", {{"type", "string"}}},
+                        {"title", {{"type", "string"}}}}}}},
       {"exception",
        {{"type", "object"},
         {"required", json::array({"type"})},
@@ -108,7 +118,7 @@ json component_schemas() {
 
 json openapi(const std::string& base, bool auth_required, const RouteTable& routes) {
   json schemas = component_schemas();
-  json doc = {{"openapi", "3.1.0"},
+  json doc = {{"openapi", "3.0.3"},
               {"info", {{"title", "sphdrop - OGC API - Processes"}, {"version", SPHDROP_VERSION}}},
               {"servers", json::array({{{"url", base}}})},
               {"paths", routes.openapi_paths()},

@@ -2,6 +2,7 @@
 // submission (POST /processes/{processID}/execution).
 #include "server/api_context.h"
 #include "server/http_util.h"
+#include "server/json_body.h"
 #include "server/openapi.h"
 
 #include <stdexcept>
@@ -45,17 +46,13 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
                             loggable(req.get_header_value("Content-Type")) + "'",
                         req.path);
   json body;
-  try {
-    body = json::parse(req.body);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
-    const auto* pe = dynamic_cast<const json::parse_error*>(&e);
-    return send_problem(res, 400, our_type("invalid-json"), "Invalid JSON",
-                        "the body is not valid JSON: " + std::string(e.what()), req.path,
-                        {{"errors", json::array({{{"pointer", ""},
-                                                  {"detail", pe ? "not valid JSON at byte " +
-                                                                      std::to_string(pe->byte)
-                                                                : std::string(e.what())}}})}});
-  }
+  JsonBodyError bad;
+  if (!parse_json_body(req.body, ctx.opt.max_json_depth, body, bad))
+    return send_problem(res, 400, our_type(bad.too_deep ? "json-too-deep" : "invalid-json"),
+                        bad.too_deep ? "JSON nested too deeply" : "Invalid JSON", bad.detail,
+                        req.path,
+                        {{"errors", json::array({{{"pointer", bad.pointer},
+                                                  {"detail", bad.pointer_detail}}})}});
   if (!body.is_object())
     return send_problem(res, 400, our_type("invalid-input"), "Invalid input",
                         "the body must be an object {\"inputs\": <run configuration>}", req.path,
@@ -72,8 +69,9 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
                           "the key must be 1 to 255 visible ASCII characters", req.path);
     sr.idempotency_key = key;
   }
-  sr.inputs = body.value("inputs", json());
-  sr.tags = body.value("tags", json());
+  // the request document is moved into the submission, never copied
+  if (auto in = body.find("inputs"); in != body.end()) sr.inputs = std::move(*in);
+  if (auto tags = body.find("tags"); tags != body.end()) sr.tags = std::move(*tags);
   const Principal who = ctx.principal(req);
   sr.principal = who.name;
   sr.admin = who.admin || !ctx.opt.tokens.enabled();
@@ -118,6 +116,23 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
   throw std::logic_error("submit: unexpected outcome");
 }
 
+void list_processes(ApiContext& ctx, const Request& req, Response& res) {
+  std::size_t limit = 10;
+  if (req.has_param("limit")) {
+    const auto v = parse_integer(req.get_param_value("limit"));
+    if (!v || *v < 1 || *v > 10000)
+      return send_problem(res, 400, our_type("invalid-parameter"), "Invalid parameter",
+                          "limit must be an integer in [1, 10000]", req.path,
+                          {{"errors", json::array({{{"parameter", "limit"},
+                                                    {"detail", "must be an integer in [1, 10000]"}}})}});
+    limit = static_cast<std::size_t>(*v);
+  }
+  json doc = process_list(ctx.base(req));
+  json& list = doc["processes"];
+  if (list.size() > limit) list.erase(list.begin() + static_cast<std::ptrdiff_t>(limit), list.end());
+  send_json(res, 200, doc);
+}
+
 /// A GET route answering 200 with a document built from the links' base URL.
 Route document_route(ApiContext& ctx, const char* path, const char* operation_id,
                      const char* summary, const char* description, json (*make)(const std::string&)) {
@@ -136,7 +151,12 @@ void add_process_routes(ApiContext& ctx) {
   t.add(Route::get("/conformance", "getConformanceClasses", "Conformance classes")
             .response("200", oas::json_response("conformance", {{"type", "object"}}))
             .handled_by([](const Request&, Response& res) { send_json(res, 200, conformance()); }));
-  t.add(document_route(ctx, "/processes", "getProcesses", "Process list", "processes", &process_list));
+  t.add(Route::get("/processes", "getProcesses", "Process list")
+            .parameter(oas::query_parameter(
+                "limit", {{"type", "integer"}, {"minimum", 1}, {"maximum", 10000}, {"default", 10}}))
+            .response("200", oas::json_response("processes", {{"type", "object"}}))
+            .response("400", oas::problem("bad parameter"))
+            .handled_by(with_context(ctx, &list_processes)));
   t.add(Route::get("/processes/{processID}", "getProcessDescription",
                    "Process description; inputs are the run-configuration schema")
             .parameter(oas::process_id_parameter())
@@ -156,7 +176,8 @@ void add_process_routes(ApiContext& ctx) {
             .response("201", {{"description", "job accepted; Location: /jobs/{jobID}"},
                               {"headers", {{"Location", {{"schema", {{"type", "string"}}}}}}},
                               {"content", {{kJson, {{"schema", oas::ref("statusInfo")}}}}}})
-            .response("400", oas::problem("invalid input: every problem in `errors` with a JSON pointer"))
+            .response("400", oas::problem("invalid input: every problem in `errors` with a JSON "
+                                          "pointer (also: not JSON, or nested too deeply)"))
             .response("401", oas::problem("missing or invalid bearer token"))
             .response("404", oas::problem("no-such-process"))
             .response("411", oas::problem("chunked request body"))

@@ -1,5 +1,6 @@
 // sphdrop: SPH simulations of van der Waals liquid drops, as a command-line tool and a service.
 #include "app/commands.h"
+#include "core/run/openmp_waiting.h"
 
 #include <cstdio>
 #include <cstring>
@@ -37,6 +38,7 @@ void usage(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sphdrop::choose_openmp_waiting(argv);  // before libgomp starts a thread
   if (argc < 2) {
     usage(stderr);
     return 2;

@@ -15,6 +15,7 @@ add_library(sphdrop_core
   run/run_driver.cpp
   run/output_manifest.cpp
   run/work_estimate.cpp
+  run/openmp_waiting.cpp
   analysis/analysis.cpp
   analysis/final_state.cpp
   right_hand_side.cpp

@@ -32,8 +32,11 @@ cmake --build "$build" -j2 --target sphdrop >/dev/null
 export OMP_WAIT_POLICY=passive
 new="$build/app/sphdrop"
 
+# physics.energy_form is named (the default changed from symmetric to asymmetric after b6b9958;
+# a later --set of a case wins)
 common=(--set time.steps=200 --set output.frames=false --set output.energy_every=50
-        --set output.snapshot_every=0 --set output.checkpoint_every=0 --quiet)
+        --set output.snapshot_every=0 --set output.checkpoint_every=0 --quiet
+        --set physics.energy_form=symmetric)
 run() { "$@" >/dev/null 2>&1 || true; }
 cases=(
   "2d-fixed-kdk      --set initial.lattice=[14,14] --set kernel.adke.k=1 --set kernel.adke.sensitivity=0"

@@ -30,17 +30,20 @@ run_all() {
   ' _
 }
 
+# The formation runs of docs/validation.md were made with the symmetric energy form, the default
+# before issue 11 (now asymmetric, docs/physics.md); it is named so that they reproduce.
+FORM="--set physics.energy_form=symmetric"
 echo "reproduce: stage 1/3: formation runs (figure 1 and the equilibrium drops)"
 run_all <<LIST
-fig1-fixed examples/fig1-fixed.json
-fig1-adke-d3 examples/fig1-adke-d3.json
-fig1-adke-d4 examples/fig1-adke-d4.json
-fig1-adke-d5 examples/fig1-adke-d5.json
-fig1-adke-d3-inverted examples/fig1-adke-d3.json --set kernel.adke.sign=inverted
-drop-eta0.012 examples/drop-eta0.012.json
-drop-eta0.12 examples/drop-eta0.012.json --set fluid.shear_viscosity=0.12
-drop-eta1.2 examples/drop-eta0.012.json --set fluid.shear_viscosity=1.2
-drop-eta12 examples/drop-eta0.012.json --set fluid.shear_viscosity=12
+fig1-fixed examples/fig1-fixed.json $FORM
+fig1-adke-d3 examples/fig1-adke-d3.json $FORM
+fig1-adke-d4 examples/fig1-adke-d4.json $FORM
+fig1-adke-d5 examples/fig1-adke-d5.json $FORM
+fig1-adke-d3-inverted examples/fig1-adke-d3.json --set kernel.adke.sign=inverted $FORM
+drop-eta0.012 examples/drop-eta0.012.json $FORM
+drop-eta0.12 examples/drop-eta0.012.json --set fluid.shear_viscosity=0.12 $FORM
+drop-eta1.2 examples/drop-eta0.012.json --set fluid.shear_viscosity=1.2 $FORM
+drop-eta12 examples/drop-eta0.012.json --set fluid.shear_viscosity=12 $FORM
 LIST
 
 echo "reproduce: stage 2/3: oscillations released from a/b = 3"

@@ -146,9 +146,12 @@ std::vector<Param> build_table() {
              "Verlet skin added to the neighbour-list radius, in units of spacing; the list is "
              "rebuilt when any particle's motion or kernel growth uses up half of it."),
       // physics
-      choice("physics.energy_form", "symmetric", {"symmetric", "asymmetric"},
+      choice("physics.energy_form", "asymmetric", {"symmetric", "asymmetric"},
              "Work term of the energy equation: `symmetric` 1/2 sum (S_a/rho_a^2 + S_b/rho_b^2) "
-             ": v_ab grad W; `asymmetric` (S_a/rho_a^2) : sum v_ab grad W (heats on compression)."),
+             ": v_ab grad W (the pair-symmetric split); `asymmetric` (S_a/rho_a^2) : sum v_ab grad W, "
+             "the default: its pressure work is proportional to the particle's own T, so a "
+             "compressed particle always heats (docs/physics.md: the symmetric form lets "
+             "runs die with a negative temperature)."),
       choice("physics.second_derivatives", "two_pass", {"two_pass", "one_pass"},
              "Viscosity and heat conduction: `two_pass` as the divergence of per-particle "
              "velocity and temperature gradients (the paper; blind to particle-to-particle "

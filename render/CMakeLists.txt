@@ -18,11 +18,17 @@ add_library(sphdrop_render
   font.cpp
   ticks.cpp
   view_box.cpp
+  camera.cpp
   renderer.cpp
   osmesa_renderer.cpp
+  raster.cpp
+  canvas.cpp
+  svg_canvas.cpp
   axes.cpp
   frame_layout.cpp
   frame_spec.cpp
+  view3d.cpp
+  overlays.cpp
   frame_painter.cpp
   frame_state.cpp
   frame_writer.cpp
@@ -34,7 +40,8 @@ add_library(sphdrop_render
   sheet.cpp
   rerender.cpp
 )
-target_link_libraries(sphdrop_render PUBLIC sphdrop_core
+find_package(Threads REQUIRED)
+target_link_libraries(sphdrop_render PUBLIC sphdrop_core Threads::Threads
   PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype)
 target_compile_definitions(sphdrop_render PRIVATE SPHDROP_FONT_PATH="${SPHDROP_FONT}")
 add_library(sphdrop::render ALIAS sphdrop_render)

@@ -1,9 +1,9 @@
-// Axes around a plot rectangle: a frame one pixel outside it, outward ticks with numeric
-// labels on the bottom and left edges, and axis names. Used by frames and line plots.
+// Axes around a plot rectangle: a frame one line width outside it, ticks on all four sides
+// (pointing into the plot, as journals print them), numeric labels on the bottom and left
+// edges, and axis names. Used by frames, slices and line plots, on any Canvas.
 #pragma once
 
-#include "render/font.h"
-#include "render/image.h"
+#include "render/canvas.h"
 
 #include <string>
 
@@ -34,10 +34,10 @@ struct AxesBoxes {
   PixelRect x_labels, y_labels, x_name, y_name;
 };
 
-AxesBoxes draw_axes(Image& image, Font& font, const PixelRect& plot, const AxisSpec& x,
-                    const AxisSpec& y, const AxesStyle& style);
+AxesBoxes draw_axes(Canvas& canvas, const PixelRect& plot, const AxisSpec& x, const AxisSpec& y,
+                    const AxesStyle& style);
 
 /// The frame alone: `line_px` wide, just outside `rect`.
-void draw_frame(Image& image, const PixelRect& rect, int line_px, Rgb ink);
+void draw_frame(Canvas& canvas, const PixelRect& rect, int line_px, Rgb ink);
 
 }  // namespace sphdrop::render

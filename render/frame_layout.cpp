@@ -9,9 +9,9 @@ int frame_font_px(int width, int height) {
   return std::clamp(static_cast<int>(std::lround(std::min(width, height) / 40.0)), 9, 96);
 }
 
-FrameLayout layout_frame(int width, int height, const ViewBox& view, bool colour_bar) {
+FrameLayout layout_frame(int width, int height, const ViewBox& view, bool colour_bar, int font_px) {
   FrameLayout layout;
-  const int fs = frame_font_px(width, height);
+  const int fs = font_px > 0 ? font_px : frame_font_px(width, height);
   layout.font_px = fs;
   // Margins in font sizes: tick labels and the rotated axis name on the left, tick labels and
   // the axis name below, the title band above; the colour bar, its labels and name on the right.

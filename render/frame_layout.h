@@ -19,6 +19,7 @@ struct FrameLayout {
 /// Font size for a canvas: about 1/40 of its smaller side, at least 9 px.
 int frame_font_px(int width, int height);
 
-FrameLayout layout_frame(int width, int height, const ViewBox& view, bool colour_bar);
+/// `font_px` > 0 fixes the font size (figures sized in physical units); 0 picks frame_font_px.
+FrameLayout layout_frame(int width, int height, const ViewBox& view, bool colour_bar, int font_px = 0);
 
 }  // namespace sphdrop::render

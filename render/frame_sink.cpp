@@ -3,10 +3,16 @@
 #include "render/font.h"
 #include "render/frame_writer.h"
 #include "render/run_plots.h"
+#include "render/sheet.h"
 
 #include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
 namespace sphdrop::render {
 
@@ -17,32 +23,114 @@ long frame_index(long step, long frame_every) {
 
 namespace {
 
+constexpr size_t kMaxQueuedFrames = 2;
+
+/// The kernel caption of a run, or none for a configuration without the kernel keys.
+std::string caption_of(const RunConfig& config) {
+  try {
+    return kernel_caption(config.normalised);
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
 class PngFrameSink final : public FrameSink {
  public:
   explicit PngFrameSink(const RunConfig& config)
-      : options_(config.output.frame), frame_every_(config.output.frame_every) {
+      : options_(config.output.frame),
+        frame_every_(config.output.frame_every),
+        caption_(caption_of(config)) {
     FrameWriter check(options_, {});  // validates the options and the font before any run
   }
 
-  void frame(const FrameData& frame, const std::filesystem::path& out_dir) override {
-    if (!writer_ || dir_ != out_dir) {
-      writer_.emplace(options_, out_dir / "frames");
-      dir_ = out_dir;
+  ~PngFrameSink() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
     }
-    writer_->write(frame, frame_index(frame.step, frame_every_));
+    changed_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  void frame(const FrameData& frame, const std::filesystem::path& out_dir) override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return queue_.size() < kMaxQueuedFrames || error_; });
+    rethrow_locked();
+    queue_.push_back({frame, out_dir, frame_index(frame.step, frame_every_)});
+    if (!thread_.joinable()) thread_ = std::thread(&PngFrameSink::draw_frames, this);
+    lock.unlock();
+    changed_.notify_all();
   }
 
   void finish(const std::filesystem::path& out_dir) override {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || error_; });
+      rethrow_locked();
+    }
     if (!font_) font_.emplace();
     write_run_plots(out_dir, *font_);
   }
 
  private:
+  struct Job {
+    FrameData frame;
+    std::filesystem::path out_dir;
+    long index;
+  };
+
+  void rethrow_locked() {
+    if (error_) std::rethrow_exception(error_);
+  }
+
+  /// The drawing thread: paints queued frames in order until told to stop and the queue is
+  /// empty, or until a frame fails.
+  void draw_frames() {
+    std::optional<FrameWriter> writer;  // lives and dies on this thread with its GL context
+    std::filesystem::path dir;
+    while (true) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [&] { return !queue_.empty() || stopping_; });
+      if (queue_.empty()) return;
+      Job job = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+      lock.unlock();
+      changed_.notify_all();
+      try {
+        if (!writer || dir != job.out_dir) {
+          writer.emplace(options_, job.out_dir / "frames");
+          writer->set_caption(caption_);
+          dir = job.out_dir;
+        }
+        writer->write(job.frame, job.index);
+      } catch (...) {
+        lock.lock();
+        error_ = std::current_exception();
+        queue_.clear();
+        busy_ = false;
+        lock.unlock();
+        changed_.notify_all();
+        return;
+      }
+      lock.lock();
+      busy_ = false;
+      lock.unlock();
+      changed_.notify_all();
+    }
+  }
+
   FrameOptions options_;
   long frame_every_;
-  std::filesystem::path dir_;
-  std::optional<FrameWriter> writer_;
-  std::optional<Font> font_;
+  std::string caption_;
+  std::optional<Font> font_;  // for the plots, on the caller's thread
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Job> queue_;
+  bool busy_ = false, stopping_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
 };
 
 }  // namespace

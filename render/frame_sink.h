@@ -1,5 +1,7 @@
 // The run driver's frame hook: PNG frames into OUT/frames/ while a run goes, energy.png and
-// shape.png into OUT/ when it ends.
+// shape.png into OUT/ when it ends. Frames are painted on the sink's own thread from a copy of
+// the frame data, so the simulation does not wait for them (at most two frames queue up; a
+// third frame() waits for the drawing thread).
 #pragma once
 
 #include "core/config/run_config.h"
@@ -14,12 +16,16 @@ namespace sphdrop::render {
 long frame_index(long step, long frame_every);
 
 /// A sink writing OUT/frames/frame_NNNNN.png (NNNNN = frame_index(step, output.frame_every))
-/// with the view box and colour limits fixed for the run (persisted in OUT/frames/view.json,
-/// reused by a resumed run), and at finish() OUT/energy.png and OUT/shape.png from
-/// OUT/energy.csv. Returns nullptr when output.frames is false. Checks the frame options and
-/// loads the font now (throws std::invalid_argument naming the key / std::runtime_error); the
-/// OSMesa context is created by the first frame() in the thread that calls it, and the sink
-/// must then stay on that thread.
+/// with the view box, colour limits and camera fixed for the run (persisted in
+/// OUT/frames/view.json, reused by a resumed run), each captioned with the run's kernel
+/// settings, and at finish() OUT/energy.png and OUT/shape.png from OUT/energy.csv. Returns
+/// nullptr when output.frames is false. Checks the frame options and loads the font now (throws
+/// std::invalid_argument naming the key / std::runtime_error).
+///
+/// Threads: frame() copies the frame and returns; a drawing thread, started at the first
+/// frame, owns the OSMesa context and writes the files in order. An error there is thrown by
+/// the next frame() or by finish(), which also waits for every queued frame. Destroying the
+/// sink (a stopped or failed run) writes the frames already queued, then ends the thread.
 std::unique_ptr<FrameSink> make_frame_sink(const RunConfig& config);
 
 }  // namespace sphdrop::render

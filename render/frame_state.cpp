@@ -1,5 +1,7 @@
 #include "render/frame_state.h"
 
+#include "render/png_io.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -23,7 +25,11 @@ std::optional<FrameState> load_frame_state(const std::filesystem::path& file) {
     if (doc.contains("limits"))
       for (const auto& [name, pair] : doc.at("limits").items())
         state.limits[name] = pair.get<std::array<double, 2>>();
+    if (doc.contains("camera") && !doc.at("camera").is_null())
+      state.camera = doc.at("camera").get<std::array<double, 4>>();
     if (!state.view.valid()) throw std::runtime_error("view box needs xmin < xmax, ymin < ymax");
+    if (state.camera && !((*state.camera)[3] > 0 && std::isfinite((*state.camera)[3])))
+      throw std::runtime_error("camera distance must be positive");
     return state;
   } catch (const std::exception& e) {
     throw std::runtime_error(file.string() + ": not a frame state file (" + e.what() +
@@ -37,17 +43,8 @@ void save_frame_state(const std::filesystem::path& file, const FrameState& state
   doc["first_step"] = state.first_step;
   doc["limits"] = json::object();
   for (const auto& [name, pair] : state.limits) doc["limits"][name] = pair;
-  std::error_code ec;
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
-  auto temporary = file;
-  temporary += ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    out << doc.dump(2) << "\n";
-    if (!out.flush()) throw std::runtime_error(file.string() + ": cannot write");
-  }
-  std::filesystem::rename(temporary, file, ec);
-  if (ec) throw std::runtime_error(file.string() + ": cannot rename into place: " + ec.message());
+  if (state.camera) doc["camera"] = *state.camera;
+  write_file_atomic(file, doc.dump(2) + "\n");
 }
 
 std::array<double, 2> field_limits(const FrameData& frame, const std::string& field) {

@@ -1,7 +1,8 @@
 // What must stay fixed across the frames of a run, persisted in `frames/view.json` so that a
-// resumed run and `sphdrop render` use the same view box and colour limits:
+// resumed run and `sphdrop render` use the same view box, colour limits and camera placement:
 //   {"view": [xmin, xmax, ymin, ymax], "first_step": 0,
-//    "limits": {"density": [lo, hi], ...}}
+//    "limits": {"density": [lo, hi], ...}, "camera": [target x, y, z, distance]}
+// ("camera" only for 3-D runs).
 #pragma once
 
 #include "core/run/frame_data.h"
@@ -19,6 +20,7 @@ struct FrameState {
   ViewBox view;
   long first_step = 0;  // step of the frame the view was fitted to
   std::map<std::string, std::array<double, 2>> limits;  // colour limits by field name
+  std::optional<std::array<double, 4>> camera;           // target x, y, z and distance (3-D)
 };
 
 /// nullopt when the file does not exist; throws std::runtime_error naming the file when it

@@ -3,6 +3,7 @@
 #include "render/frame_painter.h"
 #include "render/osmesa_renderer.h"
 #include "render/ticks.h"
+#include "render/view3d.h"
 
 #include <cstdio>
 #include <sstream>
@@ -34,6 +35,17 @@ PngText frame_metadata(const FrameSpec& spec, const FrameData& frame) {
   text["Style"] = spec.field ? "field " + spec.color_by + " " + spec.colormap : "paper";
   if (spec.field) text["Limits"] = joined(spec.limits.data(), 2);
   text["Particle radius"] = joined(&spec.radius, 1);
+  if (frame.dimension == 3) {
+    text["View3d"] = to_string(spec.view3d);
+    if (spec.view3d == View3d::Slice) {
+      const double slab[2] = {spec.slice_offset, spec.slice_half_width};
+      text["Slice"] = joined(slab, 2);
+    } else {
+      const double camera[6] = {spec.camera.azimuth_deg, spec.camera.elevation_deg, spec.camera.distance,
+                                spec.camera.target.x, spec.camera.target.y, spec.camera.target.z};
+      text["Camera"] = joined(camera, 6);
+    }
+  }
   return text;
 }
 
@@ -65,7 +77,16 @@ void FrameWriter::settle(const FrameData& first) {
       state.limits[options_.color_by] = field_limits(first, options_.color_by);
     limits = state.limits[options_.color_by];
   }
-  spec_ = frame_spec(options_, state.view, limits);
+  Camera placement;
+  if (is_3d(first)) {
+    if (!state.camera) {
+      const Camera fitted = fitted_camera(first, options_.particle_radius);
+      state.camera = {fitted.target.x, fitted.target.y, fitted.target.z, fitted.distance};
+    }
+    placement.target = {(*state.camera)[0], (*state.camera)[1], (*state.camera)[2]};
+    placement.distance = (*state.camera)[3];
+  }
+  spec_ = frame_spec(options_, state.view, limits, placement);
   save_frame_state(frame_state_path(dir_), state);
 }
 
@@ -73,7 +94,7 @@ std::filesystem::path FrameWriter::write(const FrameData& frame, long index) {
   const auto path = dir_ / frame_file_name(index);
   if (!spec_) settle(frame);
   if (!renderer_) renderer_ = std::make_unique<OsmesaRenderer>();
-  const Image image = paint_frame(*renderer_, font_, *spec_, frame);
+  const Image image = paint_frame(*renderer_, font_, *spec_, frame, {"", caption_, ""});
   write_png(path, image, frame_metadata(*spec_, frame));
   return path;
 }

@@ -1,6 +1,6 @@
-// Writes the PNG frames of one run into a folder with the view box and colour limits fixed
-// across all of them: the first frame fixes them (or they come from the configuration, or from
-// the folder's view.json when continuing), later frames reuse them.
+// Writes the PNG frames of one run into a folder with the view box, colour limits and (3-D)
+// camera placement fixed across all of them: the first frame fixes them (or they come from the
+// configuration, or from the folder's view.json when continuing), later frames reuse them.
 #pragma once
 
 #include "core/config/run_config.h"
@@ -41,6 +41,9 @@ class FrameWriter {
               Reuse reuse = Reuse::WhenResuming, std::unique_ptr<Renderer> renderer = nullptr);
   ~FrameWriter();
 
+  /// The caption on the right of every frame's title band (the kernel settings of the run).
+  void set_caption(std::string caption) { caption_ = std::move(caption); }
+
   /// Paints `frame` and writes frames_dir/frame_file_name(index), with tEXt metadata
   /// (Software, Time, Step, View, Style, Limits). Returns the path written.
   std::filesystem::path write(const FrameData& frame, long index);
@@ -56,6 +59,7 @@ class FrameWriter {
   Reuse reuse_;
   std::unique_ptr<Renderer> renderer_;
   Font font_;
+  std::string caption_;
   std::optional<FrameSpec> spec_;
 };
 

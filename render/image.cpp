@@ -19,6 +19,13 @@ Image::Image(int width, int height, Rgb fill_colour) : width_(width), height_(he
   }
 }
 
+Image::Image(int width, int height, Uninitialised) : width_(width), height_(height) {
+  if (width < 0 || height < 0)
+    throw std::invalid_argument("image size " + std::to_string(width) + "x" +
+                                std::to_string(height) + " is negative");
+  bytes_.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * 3);
+}
+
 Rgb Image::at(int x, int y) const {
   if (x < 0 || y < 0 || x >= width_ || y >= height_)
     throw std::out_of_range("pixel (" + std::to_string(x) + ", " + std::to_string(y) +
@@ -64,6 +71,23 @@ void Image::paste(const Image& source, int x, int y) {
     const auto* from = &source.bytes()[(static_cast<size_t>(row - y) * source.width() + (x0 - x)) * 3];
     std::copy(from, from + (x1 - x0) * 3, &bytes_[(static_cast<size_t>(row) * width_ + x0) * 3]);
   }
+}
+
+Image Image::crop(const PixelRect& rect) const {
+  const int x0 = std::max(rect.x, 0), x1 = std::min(rect.right(), width_);
+  const int y0 = std::max(rect.y, 0), y1 = std::min(rect.bottom(), height_);
+  Image out(std::max(0, x1 - x0), std::max(0, y1 - y0), Uninitialised{});
+  for (int row = y0; row < y1; ++row) {
+    const auto* from = &bytes_[(static_cast<size_t>(row) * width_ + x0) * 3];
+    std::copy(from, from + (x1 - x0) * 3, &out.bytes_[static_cast<size_t>(row - y0) * out.width_ * 3]);
+  }
+  return out;
+}
+
+bool Image::grey() const {
+  for (size_t i = 0; i < bytes_.size(); i += 3)
+    if (bytes_[i] != bytes_[i + 1] || bytes_[i] != bytes_[i + 2]) return false;
+  return true;
 }
 
 }  // namespace sphdrop::render

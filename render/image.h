@@ -30,6 +30,9 @@ class Image {
   Image() = default;
   /// Throws std::invalid_argument for a negative size.
   Image(int width, int height, Rgb fill = kWhite);
+  /// Same, the pixels left for the caller to overwrite.
+  struct Uninitialised {};
+  Image(int width, int height, Uninitialised);
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -41,6 +44,10 @@ class Image {
   void fill(const PixelRect& rect, Rgb colour);
   /// Copies `source` with its top-left corner at (x, y), clipped to this image.
   void paste(const Image& source, int x, int y);
+  /// The part of the image inside `rect` (clipped to the image).
+  Image crop(const PixelRect& rect) const;
+  /// Whether every pixel has r = g = b (the image can be stored as grey levels).
+  bool grey() const;
 
   /// Row-major RGB bytes, 3 per pixel, top row first.
   const std::vector<std::uint8_t>& bytes() const { return bytes_; }

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -62,11 +63,95 @@ void main() {
 }
 )";
 
+// Spheres: the quad of each sphere stands perpendicular to the ray from the eye through its
+// centre and is wide enough for the silhouette cone (half-width r d / sqrt(d^2 - r^2)) plus
+// the edge ramp. Each fragment intersects its ray with the sphere (view space, eye at the
+// origin), shades the hit with a light at the eye and writes the hit's own depth.
+constexpr const char* kSphereVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_center;
+layout(location = 1) in vec4 a_colour;
+uniform mat4 u_view;
+uniform mat4 u_proj;
+uniform float u_radius;
+uniform float u_pixel;
+flat out vec3 v_center;
+flat out vec4 v_colour;
+flat out float v_radius;
+out vec3 v_position;
+const vec2 corners[4] = vec2[4](vec2(-1.0, -1.0), vec2(1.0, -1.0), vec2(-1.0, 1.0), vec2(1.0, 1.0));
+void main() {
+  vec3 c = (u_view * vec4(a_center, 1.0)).xyz;
+  float d = length(c);
+  float r = max(u_radius, 0.5 * u_pixel * d);  // at least half a pixel across
+  float half_width = (d > 1.001 * r ? r * d / sqrt(d * d - r * r) : 4.0 * r) + 1.5 * u_pixel * d;
+  vec3 n = -c / d;
+  vec3 helper = abs(n.y) < 0.99 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+  vec3 ax = normalize(cross(helper, n));
+  vec3 ay = cross(n, ax);
+  vec3 p = c + (corners[gl_VertexID].x * ax + corners[gl_VertexID].y * ay) * half_width;
+  v_center = c;
+  v_colour = a_colour;
+  v_radius = r;
+  v_position = p;
+  gl_Position = u_proj * vec4(p, 1.0);
+}
+)";
+
+constexpr const char* kSphereFragmentShader = R"(#version 330 core
+flat in vec3 v_center;
+flat in vec4 v_colour;
+flat in float v_radius;
+in vec3 v_position;
+uniform mat4 u_proj;
+uniform float u_pixel;
+uniform bool u_hard_edges;
+uniform vec2 u_depth_range;  // nearest and farthest sphere centre, for the depth cue
+uniform bool u_cut;
+uniform vec3 u_cut_point;    // view space
+uniform vec3 u_cut_normal;   // view space, towards the removed half
+uniform float u_cut_face;    // shade of the cut faces
+out vec4 colour;
+const float ambient = 0.30, diffuse = 0.70, specular = 0.25, shininess = 40.0;
+void main() {
+  vec3 ray = normalize(v_position);
+  float along = dot(ray, v_center);             // distance to the point of closest approach
+  float miss2 = max(dot(v_center, v_center) - along * along, 0.0);
+  float miss = sqrt(miss2);
+  float coverage = clamp((v_radius - miss) / (u_pixel * along) + 0.5, 0.0, 1.0);
+  if (coverage <= 0.0 || (u_hard_edges && coverage < 0.5)) discard;
+  float chord = sqrt(max(v_radius * v_radius - miss2, 0.0));
+  vec3 hit = ray * (along - chord);
+  vec3 normal = normalize(hit - v_center);
+  float lambert = max(dot(normal, -ray), 0.0);  // the light sits at the eye
+  vec3 rgb = v_colour.rgb * (ambient + diffuse * lambert) + specular * pow(lambert, shininess);
+  if (u_cut && dot(hit - u_cut_point, u_cut_normal) > 0.0) {
+    // The near surface is cut away: the ray meets the flat cut face if it crosses the plane
+    // inside the sphere, else nothing of this sphere.
+    float t_plane = dot(u_cut_point, u_cut_normal) / dot(ray, u_cut_normal);
+    if (!(t_plane > along - chord && t_plane < along + chord)) discard;
+    hit = ray * t_plane;
+    rgb = v_colour.rgb * u_cut_face * (ambient + diffuse * abs(dot(ray, u_cut_normal)));
+  }
+  float depth = -hit.z;
+  float far_fraction = clamp((depth - u_depth_range.x) / max(u_depth_range.y - u_depth_range.x, 1e-6), 0.0, 1.0);
+  rgb *= 1.0 - 0.4 * far_fraction;
+  vec4 clip = u_proj * vec4(hit, 1.0);
+  gl_FragDepth = clamp(0.5 * clip.z / clip.w + 0.5, 0.0, 1.0);
+  colour = vec4(min(rgb, vec3(1.0)), u_hard_edges ? 1.0 : coverage);
+}
+)";
+
 struct Instance {
   float x, y;
   std::uint8_t rgba[4];
 };
 static_assert(sizeof(Instance) == 12, "instance layout");
+
+struct SphereInstance {
+  float x, y, z;
+  std::uint8_t rgba[4];
+};
+static_assert(sizeof(SphereInstance) == 16, "sphere instance layout");
 
 void check_gl(const char* what) {
   const GLenum error = glGetError();
@@ -87,14 +172,14 @@ GLuint compile(GLenum type, const char* source) {
     char log[1024] = "";
     glGetShaderInfoLog(shader, sizeof log, nullptr, log);
     glDeleteShader(shader);
-    throw std::runtime_error(std::string("disc shader does not compile: ") + log);
+    throw std::runtime_error(std::string("shader does not compile: ") + log);
   }
   return shader;
 }
 
-GLuint link(const char* vertex_source) {
+GLuint link(const char* vertex_source, const char* fragment_source) {
   const GLuint vs = compile(GL_VERTEX_SHADER, vertex_source);
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment_source);
   const GLuint program = glCreateProgram();
   glAttachShader(program, vs);
   glAttachShader(program, fs);
@@ -106,7 +191,7 @@ GLuint link(const char* vertex_source) {
   if (!ok) {
     char log[1024] = "";
     glGetProgramInfoLog(program, sizeof log, nullptr, log);
-    throw std::runtime_error(std::string("disc shader does not link: ") + log);
+    throw std::runtime_error(std::string("shader does not link: ") + log);
   }
   return program;
 }
@@ -127,19 +212,66 @@ struct Batch {
   }
 };
 
+/// One framebuffer object with a colour and a depth renderbuffer.
+struct Target {
+  GLuint fbo = 0, colour = 0, depth = 0;
+  int width = 0, height = 0, samples = 1;
+
+  void release() {
+    if (fbo) glDeleteFramebuffers(1, &fbo);
+    for (GLuint* r : {&colour, &depth})
+      if (*r) glDeleteRenderbuffers(1, r);
+    fbo = colour = depth = 0;
+    width = height = 0;
+  }
+
+  static GLuint storage(GLenum format, int sample_count, int w, int h) {
+    GLuint renderbuffer = 0;
+    glGenRenderbuffers(1, &renderbuffer);
+    glBindRenderbuffer(GL_RENDERBUFFER, renderbuffer);
+    if (sample_count > 1)
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, sample_count, format, w, h);
+    else
+      glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+    return renderbuffer;
+  }
+
+  /// (Re)creates it at this size; false when the driver cannot complete it.
+  bool ensure(int w, int h, int sample_count) {
+    if (fbo && w == width && h == height && sample_count == samples) return true;
+    release();
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    colour = storage(GL_RGBA8, sample_count, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
+    depth = storage(GL_DEPTH_COMPONENT24, sample_count, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    const bool ok = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    glGetError();  // an incomplete multisample attempt may leave an error behind
+    if (!ok) {
+      release();
+      return false;
+    }
+    width = w;
+    height = h;
+    samples = sample_count;
+    return true;
+  }
+};
+
 }  // namespace
 
 struct OsmesaRenderer::Impl {
   OsmesaOptions options;
   OSMesaContext context = nullptr;
   std::array<std::uint8_t, 4 * 4 * 4> dummy{};  // the context's (unused) default framebuffer
-  GLuint point_program = 0, quad_program = 0;
-  GLuint point_vao = 0, quad_vao = 0, vbo = 0;
-  GLuint ms_fbo = 0, ms_rb = 0, fbo = 0, rb = 0;
-  int fb_width = 0, fb_height = 0;
+  GLuint point_program = 0, quad_program = 0, sphere_program = 0;
+  GLuint point_vao = 0, quad_vao = 0, sphere_vao = 0, vbo = 0;
+  Target single, multi;
   int samples = 1, max_size = 0;
   float max_point = 1.0f;
   std::string renderer_name;
+  std::vector<std::uint8_t> rgba;  // read-back buffer, kept between frames
 
   void make_current() {
     if (!OSMesaMakeCurrent(context, dummy.data(), GL_UNSIGNED_BYTE, 4, 4))
@@ -173,68 +305,58 @@ struct OsmesaRenderer::Impl {
     max_point = range[1];
   }
 
-  void create_pipeline() {
-    point_program = link(kPointVertexShader);
-    quad_program = link(kQuadVertexShader);
+  void create_buffers() {
     glGenBuffers(1, &vbo);
-    glGenVertexArrays(1, &point_vao);
-    glGenVertexArrays(1, &quad_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    for (GLuint vao : {point_vao, quad_vao}) {
-      glBindVertexArray(vao);
-      glEnableVertexAttribArray(0);
-      glEnableVertexAttribArray(1);
-      glVertexAttribDivisor(0, vao == quad_vao ? 1 : 0);
-      glVertexAttribDivisor(1, vao == quad_vao ? 1 : 0);
-    }
-    glBindVertexArray(0);
-    glDisable(GL_DEPTH_TEST);
     glEnable(GL_PROGRAM_POINT_SIZE);
-    check_gl("pipeline set-up");
+    check_gl("buffer set-up");
   }
 
-  void release_framebuffers() {
-    for (GLuint* f : {&ms_fbo, &fbo})
-      if (*f) glDeleteFramebuffers(1, f), *f = 0;
-    for (GLuint* r : {&ms_rb, &rb})
-      if (*r) glDeleteRenderbuffers(1, r), *r = 0;
+  /// A vertex array of two attributes (position, colour), per instance or per vertex; the
+  /// attribute pointers are set at each draw.
+  static GLuint vertex_array(bool per_instance) {
+    GLuint vao = 0;
+    glGenVertexArrays(1, &vao);
+    glBindVertexArray(vao);
+    glEnableVertexAttribArray(0);
+    glEnableVertexAttribArray(1);
+    glVertexAttribDivisor(0, per_instance ? 1 : 0);
+    glVertexAttribDivisor(1, per_instance ? 1 : 0);
+    glBindVertexArray(0);
+    return vao;
   }
 
-  GLuint attach_renderbuffer(GLuint framebuffer, int sample_count, int width, int height) {
-    GLuint renderbuffer = 0;
-    glGenRenderbuffers(1, &renderbuffer);
-    glBindRenderbuffer(GL_RENDERBUFFER, renderbuffer);
-    if (sample_count > 1)
-      glRenderbufferStorageMultisample(GL_RENDERBUFFER, sample_count, GL_RGBA8, width, height);
-    else
-      glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, renderbuffer);
-    return renderbuffer;
+  /// The disc programs, compiled at the first disc frame.
+  void ensure_disc_pipeline() {
+    if (quad_program) return;
+    quad_program = link(kQuadVertexShader, kFragmentShader);
+    point_program = link(kPointVertexShader, kFragmentShader);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    point_vao = vertex_array(false);
+    quad_vao = vertex_array(true);
+    check_gl("disc pipeline set-up");
   }
 
-  void ensure_framebuffers(int width, int height) {
-    if (width == fb_width && height == fb_height && fbo) return;
-    release_framebuffers();
-    glGenFramebuffers(1, &fbo);
-    rb = attach_renderbuffer(fbo, 1, width, height);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+  /// The sphere program, compiled at the first sphere frame.
+  void ensure_sphere_pipeline() {
+    if (sphere_program) return;
+    sphere_program = link(kSphereVertexShader, kSphereFragmentShader);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    sphere_vao = vertex_array(true);
+    check_gl("sphere pipeline set-up");
+  }
+
+  void ensure_single(int width, int height) {
+    if (!single.ensure(width, height, 1))
       throw std::runtime_error("OSMesa: cannot create a " + std::to_string(width) + "x" +
                                std::to_string(height) + " framebuffer");
-    if (samples > 1) {
-      glGenFramebuffers(1, &ms_fbo);
-      ms_rb = attach_renderbuffer(ms_fbo, samples, width, height);
-      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-        // Drivers that report GL_MAX_SAMPLES > 1 but cannot complete it: draw single-sampled.
-        glDeleteFramebuffers(1, &ms_fbo);
-        glDeleteRenderbuffers(1, &ms_rb);
-        ms_fbo = ms_rb = 0;
-        samples = 1;
-      }
-    }
-    glGetError();  // an incomplete multisample attempt may leave an error behind
-    fb_width = width;
-    fb_height = height;
+  }
+
+  /// The framebuffer spheres are drawn into: multisampled while the driver completes one.
+  Target& sphere_target(int width, int height) {
+    ensure_single(width, height);
+    if (samples > 1 && multi.ensure(width, height, samples)) return multi;
+    samples = 1;  // drivers that report GL_MAX_SAMPLES > 1 but cannot complete it
+    return single;
   }
 
   Batch batch(const DiscScene& s, double half) const {
@@ -244,7 +366,7 @@ struct OsmesaRenderer::Impl {
     const double top = s.height;
     const bool points_allowed =
         options.primitive == OsmesaOptions::Primitive::Automatic && 2.0 * half <= max_point;
-    const bool single = s.colours.size() == 1;
+    const bool one_colour = s.colours.size() == 1;
     b.instances.reserve(s.x.size());
     for (size_t i = 0; i < s.x.size(); ++i) {
       const double wx = m.px(s.x[i]), wy = top - m.py(s.y[i]);  // window: y up
@@ -253,7 +375,7 @@ struct OsmesaRenderer::Impl {
       if (wx + half < p.x || wx - half > p.right() || wy + half < top - p.bottom() ||
           wy - half > top - p.y)
         continue;
-      const Rgb c = single ? s.colours[0] : s.colours[i];
+      const Rgb c = one_colour ? s.colours[0] : s.colours[i];
       const Instance instance{static_cast<float>(wx), static_cast<float>(wy), {c.r, c.g, c.b, 255}};
       // A point is clipped away as a whole when its centre leaves the canvas.
       const bool centre_inside = wx >= 0 && wx <= s.width && wy >= 0 && wy <= s.height;
@@ -281,30 +403,30 @@ struct OsmesaRenderer::Impl {
       glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(count));
   }
 
-  void set_coverage_mode() {
-    if (samples > 1) {  // coverage -> sample mask: order-independent edges, no blending
-      glDisable(GL_BLEND);
-      glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
-    } else {
-      glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
-      glEnable(GL_BLEND);
-      glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    }
+  void begin(const Target& target, int width, int height, Rgb bg, const PixelRect& clip) {
+    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
+    glViewport(0, 0, width, height);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(clip.x, height - clip.bottom(), clip.w, clip.h);
   }
 
-  Image read_back(int width, int height) {
-    if (ms_fbo) {
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
+  Image read_back(const Target& drawn, int width, int height) {
+    if (drawn.fbo != single.fbo) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, drawn.fbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, single.fbo);
       glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
-    std::vector<std::uint8_t> rgba(static_cast<size_t>(width) * height * 4);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, single.fbo);
+    rgba.resize(static_cast<size_t>(width) * height * 4);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
     glFinish();
     check_gl("read-back");
-    Image image(width, height);
+    Image image(width, height, Image::Uninitialised{});
     auto& out = image.bytes();
     for (int row = 0; row < height; ++row) {  // GL rows run bottom-up
       const std::uint8_t* from = &rgba[static_cast<size_t>(height - 1 - row) * width * 4];
@@ -320,7 +442,7 @@ OsmesaRenderer::OsmesaRenderer(OsmesaOptions options) : impl_(std::make_unique<I
   impl_->create_context();
   try {
     impl_->query_limits();
-    impl_->create_pipeline();
+    impl_->create_buffers();
   } catch (...) {
     OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     OSMesaDestroyContext(impl_->context);
@@ -338,21 +460,17 @@ Image OsmesaRenderer::draw(const DiscScene& scene) {
   validate(scene, impl_->max_size);
   Impl& g = *impl_;
   g.make_current();
-  g.ensure_framebuffers(scene.width, scene.height);
+  g.ensure_disc_pipeline();
+  g.ensure_single(scene.width, scene.height);
   const double radius_px = std::max(scene.radius * scene.mapping.pixels_per_unit_x(), kMinDiscRadiusPx);
   const double half = radius_px + 1.0;  // sprite half-size: the disc plus its anti-aliasing ramp
   const Batch batch = g.batch(scene, half);
 
-  glBindFramebuffer(GL_FRAMEBUFFER, g.ms_fbo ? g.ms_fbo : g.fbo);
-  glViewport(0, 0, scene.width, scene.height);
-  glDisable(GL_SCISSOR_TEST);
-  const Rgb bg = scene.background;
-  glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  const PixelRect& p = scene.mapping.rect;
-  glEnable(GL_SCISSOR_TEST);
-  glScissor(p.x, scene.height - p.bottom(), p.w, p.h);
-  g.set_coverage_mode();
+  g.begin(g.single, scene.width, scene.height, scene.background, scene.mapping.rect);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
 
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
   glBufferData(GL_ARRAY_BUFFER,
@@ -364,7 +482,93 @@ Image OsmesaRenderer::draw(const DiscScene& scene) {
                  run.first, run.count, run.quads, scene, r, h);
   glDisable(GL_SCISSOR_TEST);
   check_gl("disc drawing");
-  return g.read_back(scene.width, scene.height);
+  return g.read_back(g.single, scene.width, scene.height);
+}
+
+Image OsmesaRenderer::draw(const SphereScene& scene) {
+  validate(scene, impl_->max_size);
+  Impl& g = *impl_;
+  g.make_current();
+  g.ensure_sphere_pipeline();
+  const Target& target = g.sphere_target(scene.width, scene.height);
+  const PixelRect& vp = scene.viewport;
+
+  // Instances, and the depth range they span (for tight clip planes).
+  std::vector<SphereInstance> instances;
+  instances.reserve(scene.x.size());
+  const bool one_colour = scene.colours.size() == 1;
+  const Vec3 eye = scene.camera.eye(), forward = scene.camera.forward();
+  double nearest = std::numeric_limits<double>::infinity(), farthest = 0;
+  for (size_t i = 0; i < scene.x.size(); ++i) {
+    const Vec3 p{scene.x[i], scene.y[i], scene.z[i]};
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const double depth = dot(p - eye, forward);
+    if (depth <= scene.radius) continue;  // at or behind the eye
+    if (scene.cut && dot(p - scene.cut->point, normalised(scene.cut->normal)) > scene.radius) continue;
+    nearest = std::min(nearest, depth);
+    farthest = std::max(farthest, depth);
+    const Rgb c = one_colour ? scene.colours[0] : scene.colours[i];
+    instances.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z),
+                         {c.r, c.g, c.b, 255}});
+  }
+  const double near_clip = std::isfinite(nearest) ? std::max(nearest - 2 * scene.radius, 1e-3 * farthest) : 0.1;
+  const double far_clip = std::isfinite(nearest) ? farthest + 2 * scene.radius : 1.0;
+
+  g.begin(target, scene.width, scene.height, scene.background, vp);
+  glViewport(vp.x, scene.height - vp.bottom(), vp.w, vp.h);
+  glDisable(GL_BLEND);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  const bool multisampled = target.samples > 1;
+  if (multisampled) glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+  else glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+
+  const GLuint program = g.sphere_program;
+  glUseProgram(program);
+  const auto view = view_matrix(scene.camera);
+  const auto proj = projection_matrix(scene.camera, static_cast<double>(vp.w) / vp.h, near_clip, far_clip);
+  glUniformMatrix4fv(glGetUniformLocation(program, "u_view"), 1, GL_FALSE, view.data());
+  glUniformMatrix4fv(glGetUniformLocation(program, "u_proj"), 1, GL_FALSE, proj.data());
+  glUniform1f(glGetUniformLocation(program, "u_radius"), static_cast<float>(scene.radius));
+  glUniform1f(glGetUniformLocation(program, "u_pixel"),
+              static_cast<float>(pixel_angle(scene.camera, vp.h)));
+  glUniform1i(glGetUniformLocation(program, "u_hard_edges"), multisampled ? 0 : 1);
+  // The depth cue spans the ball the camera frames, the same for every frame of a run whatever
+  // strays outside it.
+  const double reach = framed_radius(scene.camera);
+  glUniform2f(glGetUniformLocation(program, "u_depth_range"),
+              static_cast<float>(scene.camera.distance - reach), static_cast<float>(scene.camera.distance + reach));
+  glUniform1i(glGetUniformLocation(program, "u_cut"), scene.cut ? 1 : 0);
+  if (scene.cut) {
+    const Vec3 n = normalised(scene.cut->normal), q = scene.cut->point;
+    // Into view space: the point through the full view matrix, the normal through its rotation.
+    const float point[3] = {static_cast<float>(view[0] * q.x + view[4] * q.y + view[8] * q.z + view[12]),
+                            static_cast<float>(view[1] * q.x + view[5] * q.y + view[9] * q.z + view[13]),
+                            static_cast<float>(view[2] * q.x + view[6] * q.y + view[10] * q.z + view[14])};
+    const float normal[3] = {static_cast<float>(view[0] * n.x + view[4] * n.y + view[8] * n.z),
+                             static_cast<float>(view[1] * n.x + view[5] * n.y + view[9] * n.z),
+                             static_cast<float>(view[2] * n.x + view[6] * n.y + view[10] * n.z)};
+    glUniform3fv(glGetUniformLocation(program, "u_cut_point"), 1, point);
+    glUniform3fv(glGetUniformLocation(program, "u_cut_normal"), 1, normal);
+    glUniform1f(glGetUniformLocation(program, "u_cut_face"), static_cast<float>(scene.cut->face_shade));
+  }
+
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  glBufferData(GL_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(std::max<size_t>(instances.size(), 1) * sizeof(SphereInstance)),
+               instances.data(), GL_STREAM_DRAW);
+  glBindVertexArray(g.sphere_vao);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(SphereInstance), nullptr);
+  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(SphereInstance),
+                        reinterpret_cast<void*>(offsetof(SphereInstance, rgba)));
+  if (!instances.empty())
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(instances.size()));
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+  check_gl("sphere drawing");
+  return g.read_back(target, scene.width, scene.height);
 }
 
 int OsmesaRenderer::max_size() const { return impl_->max_size; }
@@ -372,7 +576,7 @@ int OsmesaRenderer::samples() const { return impl_->samples; }
 float OsmesaRenderer::max_point_size() const { return impl_->max_point; }
 
 std::string OsmesaRenderer::description() const {
-  return "OSMesa " + impl_->renderer_name + ", " +
+  return "OSMesa " + impl_->renderer_name + ", discs single-sample, spheres " +
          (impl_->samples > 1 ? std::to_string(impl_->samples) + "x MSAA" : "single-sample") +
          ", point sprites up to " + std::to_string(static_cast<int>(impl_->max_point)) + " px";
 }

@@ -1,9 +1,14 @@
 // The Renderer on Mesa's off-screen OSMesa (llvmpipe, no display, no GPU): a core-profile
-// GL 3.3+ context per renderer, a multisampled framebuffer object where the driver offers one
-// (GL_MAX_SAMPLES > 1) and a single-sample one otherwise, and discs as point sprites (cheap)
-// or, where a sprite would exceed the driver's point-size cap (255 px on llvmpipe) or its
-// centre lies off the canvas, as instanced quads. Edges are anti-aliased by exact coverage:
-// alpha-to-coverage with multisampling, blending without.
+// GL 3.3+ context per renderer.
+// - Discs: a single-sample framebuffer, each disc's edge coverage computed exactly in the
+//   fragment shader and blended in particle order; point sprites (cheap) or, where a sprite
+//   would exceed the driver's point-size cap (255 px on llvmpipe) or its centre lies off the
+//   canvas, instanced quads.
+// - Spheres: ray-cast impostors on instanced quads (per-pixel ray-sphere intersection, the
+//   surface's own depth written to a depth buffer, a head light), into a multisampled
+//   framebuffer where the driver offers one (GL_MAX_SAMPLES > 1; the edge coverage goes to the
+//   samples by alpha-to-coverage) and with hard edges otherwise.
+// Shader programs are compiled the first time they are needed.
 #pragma once
 
 #include "render/renderer.h"
@@ -14,7 +19,7 @@
 namespace sphdrop::render {
 
 struct OsmesaOptions {
-  int max_samples = 4;  // upper bound on MSAA samples; 1 selects the single-sample path
+  int max_samples = 4;  // upper bound on MSAA samples for spheres; 1 selects hard edges
   enum class Primitive { Automatic, Quads } primitive = Primitive::Automatic;
 };
 
@@ -27,10 +32,11 @@ class OsmesaRenderer final : public Renderer {
   OsmesaRenderer& operator=(const OsmesaRenderer&) = delete;
 
   Image draw(const DiscScene& scene) override;
+  Image draw(const SphereScene& scene) override;
   int max_size() const override;
   std::string description() const override;
 
-  /// Samples per pixel actually used (1 when multisampling is unavailable or disabled).
+  /// Samples per pixel of sphere drawing (1 when multisampling is unavailable or disabled).
   int samples() const;
   /// The driver's largest point sprite, in pixels.
   float max_point_size() const;

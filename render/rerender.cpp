@@ -2,6 +2,7 @@
 
 #include "core/config/run_config.h"
 #include "render/frame_writer.h"
+#include "render/sheet.h"
 
 #include <algorithm>
 #include <cctype>
@@ -47,6 +48,7 @@ RerenderResult rerender_frames(const RerenderRequest& request,
 
   FrameWriter writer(config.output.frame, result.frames_dir,
                      request.refit ? FrameWriter::Reuse::Never : FrameWriter::Reuse::Always);
+  writer.set_caption(kernel_caption(run.config()));
   std::set<std::string> written;
   const size_t total = run.snapshots().size();
   for (size_t i = 0; i < total; ++i) {

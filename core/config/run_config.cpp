@@ -66,6 +66,17 @@ RunConfig RunConfig::from_json(const config::json& input) {
     fo.view = std::array<double, 4>{fr["view"][0], fr["view"][1], fr["view"][2], fr["view"][3]};
   fo.particle_radius = fr["particle_radius"];
   if (fo.particle_radius <= 0) fo.particle_radius = 0.4 * c.initial.spacing;
+  fo.view3d = fr["view3d"];
+  fo.camera_azimuth = fr["camera"]["azimuth"];
+  fo.camera_elevation = fr["camera"]["elevation"];
+  fo.camera_distance = fr["camera"]["distance"];
+  fo.slice_offset = fr["slice"]["offset"];
+  fo.slice_half_width = fr["slice"]["half_width"];
+  if (fo.slice_half_width <= 0) fo.slice_half_width = c.initial.spacing;
+  fo.smoothing_circles = fr["overlay"]["smoothing_length"];
+  fo.velocity_arrows = fr["overlay"]["velocity"];
+  fo.inertia_ellipse = fr["overlay"]["ellipse"];
+  fo.interface_layer = fr["overlay"]["interface"];
   return c;
 }
 

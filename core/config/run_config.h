@@ -21,6 +21,11 @@ struct FrameOptions {
   std::optional<std::array<double, 2>> limits;
   std::optional<std::array<double, 4>> view;
   double particle_radius = 0.0;  // 0 = 0.4 * spacing
+  std::string view3d = "auto";
+  double camera_azimuth = 35.0, camera_elevation = 25.0, camera_distance = 0.0;  // degrees; 0 = fit
+  double slice_offset = 0.0, slice_half_width = 0.0;  // 0 = spacing
+  std::string smoothing_circles = "off";  // off, sample, all
+  bool velocity_arrows = false, inertia_ellipse = false, interface_layer = false;
 };
 
 struct OutputOptions {

@@ -182,6 +182,27 @@ std::vector<Param> build_table() {
                        "fixed for the whole run."),
       number("output.frame.particle_radius", 0.0, 0.0, 1e3,
              "Disc radius in data units; 0 = 0.4 * spacing."),
+      choice("output.frame.view3d", "auto", {"auto", "slice", "lit", "half_cut"},
+             "3-D runs: `slice` draws the particles with |z - z0| < `slice.half_width` as discs; "
+             "`lit` lit, depth-tested spheres seen from `camera`; `half_cut` the same with the "
+             "front half removed; `auto` = slice frames, slice and lit panels in sheets."),
+      number("output.frame.camera.azimuth", 35.0, -360.0, 360.0,
+             "Lit views: camera azimuth in degrees about the y axis, from +z towards +x."),
+      number("output.frame.camera.elevation", 25.0, -90.0, 90.0,
+             "Lit views: camera elevation in degrees above the x-z plane."),
+      number("output.frame.camera.distance", 0.0, 0.0, 1e6,
+             "Lit views: camera distance from the drop's centre of mass; 0 = fit the drop."),
+      number("output.frame.slice.offset", 0.0, -1e6, 1e6,
+             "Slice: z0 minus the centre of mass's z (0 = through the centre of mass)."),
+      number("output.frame.slice.half_width", 0.0, 0.0, 1e6,
+             "Slice: half thickness of the slab |z - z0|; 0 = the lattice spacing."),
+      choice("output.frame.overlay.smoothing_length", "off", {"off", "sample", "all"},
+             "Overlay: circles of radius h_a on about 25 particles (`sample`) or all."),
+      boolean("output.frame.overlay.velocity", false, "Overlay: velocity arrows with a key."),
+      boolean("output.frame.overlay.ellipse", false,
+              "Overlay: the ellipse of the inertia tensor, with a, b and a/b printed."),
+      boolean("output.frame.overlay.interface", false,
+              "Overlay: the interface layer (density below 0.95 of the bulk's) marked."),
   };
 }
 

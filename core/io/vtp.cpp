@@ -136,9 +136,11 @@ FrameData to_frame(const Snapshot& s) {
   const size_t n = s.points.size() / 3;
   f.x.resize(n);
   f.y.resize(n);
+  if (s.dimension == 3) f.z.resize(n);
   for (size_t i = 0; i < n; ++i) {
     f.x[i] = s.points[3 * i];
     f.y[i] = s.points[3 * i + 1];
+    if (s.dimension == 3) f.z[i] = s.points[3 * i + 2];
   }
   for (const auto& a : s.arrays)
     if (a.components == 1) f.fields[a.name] = a.values;
@@ -155,6 +157,17 @@ FrameData to_frame(const Snapshot& s) {
         length[i] = std::sqrt(sum);
       }
       f.fields[field.name] = std::move(length);
+    }
+  }
+  for (const auto& a : s.arrays) {
+    if (a.name != "velocity" || a.components != 3) continue;
+    f.vx.resize(n);
+    f.vy.resize(n);
+    if (s.dimension == 3) f.vz.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      f.vx[i] = a.values[3 * i];
+      f.vy[i] = a.values[3 * i + 1];
+      if (s.dimension == 3) f.vz[i] = a.values[3 * i + 2];
     }
   }
   return f;

@@ -32,8 +32,8 @@ void write_vtp(const std::filesystem::path& path, const Snapshot& snapshot);
 /// Reads a file written by write_vtp. Throws std::runtime_error naming the file on bad input.
 Snapshot read_vtp(const std::filesystem::path& path);
 
-/// Converts a snapshot to what a renderer needs: (x, y) and the scalar fields; a 3-component
-/// `velocity` array becomes the scalar field `speed`.
+/// Converts a snapshot to what a renderer needs: the positions (z only in 3-D), the scalar
+/// fields, and from a 3-component `velocity` array the components and the scalar field `speed`.
 FrameData to_frame(const Snapshot& snapshot);
 
 struct PvdEntry {

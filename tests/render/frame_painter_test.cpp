@@ -2,6 +2,7 @@
 // tick labels, axis names and the time label present, the colour bar with the map's ends.
 #include "render/frame_painter.h"
 
+#include "render/axes.h"
 #include "render/colormap.h"
 #include "render/osmesa_renderer.h"
 #include "render/png_io.h"
@@ -51,17 +52,28 @@ TEST_CASE("paper style: a black disc on white at its place, axes around the plot
   const PlotMapping m{spec.view, p};
   const int cx = static_cast<int>(m.px(5.0)), cy = static_cast<int>(m.py(-5.0));
   CHECK(image.at(cx, cy) == kBlack);
-  const auto disc = ink(image, {p.x + p.w / 2, p.y + p.h / 2, p.w / 2, p.h / 2}, kWhite);
+  // The quadrant holding the disc, without the inward ticks along its edges.
+  const int tick = std::max(3, layout.font_px / 3) + 2;
+  const auto disc = ink(image, {p.x + p.w / 2 + 2, p.y + p.h / 2 + 2, p.w / 2 - tick - 2, p.h / 2 - tick - 2}, kWhite);
   CHECK(disc.cx == Approx(m.px(5.0)).margin(0.3));
   CHECK(disc.cy == Approx(m.py(-5.0)).margin(0.3));
   CHECK(disc.weight == Approx(3.14159 * std::pow(m.pixels_per_unit_x(), 2)).epsilon(0.03));
   // Empty plot area is white, and the frame line runs one pixel outside the plot rectangle.
+  const int between_ticks = p.y + p.h / 2 + p.h / 8;  // y = -2.5, halfway between ticks
   CHECK(image.at(p.x + 5, p.y + 5) == kWhite);
-  CHECK(image.at(p.x, p.y + p.h / 2) == kWhite);
-  CHECK(image.at(p.x - 1, p.y + p.h / 2) == kBlack);
-  CHECK(image.at(p.right(), p.y + p.h / 2) == kBlack);
-  CHECK(image.at(p.x + p.w / 2, p.y - 1) == kBlack);
-  CHECK(image.at(p.x + p.w / 2, p.bottom()) == kBlack);
+  CHECK(image.at(p.x, between_ticks) == kWhite);
+  CHECK(image.at(p.x - 1, between_ticks) == kBlack);
+  CHECK(image.at(p.right(), between_ticks) == kBlack);
+  CHECK(image.at(p.x + p.w / 2 + p.w / 8, p.y - 1) == kBlack);
+  CHECK(image.at(p.x + p.w / 2 + p.w / 8, p.bottom()) == kBlack);
+  // Ticks on all four sides, pointing in: the one at 0 on each edge, two pixels inside.
+  const PixelRect& q = p;
+  const int mid_x = axis_pixel_x(q, 0.5), mid_y = axis_pixel_y(q, 0.5);
+  CHECK(image.at(q.x + 2, mid_y) == kBlack);           // left
+  CHECK(image.at(q.right() - 3, mid_y) == kBlack);     // right
+  CHECK(image.at(mid_x, q.y + 2) == kBlack);           // top
+  CHECK(image.at(mid_x, q.bottom() - 3) == kBlack);    // bottom
+  CHECK(image.at(q.x + 2, between_ticks) == kWhite);   // no tick between
   // Corner of the canvas: background.
   CHECK(image.at(1, 1) == kWhite);
   CHECK(image.at(398, 398) == kWhite);

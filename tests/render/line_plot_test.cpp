@@ -29,13 +29,14 @@ TEST_CASE("a polyline covers the pixels along it and nothing far away", "[plot]"
 TEST_CASE("panel series land at their axis positions (linear and log)", "[plot]") {
   Font font;
   Image image(600, 400);
+  RasterCanvas canvas(image, font);
   Panel panel;
   panel.rect = {80, 20, 500, 300};
   panel.x = {0, 10, false, "t"};
   panel.y = {1e-3, 1e1, true, "E"};
   panel.series = {{"kinetic", {0, 10}, {1e-2, 1e-2}, {200, 0, 0}}};
   panel.legend = false;
-  draw_panel(image, font, panel, AxesStyle{});
+  draw_panel(canvas, panel, AxesStyle{});
   // 1e-2 is one quarter up a 4-decade axis.
   const int row = 20 + static_cast<int>(300 * 0.75);
   CHECK(sphdrop::test::colour_distance(image.at(330, row), {200, 0, 0}) < 60);

@@ -11,7 +11,10 @@ set(render_tests
   font
   ticks
   view_box
+  camera
   osmesa_renderer
+  view3d
+  overlays
   frame_layout
   frame_spec
   frame_painter

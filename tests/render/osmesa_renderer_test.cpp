@@ -214,3 +214,145 @@ TEST_CASE("bad scenes are rejected with the reason", "[disc]") {
   scene.x = {NAN};  // skipped, not an error
   CHECK(ink(renderer.draw(scene), {0, 0, 200, 160}, kWhite).count == 0);
 }
+
+// ---- spheres ----
+
+namespace {
+
+/// Two spheres on the z axis, `front_z` > `back_z` nearer a camera on the +z side; drawn in
+/// the given order; 200 x 200, the view filling the canvas.
+SphereScene two_spheres(double red_z, double blue_z, bool red_first, double azimuth) {
+  SphereScene s;
+  s.width = s.height = 200;
+  s.viewport = {0, 0, 200, 200};
+  s.camera.azimuth_deg = azimuth;
+  s.camera.elevation_deg = 0;
+  s.camera.distance = 20;
+  s.radius = 1.0;
+  const Rgb red{220, 20, 20}, blue{20, 20, 220};
+  if (red_first) {
+    s.x = {0, 0}, s.y = {0, 0}, s.z = {red_z, blue_z}, s.colours = {red, blue};
+  } else {
+    s.x = {0, 0}, s.y = {0, 0}, s.z = {blue_z, red_z}, s.colours = {blue, red};
+  }
+  return s;
+}
+
+bool reddish(Rgb c) { return c.r > 2 * c.b && c.r > 60; }
+bool bluish(Rgb c) { return c.b > 2 * c.r && c.b > 60; }
+
+}  // namespace
+
+TEST_CASE("depth order: the nearer sphere shows, whatever the drawing order or camera side",
+          "[sphere]") {
+  const int max_samples = GENERATE(4, 1);
+  OsmesaRenderer renderer({max_samples, OsmesaOptions::Primitive::Automatic});
+  INFO(renderer.description());
+  for (bool red_first : {true, false}) {
+    INFO("red drawn first: " << red_first);
+    // Camera on the +z side (azimuth 0): the sphere at z = +2 is in front.
+    const Image from_front = renderer.draw(two_spheres(2.0, -2.0, red_first, 0.0));
+    CHECK(reddish(from_front.at(100, 100)));
+    // The same spheres from the -z side (azimuth 180): now the blue one is in front.
+    const Image from_back = renderer.draw(two_spheres(2.0, -2.0, red_first, 180.0));
+    CHECK(bluish(from_back.at(100, 100)));
+    // Swapped depths, camera in front again: blue in front.
+    const Image swapped = renderer.draw(two_spheres(-2.0, 2.0, red_first, 0.0));
+    CHECK(bluish(swapped.at(100, 100)));
+  }
+}
+
+TEST_CASE("a sphere lands where the camera projects it, with its projected radius", "[sphere]") {
+  OsmesaRenderer renderer;
+  SphereScene s;
+  s.width = 300;
+  s.height = 240;
+  s.viewport = {50, 20, 200, 200};
+  s.camera.azimuth_deg = 30;
+  s.camera.elevation_deg = 20;
+  s.camera.distance = 25;
+  s.radius = 1.5;
+  s.x = {2.0}, s.y = {-1.0}, s.z = {0.5};
+  s.colours = {{200, 200, 200}};
+  const Image image = renderer.draw(s);
+  const Projected p = project(s.camera, s.viewport, {2.0, -1.0, 0.5});
+  const double radius_px = s.radius / (p.depth * pixel_angle(s.camera, s.viewport.h));
+  const auto stats = ink(image, {0, 0, 300, 240}, kWhite);
+  CHECK(stats.cx == Approx(p.px).margin(0.6));
+  CHECK(stats.cy == Approx(p.py).margin(0.6));
+  // Lit: brightest near the middle (the head light faces it), darker towards the rim.
+  const Rgb centre = image.at(static_cast<int>(p.px), static_cast<int>(p.py));
+  const Rgb rim = image.at(static_cast<int>(p.px + 0.85 * radius_px), static_cast<int>(p.py));
+  CHECK(centre.r > rim.r + 40);
+  // The silhouette: about pi r^2 pixels that differ from the background.
+  CHECK(stats.count == Approx(kPi * radius_px * radius_px).epsilon(0.08));
+  // Nothing outside the viewport.
+  CHECK(ink(image, {0, 0, 50, 240}, kWhite).count == 0);
+}
+
+TEST_CASE("a cut removes the spheres in front of its plane and shows the faces it cuts", "[sphere]") {
+  OsmesaRenderer renderer;
+  SphereScene s = two_spheres(0.0, -6.0, true, 0.0);  // red at the plane, blue well behind it
+  s.x = {-2.0, 2.0};  // side by side on screen
+  s.cut = SphereScene::Cut{{0, 0, 0}, {0, 0, 1}, 0.5};  // removes z > 0 (the camera's side)
+  const Image cut = renderer.draw(s);
+  const Projected red = project(s.camera, s.viewport, {-2.0, 0.0, 0.0});
+  const Projected blue = project(s.camera, s.viewport, {2.0, 0.0, -6.0});
+  // The red sphere is cut through its centre: its face shows, flat and at half the shade.
+  const Rgb face = cut.at(static_cast<int>(red.px), static_cast<int>(red.py));
+  CHECK(reddish(face));
+  CHECK(face.r < 140);
+  const Rgb face_off = cut.at(static_cast<int>(red.px + 3), static_cast<int>(red.py + 3));
+  CHECK(std::abs(int(face.r) - int(face_off.r)) <= 2);  // flat: no shading across the face
+  // The blue sphere behind the plane is untouched.
+  CHECK(bluish(cut.at(static_cast<int>(blue.px), static_cast<int>(blue.py))));
+  // A sphere wholly in front of the plane disappears.
+  s.z = {3.0, -6.0};
+  const Image gone = renderer.draw(s);
+  const Projected front = project(s.camera, s.viewport, {-2.0, 0.0, 3.0});
+  CHECK(gone.at(static_cast<int>(front.px), static_cast<int>(front.py)) == kWhite);
+}
+
+TEST_CASE("bad sphere scenes are rejected with the reason", "[sphere]") {
+  OsmesaRenderer renderer;
+  SphereScene s = two_spheres(1, -1, true, 0);
+  s.z.pop_back();
+  CHECK_THROWS_WITH(renderer.draw(s), Catch::Contains("2 x, 2 y and 1 z positions"));
+  s = two_spheres(1, -1, true, 0);
+  s.camera.distance = 0;
+  CHECK_THROWS_WITH(renderer.draw(s), Catch::Contains("camera"));
+  s = two_spheres(1, -1, true, 0);
+  s.viewport = {150, 0, 100, 100};
+  CHECK_THROWS_WITH(renderer.draw(s), Catch::Contains("viewport outside the canvas"));
+  s = two_spheres(1, -1, true, 0);
+  s.cut = SphereScene::Cut{{0, 0, 0}, {0, 0, 0}, 1.0};
+  CHECK_THROWS_WITH(renderer.draw(s), Catch::Contains("cut plane"));
+}
+
+TEST_CASE("intersecting spheres meet along their true surfaces, not their centres' depths",
+          "[sphere]") {
+  // A (red, centre z = 0) and B (blue, centre z = -5, 12 to the right), radius 10, seen from
+  // +z. Along y = 0 their surfaces z = sqrt(100 - x^2) and -5 + sqrt(100 - (x - 12)^2) cross
+  // at x = 8.8: left of it A is in front, right of it B, although B's centre is farther.
+  OsmesaRenderer renderer;
+  SphereScene s;
+  s.width = s.height = 400;
+  s.viewport = {0, 0, 400, 400};
+  s.camera.azimuth_deg = 0;
+  s.camera.elevation_deg = 0;
+  s.camera.distance = 150;
+  s.camera.target = {6, 0, 0};
+  s.radius = 10;
+  s.x = {0, 12}, s.y = {0, 0}, s.z = {0, -5};
+  s.colours = {{220, 20, 20}, {20, 20, 220}};
+  const Image image = renderer.draw(s);
+  auto at = [&](double x) {
+    const double z = std::max(std::sqrt(std::max(0.0, 100 - x * x)), -5 + std::sqrt(std::max(0.0, 100 - (x - 12) * (x - 12))));
+    const Projected p = project(s.camera, s.viewport, {x, 0, z});
+    return image.at(static_cast<int>(p.px), static_cast<int>(p.py));
+  };
+  CHECK(reddish(at(7.0)));
+  CHECK(reddish(at(8.0)));
+  CHECK(bluish(at(9.6)));  // inside A's outline, behind B's surface
+  CHECK(bluish(at(9.9)));
+}

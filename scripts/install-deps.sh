@@ -6,6 +6,7 @@ packages=(
   build-essential cmake pkg-config git curl ca-certificates
   libeigen3-dev libosmesa6-dev libpng-dev nlohmann-json3-dev libcpp-httplib-dev
   catch2 libsqlite3-dev libfreetype-dev fonts-dejavu-core
+  libexpat1-dev  # tests only: the SVG output is read back with an XML parser
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -33,6 +33,11 @@ foreach(name IN LISTS render_tests)
     LIBS sphdrop_render sphdrop_render_test_support Threads::Threads LABELS render)
 endforeach()
 
+# SVG output, read back with a real XML parser (expat, Debian libexpat1-dev: test-only).
+pkg_check_modules(EXPAT REQUIRED IMPORTED_TARGET expat)
+sphdrop_add_test(render_svg_canvas_test SOURCES svg_canvas_test.cpp
+  LIBS sphdrop_render sphdrop_render_test_support PkgConfig::EXPAT LABELS render)
+
 # The single-sample fallback on a driver without multisampling (softpipe: GL_MAX_SAMPLES = 1).
 add_test(NAME render_osmesa_renderer_softpipe
   COMMAND render_osmesa_renderer_test "a disc lands at its pixel with its radius and colour")

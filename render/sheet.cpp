@@ -222,8 +222,10 @@ SheetGrid sheet_grid(size_t count, int columns, int panel) {
 int panel_for_width(int width_px, int columns) {
   // width = c p + (c + 1) max(4, p / 40)
   const int c = std::max(columns, 1);
-  int panel = static_cast<int>(std::floor(width_px / (c + (c + 1) / 40.0)));
-  while (panel > 1 && sheet_grid(static_cast<size_t>(c), c, panel).width > width_px) --panel;
+  auto width_of = [&](int panel) { return sheet_grid(static_cast<size_t>(c), c, panel).width; };
+  int panel = std::max(1, static_cast<int>(std::floor(width_px / (c + (c + 1) / 40.0))));
+  while (width_of(panel + 1) <= width_px) ++panel;
+  while (panel > 1 && width_of(panel) > width_px) --panel;
   return panel;
 }
 

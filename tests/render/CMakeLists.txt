@@ -12,6 +12,7 @@ set(render_tests
   ticks
   view_box
   camera
+  raster
   osmesa_renderer
   view3d
   overlays

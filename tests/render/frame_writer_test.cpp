@@ -115,3 +115,32 @@ TEST_CASE("bad options fail when the writer is made, not at the first frame", "[
   o.width = 100000;
   CHECK_THROWS_WITH(FrameWriter(o, "unused"), Catch::StartsWith("output.frame.width"));
 }
+
+TEST_CASE("3-D frames: the camera is fitted once, saved and reused when resuming", "[writer]") {
+  const auto dir = test::scratch_dir("writer_3d");
+  FrameOptions options = small_options();
+  options.view3d = "lit";
+  const FrameData first = test::synthetic_ball(8, 1.0, 0.0, 0);
+  {
+    FrameWriter writer(options, dir);
+    writer.write(first, 0);
+    REQUIRE(writer.spec());
+    CHECK(writer.spec()->view3d == View3d::Lit);
+    CHECK(writer.spec()->camera.azimuth_deg == Approx(35));
+  }
+  const auto state = load_frame_state(dir / "view.json");
+  REQUIRE(state);
+  REQUIRE(state->camera);
+  CHECK((*state->camera)[3] > 0);
+  const PngFile a = read_png(dir / "frame_00000.png");
+  CHECK(a.text.at("View3d") == "lit");
+  // A resumed run (later step) with a stretched drop keeps the saved camera.
+  FrameWriter resumed(options, dir);
+  resumed.write(test::synthetic_ball(8, 1.5, 10.0, 2000), 1);
+  CHECK(resumed.spec()->camera.distance == Approx((*state->camera)[3]));
+  CHECK(read_png(dir / "frame_00001.png").text.at("Camera") == a.text.at("Camera"));
+  // The slice records its slab.
+  options.view3d = "auto";
+  FrameWriter slice(options, test::scratch_dir("writer_3d_slice"));
+  CHECK(read_png(slice.write(first, 0)).text.at("Slice") == "0 0.75");
+}

@@ -1,5 +1,5 @@
 // Test fixture tool: writes synthetic run folders (no simulation) for the command-line tests.
-// usage: render_make_synthetic_run DIR [RUNS]  -> DIR/run0, DIR/run1, ...
+// usage: render_make_synthetic_run DIR [RUNS]  -> DIR/run0, DIR/run1, ... and DIR/ball (3-D)
 #include "support.h"
 
 #include <cstdio>
@@ -20,5 +20,7 @@ int main(int argc, char** argv) {
     sphdrop::test::write_synthetic_run(std::filesystem::path(argv[1]) / ("run" + std::to_string(i)),
                                        patch, 5, 40.0 + 10 * i);
   }
+  const sphdrop::config::json ball = {{"dimension", 3}, {"initial", {{"lattice", {8, 8, 8}}, {"spacing", 0.85}}}};
+  sphdrop::test::write_synthetic_run(std::filesystem::path(argv[1]) / "ball", ball, 3, 20.0);
   return 0;
 }

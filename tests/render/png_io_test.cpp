@@ -34,3 +34,24 @@ TEST_CASE("bad PNG input is reported with its name", "[png]") {
   CHECK_THROWS_WITH(decode_png(bytes, "half.png"), Catch::Contains("half.png"));
   CHECK_THROWS(encode_png(Image(0, 0), {}));
 }
+
+TEST_CASE("grey images are stored as one grey channel and read back as the same RGB", "[png]") {
+  Image grey(64, 32, kWhite);
+  for (int x = 0; x < 64; ++x) grey.set(x, x / 2, {static_cast<std::uint8_t>(4 * x), static_cast<std::uint8_t>(4 * x),
+                                                  static_cast<std::uint8_t>(4 * x)});
+  Image colour = grey;
+  colour.set(3, 3, {10, 20, 30});
+  CHECK(grey.grey());
+  CHECK_FALSE(colour.grey());
+  const auto g = encode_png(grey, {}), c = encode_png(colour, {});
+  CHECK(g[25] == 0);  // IHDR colour type: 0 = grey
+  CHECK(c[25] == 2);  // 2 = RGB
+  CHECK(decode_png(g).image.bytes() == grey.bytes());
+  CHECK(decode_png(c).image.bytes() == colour.bytes());
+}
+
+TEST_CASE("the resolution survives a round trip, and none is written unless asked", "[png]") {
+  const Image image(10, 10);
+  CHECK(decode_png(encode_png(image, {}, 3, 300)).dpi == Approx(300).epsilon(1e-3));
+  CHECK(decode_png(encode_png(image, {})).dpi == 0);
+}

@@ -47,3 +47,22 @@ TEST_CASE("render overrides are output.frame.* keys, validated", "[run]") {
   CHECK_THROWS_WITH(render::frame_config(run, {"output.frame.width=0"}),
                     Catch::Contains("/output/frame/width"));
 }
+
+TEST_CASE("a 3-D snapshot gives z positions and velocity components", "[run]") {
+  const auto dir = test::scratch_dir("run_dir_3d");
+  test::write_synthetic_run(dir, {{"dimension", 3}, {"initial", {{"lattice", {8, 8, 8}}}}}, 2, 10.0);
+  const FrameData f = render::RunDirectory::open(dir).load(0);
+  const FrameData expected = test::synthetic_ball(8, 1.3, 0.0, 0);
+  CHECK(f.dimension == 3);
+  REQUIRE(f.size() == expected.size());
+  REQUIRE(f.z.size() == f.size());
+  REQUIRE(f.vz.size() == f.size());
+  for (size_t i = 0; i < f.size(); i += 17) {
+    CHECK(f.z[i] == Approx(expected.z[i]));
+    CHECK(f.vx[i] == Approx(expected.vx[i]));
+    CHECK(f.vz[i] == Approx(expected.vz[i]));
+  }
+  const FrameData flat = render::RunDirectory::open(dir.parent_path() / "run_dir").load(0);
+  CHECK(flat.z.empty());
+  CHECK(flat.vx.size() == flat.size());
+}

@@ -92,3 +92,26 @@ TEST_CASE("write_run_plots writes both files with metadata", "[plots]") {
   CHECK(energy.text.at("Software").rfind("sphdrop", 0) == 0);
   CHECK(read_png(dir / "shape.png").image.height() == 500);
 }
+
+TEST_CASE("the deviation panel shows (E - E0)/KE_max on its own scale", "[plots]") {
+  // Total energy -600 drifting by +0.02 over the run; kinetic up to 2: deviation 0 .. 0.01.
+  std::ostringstream csv;
+  csv << "step,time,e_kinetic,e_thermal,e_cohesive,e_total\n";
+  for (int i = 0; i <= 100; ++i)
+    csv << i << "," << i << "," << 2.0 * std::exp(-0.05 * i) + 1e-3 << ",300,-900," << -600 + 2e-4 * i << "\n";
+  std::istringstream in(csv.str());
+  const EnergyTable table = EnergyTable::parse(in, "test");
+  const auto deviation = energy_deviation(table);
+  REQUIRE(deviation.size() == 101);
+  CHECK(deviation[0] == Approx(0.0).margin(1e-12));
+  CHECK(deviation[100] == Approx(0.02 / 2.001).epsilon(1e-6));
+  // Drawn: the black deviation line rises from the left to the right of the middle panel, while
+  // the total energy (also black) is flat in the top panel.
+  Font font;
+  const Image image = energy_plot(table, font, {800, 900});
+  const auto [left, right] = mean_rows(image, series_colour(3));
+  CHECK(right < left);
+  // Without kinetic energy the deviation is undefined, not infinite.
+  std::istringstream still("time,e_kinetic,e_thermal,e_cohesive,e_total\n0,0,1,1,2\n1,0,1,1,2\n");
+  for (double d : energy_deviation(EnergyTable::parse(still, "still"))) CHECK(std::isnan(d));
+}

@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 using namespace sphdrop;
 using namespace sphdrop::render;
 
@@ -100,4 +102,98 @@ TEST_CASE("bad sheet requests name the option", "[sheet]") {
   request.overrides.clear();
   request.runs = {root / "missing"};
   CHECK_THROWS_WITH(plan_sheet(request), Catch::Contains("missing"));
+}
+
+TEST_CASE("panels are lettered a, b, c ... and fig2 panels carry the kernel caption", "[sheet]") {
+  CHECK(panel_letter(0) == "a");
+  CHECK(panel_letter(25) == "z");
+  CHECK(panel_letter(26) == "aa");
+  const auto root = test::scratch_dir("sheet_letters");
+  test::write_synthetic_run(root / "run", kernel(3, 0.9, 0.6), 4, 30.0);
+  SheetRequest request;
+  request.runs = {root / "run"};
+  request.layout = SheetLayout::Fig2;
+  request.panel_px = 200;
+  const SheetPlan plan = plan_sheet(request);
+  REQUIRE(plan.panels.size() == 4);
+  CHECK(plan.panels[0].titles.letter == "a");
+  CHECK(plan.panels[3].titles.letter == "d");
+  CHECK(plan.panels[2].titles.right == "D = 3, k = 0.9, \u03B5 = 0.6");
+  request.letters = false;
+  CHECK(plan_sheet(request).panels[0].titles.letter.empty());
+}
+
+TEST_CASE("3-D runs get a slice and a lit panel per snapshot", "[sheet]") {
+  const auto root = test::scratch_dir("sheet_3d");
+  const config::json ball = {{"dimension", 3}, {"initial", {{"lattice", {8, 8, 8}}}}};
+  test::write_synthetic_run(root / "a", ball, 3, 20.0);
+  test::write_synthetic_run(root / "b", ball, 3, 20.0);
+  SheetRequest request;
+  request.runs = {root / "a", root / "b"};
+  request.panel_px = 200;
+  const SheetPlan fig1 = plan_sheet(request);
+  REQUIRE(fig1.panels.size() == 4);
+  CHECK(fig1.columns == 2);  // one run a row: its slice, its lit view
+  CHECK(fig1.panels[0].spec.view3d == View3d::Slice);
+  CHECK(fig1.panels[1].spec.view3d == View3d::Lit);
+  CHECK(fig1.panels[2].spec.view3d == View3d::Slice);
+  CHECK(fig1.panels[1].spec.camera.distance == Approx(fig1.panels[3].spec.camera.distance));
+  // fig2: the slices in the first row, the lit views under them.
+  request.runs = {root / "a"};
+  request.layout = SheetLayout::Fig2;
+  request.times = {0, 20};
+  const SheetPlan fig2 = plan_sheet(request);
+  REQUIRE(fig2.panels.size() == 4);
+  CHECK(fig2.columns == 2);
+  CHECK(fig2.panels[1].spec.view3d == View3d::Slice);
+  CHECK(fig2.panels[2].spec.view3d == View3d::Lit);
+  CHECK(fig2.panels[3].frame.time == Approx(20.0));
+  // An explicit view gives one panel per snapshot.
+  request.overrides = {"output.frame.view3d=half_cut"};
+  const SheetPlan cut = plan_sheet(request);
+  REQUIRE(cut.panels.size() == 2);
+  CHECK(cut.panels[0].spec.view3d == View3d::HalfCut);
+  write_sheet(request, root / "cut.png");
+  CHECK(read_png(root / "cut.png").image.width() == 2 * 200 + 3 * 5);
+}
+
+TEST_CASE("a sheet sized in millimetres: its width, 7 pt text and the resolution in the file", "[sheet]") {
+  const auto root = test::scratch_dir("sheet_mm");
+  for (int i = 0; i < 2; ++i) test::write_synthetic_run(root / std::to_string(i), kernel(3, 0.9, 0.6), 2, 10.0);
+  SheetRequest request;
+  request.runs = {root / "0", root / "1"};
+  request.width_mm = 170;
+  request.dpi = 300;
+  const SheetPlan plan = plan_sheet(request);
+  CHECK(plan.panels[0].spec.font_px == 29);  // 7 pt at 300 dpi
+  const SheetGrid grid = sheet_grid(plan.panels.size(), plan.columns, plan.panels[0].spec.width);
+  const int expected = static_cast<int>(std::lround(170 / 25.4 * 300));
+  CHECK(grid.width <= expected);
+  CHECK(grid.width > expected - 4);
+  write_sheet(request, root / "sheet.png");
+  const PngFile png = read_png(root / "sheet.png");
+  CHECK(png.dpi == Approx(300).epsilon(1e-3));
+  CHECK(png.image.width() == grid.width);
+  request.dpi = 10;
+  CHECK_THROWS_WITH(plan_sheet(request), Catch::StartsWith("--dpi"));
+  request.dpi = 300;
+  request.width_mm = 5000;
+  CHECK_THROWS_WITH(plan_sheet(request), Catch::StartsWith("--width-mm"));
+}
+
+TEST_CASE("the grid places up to six panels with equal gaps", "[sheet]") {
+  for (int n = 1; n <= 6; ++n) {
+    const SheetGrid g = sheet_grid(static_cast<size_t>(n), 3, 200);
+    REQUIRE(g.cells.size() == static_cast<size_t>(n));
+    CHECK(g.cells[0].x == 5);
+    CHECK(g.cells[0].y == 5);
+    CHECK(g.width == std::min(n, 3) * 205 + 5);
+    CHECK(g.height == ((n + 2) / 3) * 205 + 5);
+    for (const PixelRect& c : g.cells) {
+      CHECK(c.right() <= g.width - 5);
+      CHECK(c.bottom() <= g.height - 5);
+    }
+  }
+  CHECK(sheet_grid(2, 2, panel_for_width(1000, 2)).width <= 1000);
+  CHECK(sheet_grid(2, 2, panel_for_width(1000, 2) + 1).width > 1000);
 }

@@ -40,6 +40,31 @@ FrameData synthetic_drop(int side, double stretch, double time, long step, doubl
   return f;
 }
 
+FrameData synthetic_ball(int side, double stretch, double time, long step) {
+  FrameData f;
+  f.time = time;
+  f.step = step;
+  f.dimension = 3;
+  const double spacing = 0.85, radius = 0.5 * side * spacing;
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j)
+      for (int k = 0; k < side; ++k) {
+        const double x = (i - 0.5 * (side - 1)) * spacing, y = (j - 0.5 * (side - 1)) * spacing;
+        const double z = (k - 0.5 * (side - 1)) * spacing;
+        const double r = std::sqrt(x * x + y * y + z * z);
+        if (r > radius) continue;
+        f.x.push_back(x * stretch);
+        f.y.push_back(y / std::sqrt(stretch));
+        f.z.push_back(z / std::sqrt(stretch));
+        f.vx.push_back(0.01 * z), f.vy.push_back(0.0), f.vz.push_back(-0.01 * x);
+        f.fields["density"].push_back(r < radius - spacing ? 1.8 : 1.3);
+        f.fields["smoothing_length"].push_back(2.55);
+        f.fields["mass"].push_back(1.0);
+        f.fields["speed"].push_back(0.01 * std::hypot(x, z));
+      }
+  return f;
+}
+
 constexpr double kPi = 3.14159265358979323846;
 
 static double stretch_at(double t) { return 1.0 + 0.3 * std::cos(2.0 * kPi * t / 40.0); }
@@ -54,17 +79,25 @@ void write_synthetic_run(const std::filesystem::path& dir, const config::json& c
                                                    {"summary", config::json::object()}}
                                          .dump(2);
   std::vector<io::PvdEntry> entries;
+  const bool ball = normalised.at("dimension").get<int>() == 3;
   for (int k = 0; k < snapshots; ++k) {
     const double t = snapshots > 1 ? t_end * k / (snapshots - 1) : 0.0;
-    const FrameData f = synthetic_drop(12, stretch_at(t), t, std::lround(t / 0.005));
+    const long step = std::lround(t / 0.005);
+    const FrameData f = ball ? synthetic_ball(8, stretch_at(t), t, step)
+                             : synthetic_drop(12, stretch_at(t), t, step);
     io::Snapshot s;
     s.step = f.step;
     s.time = f.time;
-    for (size_t i = 0; i < f.size(); ++i) s.points.insert(s.points.end(), {f.x[i], f.y[i], 0.0});
-    for (const char* name : {"density", "temperature", "smoothing_length"})
+    s.dimension = ball ? 3 : 2;
+    for (size_t i = 0; i < f.size(); ++i)
+      s.points.insert(s.points.end(), {f.x[i], f.y[i], ball ? f.z[i] : 0.0});
+    for (const char* name : {"density", "smoothing_length"})
       s.arrays.push_back({name, 1, f.fields.at(name), false});
+    if (!ball) s.arrays.push_back({"temperature", 1, f.fields.at("temperature"), false});
     std::vector<double> velocity;
-    for (double v : f.fields.at("speed")) velocity.insert(velocity.end(), {v, 0.0, 0.0});
+    for (size_t i = 0; i < f.size(); ++i)
+      velocity.insert(velocity.end(), ball ? std::initializer_list<double>{f.vx[i], f.vy[i], f.vz[i]}
+                                           : std::initializer_list<double>{f.fields.at("speed")[i], 0.0, 0.0});
     s.arrays.push_back({"velocity", 3, velocity, false});
     char name[64];
     std::snprintf(name, sizeof name, "particles/particles_%05d.vtp", k);

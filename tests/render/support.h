@@ -20,9 +20,15 @@ std::filesystem::path scratch_dir(const std::string& name);
 FrameData synthetic_drop(int side, double stretch, double time, long step, double cx = 0.0,
                          double cy = 0.0);
 
+/// A ball of particles on a cubic lattice (spacing 0.85) of `side`^3 cut to a sphere, stretched
+/// by `stretch` along x, centred on (0, 0, 0): a 3-D frame with density (lower in the outer
+/// shell), smoothing_length, mass, velocities (a slow rotation about y) and speed.
+FrameData synthetic_ball(int side, double stretch, double time, long step);
+
 /// A run folder as the run driver leaves it: run.json (the normalised configuration made from
 /// `config_patch`), energy.csv, particles.pvd and particles/particles_NNNNN.vtp for
-/// `snapshots` times evenly spaced in [0, t_end], the drop oscillating.
+/// `snapshots` times evenly spaced in [0, t_end], the drop oscillating; a 3-D ball when the
+/// patch says "dimension": 3.
 void write_synthetic_run(const std::filesystem::path& dir, const config::json& config_patch,
                          int snapshots, double t_end);
 

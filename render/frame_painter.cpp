@@ -38,7 +38,7 @@ std::string view_note(const FrameSpec& spec, const FrameData& frame) {
   switch (spec.view3d) {
     case View3d::Slice:
       return "slice |z \u2212 z\u2080| < " + short_number(spec.slice_half_width) + ", z\u2080 = " +
-             short_number(centre_of_mass(frame).z + spec.slice_offset);
+             format_tick(centre_of_mass(frame).z + spec.slice_offset, 0.01);
     case View3d::Lit:
       return "azimuth " + degrees(spec.camera.azimuth_deg) + ", elevation " +
              degrees(spec.camera.elevation_deg);
@@ -64,9 +64,15 @@ void draw_titles(Canvas& canvas, const FrameLayout& layout, const FrameTitles& t
   if (!titles.letter.empty())
     x = canvas.text("(" + titles.letter + ")", fs, x, band.bottom(), {0.0, 1.0}, kBlack).right() + fs / 2;
   const std::string left = titles.left.empty() ? time_label(time) : titles.left;
-  canvas.text(left, fs, x, band.bottom(), {0.0, 1.0}, kBlack);
-  if (!titles.right.empty())
-    canvas.text(titles.right, fs, band.right(), band.bottom(), {1.0, 1.0}, kBlack);
+  const int left_end = canvas.text(left, fs, x, band.bottom(), {0.0, 1.0}, kBlack).right();
+  if (titles.right.empty()) return;
+  // The caption shrinks to the room left of the band (small panels), down to 7 px.
+  const int room = band.right() - left_end - fs / 2;
+  for (int size = fs; size >= 7; --size)
+    if (canvas.text_box(titles.right, size, 0, 0, {}).w <= room) {
+      canvas.text(titles.right, size, band.right(), band.bottom(), {1.0, 1.0}, kBlack);
+      return;
+    }
 }
 
 /// x, y and z as short arrows from a corner of the plot, projected by the camera.
@@ -89,13 +95,14 @@ void paint_plane(Canvas& canvas, Renderer& renderer, const FrameSpec& spec, cons
   canvas.disc_layer(renderer, disc_scene(spec, layout, frame));
   const PlotMapping mapping{spec.view, layout.plot};
   const int fs = layout.font_px;
-  draw_overlays(canvas, spec, frame, mapping, std::max(8, fs * 4 / 5));
+  PlotNotes notes(canvas, layout.plot, std::max(8, fs * 4 / 5));
+  if (layout.decorated && !note.empty()) notes.text(PlotNotes::TopLeft, note);
+  draw_overlays(canvas, spec, frame, mapping, notes);
   if (!layout.decorated) return;
   draw_axes(canvas, layout.plot, {spec.view.xmin, spec.view.xmax, false, "x"},
             {spec.view.ymin, spec.view.ymax, false, "y"}, axes_style(fs));
   draw_titles(canvas, layout, titles, frame.time);
   if (spec.field) draw_colour_bar(canvas, layout.colour_bar, spec, fs);
-  if (!note.empty()) corner_note(canvas, layout.plot, 0, 0, note, std::max(8, fs * 4 / 5));
 }
 
 void paint_lit(Canvas& canvas, Renderer& renderer, const FrameSpec& spec, const FrameData& particles,
@@ -108,7 +115,7 @@ void paint_lit(Canvas& canvas, Renderer& renderer, const FrameSpec& spec, const 
   draw_orientation_triad(canvas, spec.camera, layout.plot, fs);
   draw_titles(canvas, layout, titles, time);
   if (spec.field) draw_colour_bar(canvas, layout.colour_bar, spec, fs);
-  if (!note.empty()) corner_note(canvas, layout.plot, 0, 0, note, std::max(8, fs * 4 / 5));
+  if (!note.empty()) PlotNotes(canvas, layout.plot, std::max(8, fs * 4 / 5)).text(PlotNotes::TopLeft, note);
 }
 
 }  // namespace

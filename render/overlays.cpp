@@ -42,7 +42,8 @@ std::string short_value(double v) {
 }
 
 void draw_smoothing_circles(Canvas& canvas, const FrameSpec& spec, const FrameData& frame,
-                            const PlotMapping& m, int fs) {
+                            const PlotMapping& m, PlotNotes& notes) {
+  const int fs = notes.font_px();
   const auto& h = field_of(frame, "smoothing_length", "smoothing_length");
   std::vector<size_t> which;
   if (spec.overlays.smoothing == Overlays::Circles::All) {
@@ -55,8 +56,7 @@ void draw_smoothing_circles(Canvas& canvas, const FrameSpec& spec, const FrameDa
   std::vector<Ring> rings;
   for (size_t i : which) rings.push_back({m.px(frame.x[i]), m.py(frame.y[i]), h[i] * ppu});
   canvas.rings(rings, std::max(1.0, fs / 16.0), kSmoothingColour, m.rect);
-  corner_note(canvas, m.rect, 2, spec.overlays.interface ? 1 : 0,
-              "circles: smoothing length h", fs, kSmoothingColour);
+  notes.text(PlotNotes::BottomLeft, "circles: smoothing length h", kSmoothingColour);
 }
 
 /// Arrows from (x0, y0) by (dx, dy) pixels: the shafts as one broken polyline, heads as triangles.
@@ -78,13 +78,14 @@ void draw_arrows(Canvas& canvas, const std::vector<std::array<double, 4>>& arrow
   canvas.triangles(heads, colour, clip);
 }
 
-void draw_velocity(Canvas& canvas, const FrameData& frame, const PlotMapping& m, int fs) {
+void draw_velocity(Canvas& canvas, const FrameData& frame, const PlotMapping& m, PlotNotes& notes) {
+  const int fs = notes.font_px();
   if (frame.vx.size() != frame.size() || frame.vy.size() != frame.size())
     throw std::invalid_argument("output.frame.overlay.velocity: the frame has no velocities");
   const double speed = key_speed(frame);
   const double width = std::max(1.0, fs / 14.0);
   if (!(speed > 0)) {
-    corner_note(canvas, m.rect, 3, 0, "v = 0", fs, kArrowColour);
+    notes.text(PlotNotes::BottomRight, "v = 0", kArrowColour);
     return;
   }
   // The 95th-percentile speed spans 5 % of the plot width; the key is the round speed near it.
@@ -105,17 +106,17 @@ void draw_velocity(Canvas& canvas, const FrameData& frame, const PlotMapping& m,
   const double length = speed * per_speed;
   const std::string label = "|v| = " + format_tick(speed, speed) +
                             (capped ? " (longest shown at " + fixed(kArrowCap, 0) + "×)" : "");
-  const int pad = std::max(3, fs / 3);
+  const int pad = notes.pad();
   const PixelRect text = canvas.text_box(label, fs, 0, 0, {});
   const int box_w = static_cast<int>(std::ceil(length)) + text.w + 3 * pad, box_h = text.h + 2 * pad;
-  const PixelRect box{m.rect.right() - box_w - pad, m.rect.bottom() - box_h - pad, box_w, box_h};
-  canvas.fill(box, kWhite);
+  const PixelRect box = notes.reserve(PlotNotes::BottomRight, box_w, box_h);
   const double ay = box.y + box.h / 2.0;
   draw_arrows(canvas, {{box.x + pad + 0.0, ay, length, 0.0}}, width, kArrowColour, box);
   canvas.text(label, fs, box.right() - pad, box.y + box.h / 2, {1.0, 0.5}, kArrowColour);
 }
 
-void draw_ellipse(Canvas& canvas, const FrameData& frame, const PlotMapping& m, int fs) {
+void draw_ellipse(Canvas& canvas, const FrameData& frame, const PlotMapping& m, PlotNotes& notes) {
+  const int fs = notes.font_px();
   const InertiaEllipse e = inertia_ellipse(frame);
   std::vector<double> px, py;
   const double ca = std::cos(e.angle), sa = std::sin(e.angle);
@@ -135,13 +136,14 @@ void draw_ellipse(Canvas& canvas, const FrameData& frame, const PlotMapping& m, 
     ay.insert(ay.end(), {m.py(e.cy - u * sa - v * ca), m.py(e.cy + u * sa + v * ca), NAN});
   }
   canvas.polyline(ax, ay, std::max(1.0, width / 2), kEllipseColour, m.rect);
-  corner_note(canvas, m.rect, 1, 0,
-              "a = " + short_value(e.a) + ", b = " + short_value(e.b) + ", a/b = " + fixed(e.a / e.b, 3),
-              fs, kEllipseColour);
+  notes.text(PlotNotes::TopRight,
+             "a = " + short_value(e.a) + ", b = " + short_value(e.b) + ", a/b = " + fixed(e.a / e.b, 3),
+             kEllipseColour);
 }
 
 void draw_interface(Canvas& canvas, const FrameSpec& spec, const FrameData& frame,
-                    const PlotMapping& m, int fs) {
+                    const PlotMapping& m, PlotNotes& notes) {
+  const int fs = notes.font_px();
   const double bulk = bulk_density(frame);
   if (spec.field) {  // the discs keep their field colour: ring the interface ones
     const auto mask = interface_mask(frame);
@@ -151,10 +153,10 @@ void draw_interface(Canvas& canvas, const FrameSpec& spec, const FrameData& fram
       if (mask[i]) rings.push_back({m.px(frame.x[i]), m.py(frame.y[i]), r});
     canvas.rings(rings, std::max(1.5, fs / 10.0), kInterfaceColour, m.rect);
   }
-  corner_note(canvas, m.rect, 2, 0,
-              "interface: \u03C1 < " + fixed(kInterfaceFraction, 2) + " \u03C1_bulk = " +
-                  short_value(kInterfaceFraction * bulk),
-              fs, kInterfaceColour);
+  notes.text(PlotNotes::BottomLeft,
+             "interface: \u03C1 < " + fixed(kInterfaceFraction, 2) + " \u03C1_bulk = " +
+                 short_value(kInterfaceFraction * bulk),
+             kInterfaceColour);
 }
 
 }  // namespace
@@ -243,26 +245,39 @@ double key_speed(const FrameData& frame) {
   return magnitude;
 }
 
-void corner_note(Canvas& canvas, const PixelRect& plot, int corner, int line, const std::string& text,
-                 int fs, Rgb colour) {
-  const int pad = std::max(3, fs / 3);
-  const PixelRect size = canvas.text_box(text, fs, 0, 0, {});
-  const bool right = corner % 2 == 1, bottom = corner >= 2;
-  const int step = size.h + pad;
-  const int x = right ? plot.right() - pad - size.w - pad : plot.x + pad;
-  const int y = bottom ? plot.bottom() - pad - (line + 1) * step - pad : plot.y + pad + line * step;
-  canvas.fill({x, y, size.w + 2 * pad, size.h + pad}, kWhite);
-  canvas.text(text, fs, x + pad, y + pad / 2, {0.0, 0.0}, colour);
+PlotNotes::PlotNotes(Canvas& canvas, const PixelRect& plot, int font_px)
+    : canvas_(canvas), plot_(plot), font_px_(font_px), pad_(std::max(3, font_px / 3)) {}
+
+PixelRect PlotNotes::reserve(Corner corner, int w, int h) {
+  const bool right = corner == TopRight || corner == BottomRight;
+  const bool bottom = corner == BottomLeft || corner == BottomRight;
+  PixelRect box{right ? plot_.right() - pad_ - w : plot_.x + pad_,
+                bottom ? plot_.bottom() - pad_ - h : plot_.y + pad_, w, h};
+  auto overlaps = [&](const PixelRect& a) {
+    for (const PixelRect& b : taken_)
+      if (a.x < b.right() && b.x < a.right() && a.y < b.bottom() && b.y < a.bottom()) return true;
+    return false;
+  };
+  for (int tries = 0; tries < 64 && overlaps(box); ++tries) box.y += bottom ? -(h / 2 + 1) : h / 2 + 1;
+  taken_.push_back(box);
+  canvas_.fill(box, kWhite);
+  return box;
+}
+
+void PlotNotes::text(Corner corner, const std::string& text, Rgb colour) {
+  const PixelRect size = canvas_.text_box(text, font_px_, 0, 0, {});
+  const PixelRect box = reserve(corner, size.w + 2 * pad_, size.h + pad_);
+  canvas_.text(text, font_px_, box.x + pad_, box.y + pad_ / 2, {0.0, 0.0}, colour);
 }
 
 void draw_overlays(Canvas& canvas, const FrameSpec& spec, const FrameData& frame,
-                   const PlotMapping& mapping, int font_px) {
+                   const PlotMapping& mapping, PlotNotes& notes) {
   const Overlays& o = spec.overlays;
   if (!o.any() || frame.size() == 0) return;
-  if (o.smoothing != Overlays::Circles::Off) draw_smoothing_circles(canvas, spec, frame, mapping, font_px);
-  if (o.interface) draw_interface(canvas, spec, frame, mapping, font_px);
-  if (o.ellipse) draw_ellipse(canvas, frame, mapping, font_px);
-  if (o.velocity) draw_velocity(canvas, frame, mapping, font_px);
+  if (o.smoothing != Overlays::Circles::Off) draw_smoothing_circles(canvas, spec, frame, mapping, notes);
+  if (o.interface) draw_interface(canvas, spec, frame, mapping, notes);
+  if (o.ellipse) draw_ellipse(canvas, frame, mapping, notes);
+  if (o.velocity) draw_velocity(canvas, frame, mapping, notes);
 }
 
 }  // namespace sphdrop::render

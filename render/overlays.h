@@ -52,15 +52,30 @@ std::vector<size_t> spread_sample(const FrameData& frame, int count = 25);
 /// A round speed near the 95th percentile of |v| in the plane (0 when all are at rest).
 double key_speed(const FrameData& frame);
 
+/// Notes in the corners of a plot, each on a white box, stacked away from its corner past the
+/// notes already placed, so that notes never overlap.
+class PlotNotes {
+ public:
+  enum Corner { TopLeft, TopRight, BottomLeft, BottomRight };
+  PlotNotes(Canvas& canvas, const PixelRect& plot, int font_px);
+  int font_px() const { return font_px_; }
+  int pad() const { return pad_; }
+  /// The box of `w` x `h` pixels nearest `corner` that overlaps no earlier note (filled white).
+  PixelRect reserve(Corner corner, int w, int h);
+  /// A line of text in its own box.
+  void text(Corner corner, const std::string& text, Rgb colour = kBlack);
+
+ private:
+  Canvas& canvas_;
+  PixelRect plot_;
+  int font_px_, pad_;
+  std::vector<PixelRect> taken_;
+};
+
 /// Draws the requested overlays over a plot whose data-to-pixel mapping is `mapping`, with
 /// their notes (key, a/b, legends) in the plot's corners. Throws std::invalid_argument naming
 /// the option when the frame lacks what it needs (velocities, smoothing lengths, densities).
 void draw_overlays(Canvas& canvas, const FrameSpec& spec, const FrameData& frame,
-                   const PlotMapping& mapping, int font_px);
-
-/// A note in a corner of the plot on a white box: corner 0 top-left, 1 top-right,
-/// 2 bottom-left, 3 bottom-right; `line` counts lines away from the corner.
-void corner_note(Canvas& canvas, const PixelRect& plot, int corner, int line, const std::string& text,
-                 int font_px, Rgb colour = kBlack);
+                   const PlotMapping& mapping, PlotNotes& notes);
 
 }  // namespace sphdrop::render

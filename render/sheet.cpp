@@ -108,17 +108,18 @@ void finish_specs(SheetPlan& plan, const FrameOptions& options, const ViewBox& v
 struct Sizing {
   int panel_px, font_px;
   double dpi;
+  int width_px;
 };
 
 Sizing sizing(const SheetRequest& request, int columns) {
-  if (request.width_mm <= 0) return {request.panel_px, 0, request.dpi};
+  if (request.width_mm <= 0) return {request.panel_px, 0, request.dpi, 0};
   const double dpi = request.dpi > 0 ? request.dpi : 300.0;
   const int width_px = static_cast<int>(std::lround(request.width_mm / 25.4 * dpi));
   const int panel = panel_for_width(width_px, columns);
   if (panel < 100 || panel > 4000)
     throw std::invalid_argument("--width-mm: gives " + std::to_string(panel) +
                                 " px panels at this --dpi and --columns (must be 100..4000)");
-  return {panel, static_cast<int>(std::lround(7.0 / 72.0 * dpi)), dpi};
+  return {panel, static_cast<int>(std::lround(7.0 / 72.0 * dpi)), dpi, width_px};
 }
 
 void add_panels(SheetPlan& plan, const FrameData& frame, const FrameOptions& options, double radius,
@@ -161,6 +162,7 @@ SheetPlan plan_fig1(const SheetRequest& request) {
                                  : panels_per_run > 1 ? panels_per_run : std::min(2, runs);
   const Sizing size = sizing(request, plan.columns);
   plan.dpi = size.dpi;
+  plan.width_px = size.width_px;
   finish_specs(plan, options, options.view ? ViewBox::from_array(*options.view) : squared(*view),
                options.limits.value_or(limits.value_or(std::array<double, 2>{0.0, 1.0})),
                size.panel_px, size.font_px);
@@ -200,6 +202,7 @@ SheetPlan plan_fig2(const SheetRequest& request) {
   else plan.columns = static_cast<int>(std::ceil(std::sqrt(times - 1e-9)));
   const Sizing size = sizing(request, plan.columns);
   plan.dpi = size.dpi;
+  plan.width_px = size.width_px;
   finish_specs(plan, options, view, limits, size.panel_px, size.font_px);
   return plan;
 }
@@ -229,6 +232,17 @@ int panel_for_width(int width_px, int columns) {
   return panel;
 }
 
+SheetGrid plan_grid(const SheetPlan& plan) {
+  if (plan.panels.empty()) throw std::invalid_argument("sheet: no panels");
+  SheetGrid grid = sheet_grid(plan.panels.size(), plan.columns, plan.panels.front().spec.width);
+  if (plan.width_px > grid.width) {
+    const int shift = (plan.width_px - grid.width) / 2;
+    for (PixelRect& cell : grid.cells) cell.x += shift;
+    grid.width = plan.width_px;
+  }
+  return grid;
+}
+
 std::string kernel_caption(const config::json& c) {
   const double dilation = config_number(c, "/kernel/dilation");
   const double k = config_number(c, "/kernel/adke/k");
@@ -253,8 +267,7 @@ SheetPlan plan_sheet(const SheetRequest& request) {
 }
 
 void compose_sheet(Canvas& canvas, Renderer& renderer, const SheetPlan& plan) {
-  if (plan.panels.empty()) throw std::invalid_argument("sheet: no panels");
-  const SheetGrid grid = sheet_grid(plan.panels.size(), plan.columns, plan.panels.front().spec.width);
+  const SheetGrid grid = plan_grid(plan);
   for (size_t i = 0; i < plan.panels.size(); ++i) {
     const auto& p = plan.panels[i];
     canvas.begin_group(grid.cells[i].x, grid.cells[i].y);
@@ -264,8 +277,7 @@ void compose_sheet(Canvas& canvas, Renderer& renderer, const SheetPlan& plan) {
 }
 
 Image compose_sheet(Renderer& renderer, Font& font, const SheetPlan& plan) {
-  if (plan.panels.empty()) throw std::invalid_argument("sheet: no panels");
-  const SheetGrid grid = sheet_grid(plan.panels.size(), plan.columns, plan.panels.front().spec.width);
+  const SheetGrid grid = plan_grid(plan);
   Image sheet(grid.width, grid.height);
   RasterCanvas canvas(sheet, font);
   compose_sheet(canvas, renderer, plan);
@@ -277,8 +289,10 @@ void write_sheet(const SheetRequest& request, const std::filesystem::path& out) 
   OsmesaRenderer renderer;
   Font font;
   if (out.extension() == ".svg") {
-    const SheetGrid grid = sheet_grid(plan.panels.size(), plan.columns, plan.panels.front().spec.width);
-    SvgCanvas svg(font, grid.width, grid.height, plan.dpi);
+    const SheetGrid grid = plan_grid(plan);
+    // Sized in millimetres: exactly that wide, whatever the rounding to whole pixels.
+    const double dpi = request.width_mm > 0 ? grid.width / (request.width_mm / 25.4) : plan.dpi;
+    SvgCanvas svg(font, grid.width, grid.height, dpi);
     compose_sheet(svg, renderer, plan);
     write_file_atomic(out, svg.document());
     return;

@@ -51,7 +51,8 @@ struct SheetPanel {
 struct SheetPlan {
   std::vector<SheetPanel> panels;
   int columns = 2;
-  double dpi = 0;  // > 0: the physical resolution written into the file
+  double dpi = 0;    // > 0: the physical resolution written into the file
+  int width_px = 0;  // > 0: the sheet's exact width (sized in millimetres); the grid is centred
 };
 
 /// Where the panels go: `count` square panels of side `panel` in `columns` columns, with gaps
@@ -62,8 +63,11 @@ struct SheetGrid {
 };
 SheetGrid sheet_grid(size_t count, int columns, int panel);
 
-/// The panel side that makes a sheet of `columns` columns `width_px` wide.
+/// The panel side that makes a sheet of `columns` columns at most `width_px` wide.
 int panel_for_width(int width_px, int columns);
+
+/// The grid of a plan: sheet_grid of its panels, widened to the plan's exact width.
+SheetGrid plan_grid(const SheetPlan& plan);
 
 /// "D = 3, k = 0.9, ε = 0.6" from a run configuration (kernel.dilation, kernel.adke.k,
 /// kernel.adke.sensitivity); std::runtime_error naming a missing key.

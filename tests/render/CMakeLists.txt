@@ -89,5 +89,25 @@ if(TARGET sphdrop)
     "^sphdrop sheet: --times: 'x' is not a time[^\n]*\nrc=2\n$")
   sphdrop_cli_test(sheet_no_out "sheet ${r}/run0" "--out FILE.png is required.*rc=2")
   sphdrop_cli_test(plot_run "plot ${r}/run3" "run3/energy.png\n[^\n]*run3/shape.png\nrc=0")
+  sphdrop_cli_test(plot_svg_mm "plot ${r}/run3 --svg --width-mm 85 --dpi 200 --out ${r}/plots"
+    "plots/energy.png\n[^\n]*plots/energy.svg\n[^\n]*plots/shape.png\n[^\n]*plots/shape.svg\nrc=0")
+  sphdrop_cli_test(plot_bad_dpi "plot ${r}/run3 --dpi 5" "^sphdrop plot: --dpi: must be 50..2400[^\n]*\nrc=2\n$")
+  sphdrop_cli_test(plot_bad_width "plot ${r}/run3 --width-mm abc" "^sphdrop plot: --width-mm: 'abc' is not a number[^\n]*\nrc=2\n$")
+  sphdrop_cli_test(sheet_svg_mm "sheet ${r}/run0 ${r}/run1 --width-mm 120 --out ${r}/fig1.svg && head -c 300 ${r}/fig1.svg"
+    "fig1.svg\n<\\?xml[^\n]*\n<svg [^>]*width=\"120mm\"")
+  sphdrop_cli_test(sheet_bad_width "sheet ${r}/run0 --width-mm 5 --out ${r}/x.png"
+    "^sphdrop sheet: --width-mm: 5 must be 20..1000\nrc=2\n$")
+  sphdrop_cli_test(sheet_3d "sheet ${r}/ball --layout fig2 --times 0,20 --panel 200 --out ${r}/ball.png"
+    "ball.png\nrc=0")
+  foreach(view slice lit half_cut)
+    sphdrop_cli_test(render_3d_${view} "render ${r}/ball --set output.frame.view3d=${view} --set output.frame.width=200 --set output.frame.height=200 --out ${r}/ball_${view}"
+      "3 frames in [^\n]*ball_${view}\nrc=0")
+  endforeach()
+  sphdrop_cli_test(render_overlays "render ${r}/run0 --set output.frame.overlay.velocity=true --set output.frame.overlay.ellipse=true --set output.frame.overlay.interface=true --set output.frame.overlay.smoothing_length=all --set output.frame.width=300 --set output.frame.height=300 --out ${r}/overlays"
+    "5 frames in [^\n]*overlays\nrc=0")
+  sphdrop_cli_test(render_bad_view3d "render ${r}/ball --set output.frame.view3d=xray"
+    "^sphdrop render: invalid option: /output/frame/view3d: [^\n]*\nrc=2\n$")
+  sphdrop_cli_test(render_bad_elevation "render ${r}/ball --set output.frame.camera.elevation=120"
+    "^sphdrop render: invalid option: /output/frame/camera/elevation: [^\n]*\nrc=2\n$")
   sphdrop_cli_test(plot_no_csv "plot ${r}/nothing" "^sphdrop plot: [^\n]*energy.csv: cannot open[^\n]*\nrc=1\n$")
 endif()

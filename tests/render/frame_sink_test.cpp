@@ -1,6 +1,7 @@
 // The run driver's hook: frames named by step / frame_every into OUT/frames, plots at finish.
 #include "render/frame_sink.h"
 
+#include "render/frame_writer.h"
 #include "render/png_io.h"
 #include "support.h"
 
@@ -57,4 +58,52 @@ TEST_CASE("finish names a missing energy.csv", "[sink]") {
   const auto out = test::scratch_dir("sink_no_csv");
   auto sink = render::make_frame_sink(config_with({}));
   CHECK_THROWS_WITH(sink->finish(out), Catch::Contains("energy.csv"));
+}
+
+TEST_CASE("frames are drawn on the sink's own thread from copies", "[sink]") {
+  const auto out = test::scratch_dir("sink_thread");
+  test::write_synthetic_run(out, config::json::object(), 1, 0.0);
+  auto sink = render::make_frame_sink(config_with({"output.frame_every=100", "output.frame.width=200",
+                                                   "output.frame.height=200"}));
+  // The caller's frame may change or vanish as soon as frame() returns.
+  for (long step = 0; step <= 500; step += 100) {
+    FrameData frame = test::synthetic_drop(10, 1.0, step * 0.005, step);
+    sink->frame(frame, out);
+    frame.x.assign(frame.x.size(), 1e9);  // what the driver does next to its own copy
+  }
+  sink->finish(out);  // waits for every queued frame
+  for (int k = 0; k <= 5; ++k) {
+    const auto path = out / "frames" / render::frame_file_name(k);
+    REQUIRE(std::filesystem::exists(path));
+    CHECK(render::read_png(path).text.at("Step") == std::to_string(100 * k));
+  }
+  // The run's kernel settings are captioned on the right of the title band.
+  const auto a = render::read_png(out / "frames" / "frame_00000.png").image;
+  CHECK(test::ink(a, {100, 0, 100, 25}, render::kWhite).count > 20);
+}
+
+TEST_CASE("a frame that fails on the drawing thread is reported by the next call", "[sink]") {
+  const auto out = test::scratch_dir("sink_error");
+  auto sink = render::make_frame_sink(config_with({"output.frame.style=field", "output.frame.color_by=pressure",
+                                                   "output.frame.width=100", "output.frame.height=100"}));
+  FrameData frame = test::synthetic_drop(6, 1.0, 0.0, 0);  // it has no pressure field
+  sink->frame(frame, out);
+  bool reported = false;
+  try {
+    for (int i = 1; i < 5; ++i) sink->frame(frame, out);
+    sink->finish(out);
+  } catch (const std::invalid_argument& e) {
+    reported = std::string(e.what()).find("output.frame.color_by") == 0;
+  }
+  CHECK(reported);
+}
+
+TEST_CASE("destroying the sink of a stopped run writes the frames already queued", "[sink]") {
+  const auto out = test::scratch_dir("sink_stopped");
+  {
+    auto sink = render::make_frame_sink(config_with({"output.frame_every=1", "output.frame.width=100",
+                                                     "output.frame.height=100"}));
+    for (long step = 0; step < 3; ++step) sink->frame(test::synthetic_drop(6, 1.0, step * 0.005, step), out);
+  }  // no finish(): the run was stopped
+  for (int k = 0; k < 3; ++k) CHECK(std::filesystem::exists(out / "frames" / render::frame_file_name(k)));
 }

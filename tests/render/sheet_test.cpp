@@ -166,10 +166,8 @@ TEST_CASE("a sheet sized in millimetres: its width, 7 pt text and the resolution
   request.dpi = 300;
   const SheetPlan plan = plan_sheet(request);
   CHECK(plan.panels[0].spec.font_px == 29);  // 7 pt at 300 dpi
-  const SheetGrid grid = sheet_grid(plan.panels.size(), plan.columns, plan.panels[0].spec.width);
-  const int expected = static_cast<int>(std::lround(170 / 25.4 * 300));
-  CHECK(grid.width <= expected);
-  CHECK(grid.width > expected - 4);
+  const SheetGrid grid = plan_grid(plan);
+  CHECK(grid.width == static_cast<int>(std::lround(170 / 25.4 * 300)));
   write_sheet(request, root / "sheet.png");
   const PngFile png = read_png(root / "sheet.png");
   CHECK(png.dpi == Approx(300).epsilon(1e-3));

@@ -131,7 +131,7 @@ TEST_CASE("a sheet's SVG parses and holds the same text as its PNG", "[svg]") {
   const SheetPlan plan = plan_sheet(request);
   OsmesaRenderer renderer;
   Font font;
-  const SheetGrid grid = sheet_grid(plan.panels.size(), plan.columns, 300);
+  const SheetGrid grid = plan_grid(plan);
   Image image(grid.width, grid.height);
   RasterCanvas raster(image, font);
   compose_sheet(raster, renderer, plan);

@@ -85,8 +85,18 @@ Image Image::crop(const PixelRect& rect) const {
 }
 
 bool Image::grey() const {
-  for (size_t i = 0; i < bytes_.size(); i += 3)
-    if (bytes_[i] != bytes_[i + 1] || bytes_[i] != bytes_[i + 2]) return false;
+  ByteBuffer levels;
+  return grey_levels(levels);
+}
+
+bool Image::grey_levels(ByteBuffer& levels) const {
+  const size_t n = bytes_.size() / 3;
+  levels.resize(n);
+  const std::uint8_t* p = bytes_.data();
+  for (size_t i = 0; i < n; ++i, p += 3) {
+    if ((p[0] ^ p[1]) | (p[0] ^ p[2])) return false;
+    levels[i] = p[0];
+  }
   return true;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace sphdrop::render {
@@ -12,6 +13,28 @@ struct Rgb {
   friend bool operator==(Rgb a, Rgb b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
   friend bool operator!=(Rgb a, Rgb b) { return !(a == b); }
 };
+
+/// An allocator whose resize() leaves new bytes uninitialised (a frame-sized buffer that is
+/// overwritten at once need not be zeroed first).
+template <class T>
+struct UninitialisedAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitialisedAllocator<U>;
+  };
+  UninitialisedAllocator() = default;
+  template <class U>
+  UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+using ByteBuffer = std::vector<std::uint8_t, UninitialisedAllocator<std::uint8_t>>;
 
 inline constexpr Rgb kWhite{255, 255, 255};
 inline constexpr Rgb kBlack{0, 0, 0};
@@ -48,14 +71,17 @@ class Image {
   Image crop(const PixelRect& rect) const;
   /// Whether every pixel has r = g = b (the image can be stored as grey levels).
   bool grey() const;
+  /// The grey levels (one byte per pixel) when the image is grey; false (and `levels` left
+  /// partly written) as soon as a pixel is not.
+  bool grey_levels(ByteBuffer& levels) const;
 
   /// Row-major RGB bytes, 3 per pixel, top row first.
-  const std::vector<std::uint8_t>& bytes() const { return bytes_; }
-  std::vector<std::uint8_t>& bytes() { return bytes_; }
+  const ByteBuffer& bytes() const { return bytes_; }
+  ByteBuffer& bytes() { return bytes_; }
 
  private:
   int width_ = 0, height_ = 0;
-  std::vector<std::uint8_t> bytes_;
+  ByteBuffer bytes_;
 };
 
 }  // namespace sphdrop::render

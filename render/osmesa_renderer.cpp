@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -83,7 +84,7 @@ void main() {
   vec3 c = (u_view * vec4(a_center, 1.0)).xyz;
   float d = length(c);
   float r = max(u_radius, 0.5 * u_pixel * d);  // at least half a pixel across
-  float half_width = (d > 1.001 * r ? r * d / sqrt(d * d - r * r) : 4.0 * r) + 1.5 * u_pixel * d;
+  float half_width = (d > 1.001 * r ? r * d / sqrt(d * d - r * r) : 4.0 * r) + u_pixel * d;  // + the edge ramp
   vec3 n = -c / d;
   vec3 helper = abs(n.y) < 0.99 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
   vec3 ax = normalize(cross(helper, n));
@@ -212,6 +213,112 @@ struct Batch {
   }
 };
 
+/// The spheres a frame draws, front to back, and the depth range they span (for tight clip
+/// planes).
+struct SphereBatch {
+  std::vector<SphereInstance> instances;
+  double nearest = std::numeric_limits<double>::infinity(), farthest = 0;
+  size_t hidden = 0;  // left out by occlusion culling
+};
+
+/// Conservative occlusion culling on the CPU, in front-to-back order. Every pixel remembers
+/// the farthest point (depth along the view direction) of the nearest sphere that fully covers
+/// it; a sphere is hidden when every pixel its outline can touch is covered by a sphere whose
+/// back (centre + r) is nearer than this sphere's front (centre - r), so nothing of it can show
+/// whatever its own shading. Spheres a cut passes through do not cover (they may be hollow).
+class OcclusionGrid {
+ public:
+  explicit OcclusionGrid(const PixelRect& viewport)
+      : rect_(viewport), depth_(static_cast<size_t>(viewport.w) * viewport.h, INFINITY) {}
+
+  /// `reach` bounds the outline (pixels), `core` is a radius inside it.
+  bool hidden(double px, double py, double reach, double front) const {
+    const int x0 = std::max(rect_.x, static_cast<int>(std::floor(px - reach)));
+    const int x1 = std::min(rect_.right() - 1, static_cast<int>(std::ceil(px + reach)));
+    const int y0 = std::max(rect_.y, static_cast<int>(std::floor(py - reach)));
+    const int y1 = std::min(rect_.bottom() - 1, static_cast<int>(std::ceil(py + reach)));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        if (!(depth_[index(x, y)] <= front)) return false;
+    return true;
+  }
+
+  void cover(double px, double py, double core, double back) {
+    if (core <= 0) return;
+    const int x0 = std::max(rect_.x, static_cast<int>(std::ceil(px - core - 0.5)));
+    const int x1 = std::min(rect_.right() - 1, static_cast<int>(std::floor(px + core - 0.5)));
+    const int y0 = std::max(rect_.y, static_cast<int>(std::ceil(py - core - 0.5)));
+    const int y1 = std::min(rect_.bottom() - 1, static_cast<int>(std::floor(py + core - 0.5)));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double dx = x + 0.5 - px, dy = y + 0.5 - py;
+        if (dx * dx + dy * dy > core * core) continue;
+        float& d = depth_[index(x, y)];
+        d = std::min(d, static_cast<float>(back));
+      }
+  }
+
+ private:
+  size_t index(int x, int y) const { return static_cast<size_t>(y - rect_.y) * rect_.w + (x - rect_.x); }
+  PixelRect rect_;
+  std::vector<float> depth_;
+};
+
+SphereBatch sphere_batch(const SphereScene& scene, bool cull) {
+  struct Candidate {
+    double depth, px, py, radius, radius_px;
+    size_t index;
+    bool cut_through;
+  };
+  const Camera& camera = scene.camera;
+  const double pixel = pixel_angle(camera, scene.viewport.h);
+  const Vec3 cut_normal = scene.cut ? normalised(scene.cut->normal) : Vec3{};
+  std::vector<Candidate> candidates;
+  candidates.reserve(scene.x.size());
+  for (size_t i = 0; i < scene.x.size(); ++i) {
+    const Vec3 p{scene.x[i], scene.y[i], scene.z[i]};
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const Projected q = project(camera, scene.viewport, p);
+    // As the vertex shader: at least half a pixel across.
+    const double r = std::max(scene.radius, 0.5 * pixel * q.depth);
+    if (q.depth <= r) continue;  // at or behind the eye
+    double cut_distance = 0;
+    if (scene.cut) {
+      cut_distance = dot(p - scene.cut->point, cut_normal);
+      if (cut_distance > r) continue;  // wholly in the removed half
+    }
+    candidates.push_back({q.depth, q.px, q.py, r, r / (q.depth * pixel), i,
+                          scene.cut && cut_distance > -r});
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.depth < b.depth; });
+  SphereBatch batch;
+  batch.instances.reserve(candidates.size());
+  std::optional<OcclusionGrid> grid;
+  if (cull) grid.emplace(scene.viewport);
+  const bool one_colour = scene.colours.size() == 1;
+  for (const Candidate& c : candidates) {
+    if (grid) {
+      // The outline of a sphere holds the disc of radius r / (depth pixel) about its projected
+      // centre (the projection of its circle at the centre's depth); pixels whose centre is
+      // 0.75 px inside it have full coverage (the shader's ramp reaches 0.5 px in). Off the axis
+      // the outline is an ellipse up to 1 / cos^2(angle) wider, which 25 % plus the ramp bounds
+      // for fields of view up to 50 degrees.
+      if (grid->hidden(c.px, c.py, 1.25 * c.radius_px + 2.0, c.depth - c.radius)) {
+        ++batch.hidden;
+        continue;
+      }
+      if (!c.cut_through) grid->cover(c.px, c.py, c.radius_px - 0.75, c.depth + c.radius);
+    }
+    batch.nearest = std::min(batch.nearest, c.depth);
+    batch.farthest = std::max(batch.farthest, c.depth);
+    const Rgb colour = one_colour ? scene.colours[0] : scene.colours[c.index];
+    batch.instances.push_back({static_cast<float>(scene.x[c.index]), static_cast<float>(scene.y[c.index]),
+                               static_cast<float>(scene.z[c.index]), {colour.r, colour.g, colour.b, 255}});
+  }
+  return batch;
+}
+
 /// One framebuffer object with a colour and a depth renderbuffer.
 struct Target {
   GLuint fbo = 0, colour = 0, depth = 0;
@@ -272,6 +379,7 @@ struct OsmesaRenderer::Impl {
   float max_point = 1.0f;
   std::string renderer_name;
   std::vector<std::uint8_t> rgba;  // read-back buffer, kept between frames
+  size_t hidden = 0;               // spheres culled in the last sphere frame
 
   void make_current() {
     if (!OSMesaMakeCurrent(context, dummy.data(), GL_UNSIGNED_BYTE, 4, 4))
@@ -493,24 +601,10 @@ Image OsmesaRenderer::draw(const SphereScene& scene) {
   const Target& target = g.sphere_target(scene.width, scene.height);
   const PixelRect& vp = scene.viewport;
 
-  // Instances, and the depth range they span (for tight clip planes).
-  std::vector<SphereInstance> instances;
-  instances.reserve(scene.x.size());
-  const bool one_colour = scene.colours.size() == 1;
-  const Vec3 eye = scene.camera.eye(), forward = scene.camera.forward();
-  double nearest = std::numeric_limits<double>::infinity(), farthest = 0;
-  for (size_t i = 0; i < scene.x.size(); ++i) {
-    const Vec3 p{scene.x[i], scene.y[i], scene.z[i]};
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    const double depth = dot(p - eye, forward);
-    if (depth <= scene.radius) continue;  // at or behind the eye
-    if (scene.cut && dot(p - scene.cut->point, normalised(scene.cut->normal)) > scene.radius) continue;
-    nearest = std::min(nearest, depth);
-    farthest = std::max(farthest, depth);
-    const Rgb c = one_colour ? scene.colours[0] : scene.colours[i];
-    instances.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z),
-                         {c.r, c.g, c.b, 255}});
-  }
+  const SphereBatch batch = sphere_batch(scene, g.options.occlusion_culling);
+  g.hidden = batch.hidden;
+  const std::vector<SphereInstance>& instances = batch.instances;
+  const double nearest = batch.nearest, farthest = batch.farthest;
   const double near_clip = std::isfinite(nearest) ? std::max(nearest - 2 * scene.radius, 1e-3 * farthest) : 0.1;
   const double far_clip = std::isfinite(nearest) ? farthest + 2 * scene.radius : 1.0;
 
@@ -574,6 +668,7 @@ Image OsmesaRenderer::draw(const SphereScene& scene) {
 int OsmesaRenderer::max_size() const { return impl_->max_size; }
 int OsmesaRenderer::samples() const { return impl_->samples; }
 float OsmesaRenderer::max_point_size() const { return impl_->max_point; }
+size_t OsmesaRenderer::hidden_spheres() const { return impl_->hidden; }
 
 std::string OsmesaRenderer::description() const {
   return "OSMesa " + impl_->renderer_name + ", discs single-sample, spheres " +

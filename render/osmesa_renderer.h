@@ -7,7 +7,9 @@
 // - Spheres: ray-cast impostors on instanced quads (per-pixel ray-sphere intersection, the
 //   surface's own depth written to a depth buffer, a head light), into a multisampled
 //   framebuffer where the driver offers one (GL_MAX_SAMPLES > 1; the edge coverage goes to the
-//   samples by alpha-to-coverage) and with hard edges otherwise.
+//   samples by alpha-to-coverage) and with hard edges otherwise. Spheres that nearer ones hide
+//   completely are left out on the CPU first (front to back against a per-pixel depth of what
+//   is already covered), so a dense drop costs about its surface, not its volume.
 // Shader programs are compiled the first time they are needed.
 #pragma once
 
@@ -21,6 +23,9 @@ namespace sphdrop::render {
 struct OsmesaOptions {
   int max_samples = 4;  // upper bound on MSAA samples for spheres; 1 selects hard edges
   enum class Primitive { Automatic, Quads } primitive = Primitive::Automatic;
+  /// Leave out spheres that nearer ones hide completely (a conservative test on the CPU, the
+  /// picture unchanged): most of a dense 3-D drop is interior.
+  bool occlusion_culling = true;
 };
 
 class OsmesaRenderer final : public Renderer {
@@ -40,6 +45,8 @@ class OsmesaRenderer final : public Renderer {
   int samples() const;
   /// The driver's largest point sprite, in pixels.
   float max_point_size() const;
+  /// Spheres of the last sphere frame that occlusion culling left out.
+  size_t hidden_spheres() const;
 
  private:
   struct Impl;

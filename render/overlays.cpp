@@ -154,8 +154,8 @@ void draw_interface(Canvas& canvas, const FrameSpec& spec, const FrameData& fram
     canvas.rings(rings, std::max(1.5, fs / 10.0), kInterfaceColour, m.rect);
   }
   notes.text(PlotNotes::BottomLeft,
-             "interface: \u03C1 < " + fixed(kInterfaceFraction, 2) + " \u03C1_bulk = " +
-                 short_value(kInterfaceFraction * bulk),
+             "interface: \u03C1 < " + short_value(kInterfaceFraction * bulk) + " (" +
+                 fixed(kInterfaceFraction, 2) + " \u03C1_bulk)",
              kInterfaceColour);
 }
 

@@ -117,12 +117,10 @@ std::vector<std::uint8_t> encode_png(const Image& image, const PngText& text,
     chunk.text_length = value.size();
     chunks.push_back(chunk);
   }
-  const bool grey = image.grey();
-  std::vector<std::uint8_t> grey_levels;
+  ByteBuffer grey_levels;
+  const bool grey = image.grey_levels(grey_levels);
   std::vector<png_bytep> rows(static_cast<size_t>(image.height()));
   if (grey) {
-    grey_levels.resize(static_cast<size_t>(image.width()) * image.height());
-    for (size_t i = 0; i < grey_levels.size(); ++i) grey_levels[i] = image.bytes()[3 * i];
     for (size_t y = 0; y < rows.size(); ++y) rows[y] = grey_levels.data() + y * image.width();
   } else {
     auto* base = const_cast<std::uint8_t*>(image.bytes().data());
@@ -173,7 +171,7 @@ PngFile decode_png(const std::vector<std::uint8_t>& bytes, const std::string& wh
   PngFile file;
   bool ok = read_header(png, info, &d);
   if (ok) {
-    file.image = Image(static_cast<int>(d.width), static_cast<int>(d.height));
+    file.image = Image(static_cast<int>(d.width), static_cast<int>(d.height), Image::Uninitialised{});
     std::vector<png_bytep> rows(d.height);
     for (size_t y = 0; y < rows.size(); ++y) rows[y] = file.image.bytes().data() + y * d.width * 3;
     ok = read_body(png, info, rows.data());

@@ -356,3 +356,55 @@ TEST_CASE("intersecting spheres meet along their true surfaces, not their centre
   CHECK(bluish(at(9.6)));  // inside A's outline, behind B's surface
   CHECK(bluish(at(9.9)));
 }
+
+TEST_CASE("occlusion culling leaves the picture of a dense ball unchanged", "[sphere]") {
+  // A ball of 20^3 lattice spheres that touch: most are hidden behind the surface.
+  SphereScene s;
+  s.width = s.height = 300;
+  s.viewport = {0, 0, 300, 300};
+  s.camera.distance = 60;
+  s.radius = 0.5;
+  std::mt19937 random(5);
+  std::uniform_int_distribution<int> shade(60, 250);
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j)
+      for (int k = 0; k < 20; ++k) {
+        const double x = i - 9.5, y = j - 9.5, z = k - 9.5;
+        if (x * x + y * y + z * z > 100) continue;
+        s.x.push_back(x), s.y.push_back(y), s.z.push_back(z);
+        s.colours.push_back({static_cast<std::uint8_t>(shade(random)), 100, 100});
+      }
+  const bool cut = GENERATE(false, true);
+  if (cut) s.cut = SphereScene::Cut{{0.3, 0, 0}, {0.6, 0.2, 0.8}, 0.5};
+  for (int samples : {4, 1}) {
+    INFO("samples " << samples << ", cut " << cut);
+    OsmesaRenderer culled({samples, OsmesaOptions::Primitive::Automatic, true});
+    OsmesaRenderer full({samples, OsmesaOptions::Primitive::Automatic, false});
+    const Image a = culled.draw(s), b = full.draw(s);
+    CHECK(sphdrop::test::difference(a, b).pixels == 0);
+    CHECK(culled.hidden_spheres() > s.x.size() / (cut ? 10 : 2));  // most of the interior
+    CHECK(full.hidden_spheres() == 0);
+    CHECK(ink(a, {0, 0, 300, 300}, kWhite).count > 10000);
+  }
+}
+
+TEST_CASE("a sphere just behind a dense layer is not culled where it pokes through", "[sphere]") {
+  // Blue spheres overlapping in a layer at z = 0 (their cores cover every pixel), and a red one
+  // 0.03 r behind the layer's centres: its front pokes through between them.
+  SphereScene s;
+  s.width = s.height = 400;
+  s.viewport = {0, 0, 400, 400};
+  s.camera.azimuth_deg = 0, s.camera.elevation_deg = 0, s.camera.distance = 40;
+  s.radius = 1.0;
+  for (double x = -4; x <= 4.01; x += 0.6)
+    for (double y = -4; y <= 4.01; y += 0.6) s.x.push_back(x), s.y.push_back(y), s.z.push_back(0), s.colours.push_back({20, 20, 220});
+  s.x.push_back(0.5), s.y.push_back(0.5), s.z.push_back(-0.03), s.colours.push_back({220, 20, 20});  // between four
+  OsmesaRenderer culled({4, OsmesaOptions::Primitive::Automatic, true});
+  OsmesaRenderer full({4, OsmesaOptions::Primitive::Automatic, false});
+  const Image a = culled.draw(s), b = full.draw(s);
+  int red = 0;
+  for (int y = 0; y < 400; ++y)
+    for (int x = 0; x < 400; ++x) red += reddish(a.at(x, y));
+  CHECK(red > 10);
+  CHECK(sphdrop::test::difference(a, b).pixels == 0);
+}

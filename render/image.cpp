@@ -92,10 +92,19 @@ bool Image::grey() const {
 bool Image::grey_levels(ByteBuffer& levels) const {
   const size_t n = bytes_.size() / 3;
   levels.resize(n);
-  const std::uint8_t* p = bytes_.data();
-  for (size_t i = 0; i < n; ++i, p += 3) {
-    if ((p[0] ^ p[1]) | (p[0] ^ p[2])) return false;
-    levels[i] = p[0];
+  const std::uint8_t* __restrict in = bytes_.data();
+  std::uint8_t* __restrict out = levels.data();
+  // Branch-free blocks (the compiler vectorises them), checked block by block.
+  constexpr size_t kBlock = 4096;
+  for (size_t start = 0; start < n; start += kBlock) {
+    const size_t end = std::min(n, start + kBlock);
+    std::uint8_t differ = 0;
+    for (size_t i = start; i < end; ++i) {
+      const std::uint8_t r = in[3 * i], g = in[3 * i + 1], b = in[3 * i + 2];
+      differ |= static_cast<std::uint8_t>((r ^ g) | (r ^ b));
+      out[i] = r;
+    }
+    if (differ) return false;
   }
   return true;
 }

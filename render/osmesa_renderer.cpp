@@ -511,13 +511,13 @@ struct OsmesaRenderer::Impl {
       glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(count));
   }
 
-  void begin(const Target& target, int width, int height, Rgb bg, const PixelRect& clip) {
+  void begin(const Target& target, int width, int height, Rgb bg, const PixelRect& clip, bool depth) {
     glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
     glViewport(0, 0, width, height);
     glDisable(GL_SCISSOR_TEST);
     glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
     glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glClear(depth ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT);
     glEnable(GL_SCISSOR_TEST);
     glScissor(clip.x, height - clip.bottom(), clip.w, clip.h);
   }
@@ -574,7 +574,7 @@ Image OsmesaRenderer::draw(const DiscScene& scene) {
   const double half = radius_px + 1.0;  // sprite half-size: the disc plus its anti-aliasing ramp
   const Batch batch = g.batch(scene, half);
 
-  g.begin(g.single, scene.width, scene.height, scene.background, scene.mapping.rect);
+  g.begin(g.single, scene.width, scene.height, scene.background, scene.mapping.rect, false);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
   glEnable(GL_BLEND);
@@ -608,7 +608,7 @@ Image OsmesaRenderer::draw(const SphereScene& scene) {
   const double near_clip = std::isfinite(nearest) ? std::max(nearest - 2 * scene.radius, 1e-3 * farthest) : 0.1;
   const double far_clip = std::isfinite(nearest) ? farthest + 2 * scene.radius : 1.0;
 
-  g.begin(target, scene.width, scene.height, scene.background, vp);
+  g.begin(target, scene.width, scene.height, scene.background, vp, true);
   glViewport(vp.x, scene.height - vp.bottom(), vp.w, vp.h);
   glDisable(GL_BLEND);
   glEnable(GL_DEPTH_TEST);

@@ -183,7 +183,7 @@ std::vector<Param> build_table() {
       number("output.frame.particle_radius", 0.0, 0.0, 1e3,
              "Disc radius in data units; 0 = 0.4 * spacing."),
       choice("output.frame.view3d", "auto", {"auto", "slice", "lit", "half_cut"},
-             "3-D runs: `slice` draws the particles with |z - z0| < `slice.half_width` as discs; "
+             "3-D runs: `slice` draws the particles within `slice.half_width` of the plane z = z0 as discs; "
              "`lit` lit, depth-tested spheres seen from `camera`; `half_cut` the same with the "
              "front half removed; `auto` = slice frames, slice and lit panels in sheets."),
       number("output.frame.camera.azimuth", 35.0, -360.0, 360.0,
@@ -195,7 +195,7 @@ std::vector<Param> build_table() {
       number("output.frame.slice.offset", 0.0, -1e6, 1e6,
              "Slice: z0 minus the centre of mass's z (0 = through the centre of mass)."),
       number("output.frame.slice.half_width", 0.0, 0.0, 1e6,
-             "Slice: half thickness of the slab |z - z0|; 0 = the lattice spacing."),
+             "Slice: half thickness of the slab about z0; 0 = the lattice spacing."),
       choice("output.frame.overlay.smoothing_length", "off", {"off", "sample", "all"},
              "Overlay: circles of radius h_a on about 25 particles (`sample`) or all."),
       boolean("output.frame.overlay.velocity", false, "Overlay: velocity arrows with a key."),

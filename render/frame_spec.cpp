@@ -1,9 +1,9 @@
 #include "render/frame_spec.h"
 
+#include "core/io/fields.h"
 #include "render/colormap.h"
 
 #include <cmath>
-#include <map>
 #include <stdexcept>
 
 namespace sphdrop::render {
@@ -96,13 +96,7 @@ FrameSpec frame_spec(const FrameOptions& o, const ViewBox& view, const std::arra
 }
 
 std::string field_label(const std::string& field) {
-  static const std::map<std::string, std::string> names{
-      {"density", "density \u03C1"},         {"temperature", "temperature T"},
-      {"smoothing_length", "smoothing length h"}, {"speed", "speed |v|"},
-      {"pressure", "pressure p"},             {"cohesive_density", "cohesive density"},
-      {"pilot_density", "pilot density"},     {"mass", "mass m"}};
-  const auto it = names.find(field);
-  if (it != names.end()) return it->second;
+  if (const io::ParticleField* f = io::find_field(field)) return f->label;
   std::string label = field;
   for (char& c : label)
     if (c == '_') c = ' ';

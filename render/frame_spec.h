@@ -62,7 +62,8 @@ void validate(const FrameSpec& spec);
 View3d parse_view3d(const std::string& name, View3d fallback = View3d::Slice);
 const char* to_string(View3d view);
 
-/// Human name of a field for the colour bar, e.g. "density ρ".
+/// Human name of a field for the colour bar, from the field registry (core/io/fields.h), e.g.
+/// "density ρ"; unknown names with their underscores as spaces.
 std::string field_label(const std::string& field);
 
 }  // namespace sphdrop::render

@@ -80,8 +80,10 @@ void draw_arrows(Canvas& canvas, const std::vector<std::array<double, 4>>& arrow
 
 void draw_velocity(Canvas& canvas, const FrameData& frame, const PlotMapping& m, PlotNotes& notes) {
   const int fs = notes.font_px();
-  if (frame.vx.size() != frame.size() || frame.vy.size() != frame.size())
+  const auto it = frame.vectors.find("velocity");
+  if (it == frame.vectors.end() || it->second.size() != 3 * frame.size())
     throw std::invalid_argument("output.frame.overlay.velocity: the frame has no velocities");
+  const std::vector<double>& v = it->second;
   const double speed = key_speed(frame);
   const double width = std::max(1.0, fs / 14.0);
   if (!(speed > 0)) {
@@ -96,7 +98,7 @@ void draw_velocity(Canvas& canvas, const FrameData& frame, const PlotMapping& m,
   std::vector<std::array<double, 4>> arrows;
   bool capped = false;
   for (size_t i = 0; i < frame.size(); i += stride) {
-    double dx = frame.vx[i] * per_speed, dy = -frame.vy[i] * per_speed;
+    double dx = v[3 * i] * per_speed, dy = -v[3 * i + 1] * per_speed;
     const double length = std::hypot(dx, dy);
     if (length > cap) dx *= cap / length, dy *= cap / length, capped = true;
     arrows.push_back({m.px(frame.x[i]), m.py(frame.y[i]), dx, dy});
@@ -229,8 +231,11 @@ std::vector<size_t> spread_sample(const FrameData& frame, int count) {
 
 double key_speed(const FrameData& frame) {
   std::vector<double> speeds;
-  for (size_t i = 0; i < frame.size() && i < frame.vx.size() && i < frame.vy.size(); ++i) {
-    const double s = std::hypot(frame.vx[i], frame.vy[i]);
+  const auto it = frame.vectors.find("velocity");
+  if (it == frame.vectors.end() || it->second.size() != 3 * frame.size()) return 0;
+  const std::vector<double>& v = it->second;
+  for (size_t i = 0; i < frame.size(); ++i) {
+    const double s = std::hypot(v[3 * i], v[3 * i + 1]);
     if (std::isfinite(s)) speeds.push_back(s);
   }
   if (speeds.empty()) return 0;

@@ -49,7 +49,8 @@ std::vector<unsigned char> interface_mask(const FrameData& frame, double fractio
 /// over the particles' bounding box, without repeats.
 std::vector<size_t> spread_sample(const FrameData& frame, int count = 25);
 
-/// A round speed near the 95th percentile of |v| in the plane (0 when all are at rest).
+/// A round speed near the 95th percentile of |v| in the plane (0 when all are at rest or the
+/// frame has no "velocity").
 double key_speed(const FrameData& frame);
 
 /// Notes in the corners of a plot, each on a white box, stacked away from its corner past the

@@ -30,18 +30,17 @@ FrameData subset(const FrameData& frame, const std::vector<size_t>& keep) {
   out.time = frame.time;
   out.dimension = frame.dimension;
   const size_t n = frame.size();
-  auto pick = [&](const std::vector<double>& from, std::vector<double>& to) {
-    if (from.size() != n) return;
-    to.reserve(keep.size());
-    for (size_t i : keep) to.push_back(from[i]);
+  // `per` values per particle
+  auto pick = [&](const std::vector<double>& from, std::vector<double>& to, size_t per) {
+    if (from.size() != per * n) return;
+    to.reserve(per * keep.size());
+    for (size_t i : keep) to.insert(to.end(), from.begin() + per * i, from.begin() + per * (i + 1));
   };
-  pick(frame.x, out.x);
-  pick(frame.y, out.y);
-  pick(frame.z, out.z);
-  pick(frame.vx, out.vx);
-  pick(frame.vy, out.vy);
-  pick(frame.vz, out.vz);
-  for (const auto& [name, values] : frame.fields) pick(values, out.fields[name]);
+  pick(frame.x, out.x, 1);
+  pick(frame.y, out.y, 1);
+  pick(frame.z, out.z, 1);
+  for (const auto& [name, values] : frame.fields) pick(values, out.fields[name], 1);
+  for (const auto& [name, values] : frame.vectors) pick(values, out.vectors[name], 3);
   return out;
 }
 

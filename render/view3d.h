@@ -13,8 +13,8 @@ namespace sphdrop::render {
 /// z = 0 for a 2-D frame. Throws std::invalid_argument for a frame without particles.
 Vec3 centre_of_mass(const FrameData& frame);
 
-/// The particles `keep` selects (in order), with all their data: positions, velocities and
-/// every field of the same length.
+/// The particles `keep` selects (in order), with all their data: positions and every scalar
+/// and vector field of the frame's length.
 FrameData subset(const FrameData& frame, const std::vector<size_t>& keep);
 
 /// Indices of the particles with |z - z0| < half_width. Throws std::invalid_argument naming

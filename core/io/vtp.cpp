@@ -142,8 +142,10 @@ FrameData to_frame(const Snapshot& s) {
     f.y[i] = s.points[3 * i + 1];
     if (s.dimension == 3) f.z[i] = s.points[3 * i + 2];
   }
-  for (const auto& a : s.arrays)
+  for (const auto& a : s.arrays) {
     if (a.components == 1) f.fields[a.name] = a.values;
+    if (a.components == 3) f.vectors[a.name] = a.values;
+  }
   // fields that snapshots do not store: the lengths of vector fields (speed = |velocity|)
   for (const ParticleField& field : particle_fields()) {
     if (field.in_snapshots || field.length_of.empty()) continue;
@@ -157,17 +159,6 @@ FrameData to_frame(const Snapshot& s) {
         length[i] = std::sqrt(sum);
       }
       f.fields[field.name] = std::move(length);
-    }
-  }
-  for (const auto& a : s.arrays) {
-    if (a.name != "velocity" || a.components != 3) continue;
-    f.vx.resize(n);
-    f.vy.resize(n);
-    if (s.dimension == 3) f.vz.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      f.vx[i] = a.values[3 * i];
-      f.vy[i] = a.values[3 * i + 1];
-      if (s.dimension == 3) f.vz[i] = a.values[3 * i + 2];
     }
   }
   return f;

@@ -69,18 +69,16 @@ FrameData make_frame(const Simulation<D>& sim) {
   f.dimension = D;
   f.x.resize(n);
   f.y.resize(n);
-  f.vx.resize(n);
-  f.vy.resize(n);
-  if (D == 3) f.z.resize(n), f.vz.resize(n);
+  if (D == 3) f.z.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     f.x[i] = p.x[i][0];
     f.y[i] = p.x[i][1];
-    f.vx[i] = p.v[i][0];
-    f.vy[i] = p.v[i][1];
-    if constexpr (D == 3) f.z[i] = p.x[i][2], f.vz[i] = p.v[i][2];
+    if constexpr (D == 3) f.z[i] = p.x[i][2];
   }
-  for (const io::ParticleField& field : io::particle_fields())
+  for (const io::ParticleField& field : io::particle_fields()) {
     if (field.colour) f.fields[field.name] = io::field_values(field, p);
+    if (field.components == 3) f.vectors[field.name] = io::field_values(field, p);
+  }
   return f;
 }
 

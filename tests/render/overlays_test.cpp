@@ -133,7 +133,7 @@ TEST_CASE("the interface layer is the particles below 0.95 of the bulk density",
 TEST_CASE("velocity arrows point along v, scaled to a round key", "[overlay]") {
   FrameData f;
   f.x = {-5, 5}, f.y = {0, 0};
-  f.vx = {0.03, 0.0}, f.vy = {0.0, 0.03};  // right, up
+  f.vectors["velocity"] = {0.03, 0.0, 0.0, 0.0, 0.03, 0.0};  // right, up
   CHECK(key_speed(f) == Approx(0.02));
   FrameSpec spec = overlay_spec({-10, 10, -10, 10});
   spec.overlays.velocity = true;
@@ -156,7 +156,7 @@ TEST_CASE("velocity arrows point along v, scaled to a round key", "[overlay]") {
   CHECK(red(m.px(5), m.py(0) - 0.5 * length));         // up the screen for +y
   const auto& texts = canvas.texts();
   CHECK(std::find(texts.begin(), texts.end(), "|v| = 0.02") != texts.end());
-  f.vx.clear();
+  f.vectors.clear();
   CHECK_THROWS_WITH(paint_frame(renderer, font, spec, f), Catch::Contains("no velocities"));
 }
 

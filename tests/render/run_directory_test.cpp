@@ -56,13 +56,13 @@ TEST_CASE("a 3-D snapshot gives z positions and velocity components", "[run]") {
   CHECK(f.dimension == 3);
   REQUIRE(f.size() == expected.size());
   REQUIRE(f.z.size() == f.size());
-  REQUIRE(f.vz.size() == f.size());
+  const auto& v = f.vectors.at("velocity");
+  REQUIRE(v.size() == 3 * f.size());
   for (size_t i = 0; i < f.size(); i += 17) {
     CHECK(f.z[i] == Approx(expected.z[i]));
-    CHECK(f.vx[i] == Approx(expected.vx[i]));
-    CHECK(f.vz[i] == Approx(expected.vz[i]));
+    for (int c = 0; c < 3; ++c) CHECK(v[3 * i + c] == Approx(expected.vectors.at("velocity")[3 * i + c]));
   }
   const FrameData flat = render::RunDirectory::open(dir.parent_path() / "run_dir").load(0);
   CHECK(flat.z.empty());
-  CHECK(flat.vx.size() == flat.size());
+  CHECK(flat.vectors.at("velocity").size() == 3 * flat.size());
 }

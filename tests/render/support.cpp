@@ -56,7 +56,7 @@ FrameData synthetic_ball(int side, double stretch, double time, long step) {
         f.x.push_back(x * stretch);
         f.y.push_back(y / std::sqrt(stretch));
         f.z.push_back(z / std::sqrt(stretch));
-        f.vx.push_back(0.01 * z), f.vy.push_back(0.0), f.vz.push_back(-0.01 * x);
+        f.vectors["velocity"].insert(f.vectors["velocity"].end(), {0.01 * z, 0.0, -0.01 * x});
         f.fields["density"].push_back(r < radius - spacing ? 1.8 : 1.3);
         f.fields["smoothing_length"].push_back(2.55);
         f.fields["mass"].push_back(1.0);
@@ -94,10 +94,9 @@ void write_synthetic_run(const std::filesystem::path& dir, const config::json& c
     for (const char* name : {"density", "smoothing_length"})
       s.arrays.push_back({name, 1, f.fields.at(name), false});
     if (!ball) s.arrays.push_back({"temperature", 1, f.fields.at("temperature"), false});
-    std::vector<double> velocity;
-    for (size_t i = 0; i < f.size(); ++i)
-      velocity.insert(velocity.end(), ball ? std::initializer_list<double>{f.vx[i], f.vy[i], f.vz[i]}
-                                           : std::initializer_list<double>{f.fields.at("speed")[i], 0.0, 0.0});
+    std::vector<double> velocity = ball ? f.vectors.at("velocity") : std::vector<double>{};
+    if (!ball)
+      for (double v : f.fields.at("speed")) velocity.insert(velocity.end(), {v, 0.0, 0.0});
     s.arrays.push_back({"velocity", 3, velocity, false});
     char name[64];
     std::snprintf(name, sizeof name, "particles/particles_%05d.vtp", k);

@@ -28,7 +28,7 @@ FrameData scattered(int n, unsigned seed) {
     f.x.push_back(1 + xy(random));
     f.y.push_back(-2 + xy(random));
     f.z.push_back(3 + z(random));
-    f.vx.push_back(i), f.vy.push_back(-i), f.vz.push_back(2 * i);
+    f.vectors["velocity"].insert(f.vectors["velocity"].end(), {1.0 * i, -1.0 * i, 2.0 * i});
     f.fields["density"].push_back(1.0 + i);
     f.fields["mass"].push_back(m(random));
   }
@@ -63,7 +63,7 @@ TEST_CASE("a slab holds exactly the particles with |z - z0| < half width", "[vie
   REQUIRE(s.size() == keep.size());
   for (size_t k = 0; k < keep.size(); ++k) {
     CHECK(s.z[k] == f.z[keep[k]]);
-    CHECK(s.vz[k] == f.vz[keep[k]]);
+    CHECK(s.vectors.at("velocity")[3 * k + 2] == f.vectors.at("velocity")[3 * keep[k] + 2]);
     CHECK(s.fields.at("density")[k] == f.fields.at("density")[keep[k]]);
   }
   FrameData flat = f;

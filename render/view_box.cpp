@@ -23,7 +23,21 @@ ViewBox view_around(const FrameData& frame, double disc_radius, double margin) {
   }
   if (!(x0 <= x1)) throw std::invalid_argument("cannot fit a view: the frame has no finite particle");
   const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
-  double half = 0.5 * std::max(x1 - x0, y1 - y0) * (1.0 + margin) + std::max(disc_radius, 0.0);
+  double half = 0.5 * std::max(x1 - x0, y1 - y0) * (1.0 + margin);
+  // A 3-D drop may turn or round off (a cube relaxing to a ball): its slices stay inside the
+  // ball about the box's centre that holds every particle.
+  if (frame.z.size() == frame.x.size() && !frame.z.empty()) {
+    double z0 = std::numeric_limits<double>::infinity(), z1 = -z0;
+    for (double z : frame.z)
+      if (std::isfinite(z)) z0 = std::min(z0, z), z1 = std::max(z1, z);
+    const double cz = 0.5 * (z0 + z1);
+    for (size_t i = 0; i < frame.x.size() && i < frame.y.size(); ++i) {
+      const double r = std::sqrt((frame.x[i] - cx) * (frame.x[i] - cx) + (frame.y[i] - cy) * (frame.y[i] - cy) +
+                                 (frame.z[i] - cz) * (frame.z[i] - cz));
+      if (std::isfinite(r)) half = std::max(half, r);
+    }
+  }
+  half += std::max(disc_radius, 0.0);
   if (!(half > 0)) half = 1.0;
   return {cx - half, cx + half, cy - half, cy + half};
 }

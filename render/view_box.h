@@ -18,9 +18,10 @@ struct ViewBox {
 };
 
 /// A square box centred on the particles' bounding box, whose half side is the larger
-/// half-extent grown by `margin` (relative) plus the disc radius. Square, so a drop that
-/// oscillates between prolate and oblate stays inside. Throws std::invalid_argument when the
-/// frame has no finite position.
+/// half-extent grown by `margin` (relative) plus the disc radius; for a 3-D frame at least the
+/// radius of the ball about the box's centre that holds every particle (plus the disc radius).
+/// Square, so a drop that oscillates between prolate and oblate stays inside. Throws
+/// std::invalid_argument when the frame has no finite position.
 ViewBox view_around(const FrameData& frame, double disc_radius, double margin = 0.25);
 
 /// The smallest box holding both.

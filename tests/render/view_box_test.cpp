@@ -32,3 +32,18 @@ TEST_CASE("equal aspect: the rectangle keeps the view's proportions", "[view]") 
   CHECK(m.py(0.0) == Approx(270));
   CHECK(squared({0, 4, 0, 1}).height() == Approx(4));
 }
+
+TEST_CASE("a 3-D frame's view holds the ball around all its particles", "[view]") {
+  // A cube of side 8: its slices through any turn or as a relaxed ball fit in the ball of its
+  // corners, radius 4 sqrt(3).
+  sphdrop::FrameData cube;
+  cube.dimension = 3;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k) cube.x.push_back(8.0 * i - 4), cube.y.push_back(8.0 * j - 4), cube.z.push_back(8.0 * k - 4);
+  const auto box = sphdrop::render::view_around(cube, 0.5);
+  CHECK(box.xmax == Approx(4 * std::sqrt(3.0) + 0.5));
+  CHECK(box.ymin == Approx(-4 * std::sqrt(3.0) - 0.5));
+  cube.z.clear();  // as a 2-D frame: the extent plus 25 %
+  CHECK(sphdrop::render::view_around(cube, 0.5).xmax == Approx(5.5));
+}

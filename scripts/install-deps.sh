@@ -13,6 +13,7 @@ packages=(
   python3 python3-requests python3-pytest python3-owslib python3-prometheus-client nginx openssl
   # the sanitizer and fuzzing stages (.ci/sanitizers.sh)
   clang-14 libfuzzer-14-dev libclang-rt-14-dev libomp-14-dev
+  libexpat1-dev  # tests only: the SVG output is read back with an XML parser
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -23,6 +23,11 @@ struct FrameOptions {
   std::optional<std::array<double, 2>> limits;
   std::optional<std::array<double, 4>> view;
   double particle_radius{};  // resolved: 0 in the document = 0.4 * spacing
+  std::string view3d;
+  double camera_azimuth{}, camera_elevation{}, camera_distance{};  // degrees; 0 = fit
+  double slice_offset{}, slice_half_width{};  // 0 = spacing
+  std::string smoothing_circles;  // off, sample, all
+  bool velocity_arrows{}, inertia_ellipse{}, interface_layer{};
 };
 
 struct OutputOptions {

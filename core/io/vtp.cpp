@@ -125,12 +125,16 @@ FrameData to_frame(const Snapshot& s) {
   const size_t n = s.points.size() / 3;
   f.x.resize(n);
   f.y.resize(n);
+  if (s.dimension == 3) f.z.resize(n);
   for (size_t i = 0; i < n; ++i) {
     f.x[i] = s.points[3 * i];
     f.y[i] = s.points[3 * i + 1];
+    if (s.dimension == 3) f.z[i] = s.points[3 * i + 2];
   }
-  for (const auto& a : s.arrays)
+  for (const auto& a : s.arrays) {
     if (a.components == 1) f.fields[a.name] = a.values;
+    if (a.components == 3) f.vectors[a.name] = a.values;
+  }
   // fields that snapshots do not store: the lengths of vector fields (speed = |velocity|)
   for (const ParticleField& field : particle_fields()) {
     if (field.in_snapshots || field.length_of.empty()) continue;

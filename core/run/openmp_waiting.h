@@ -14,7 +14,8 @@ inline constexpr const char* kSpinCount = "1000";
 /// libgomp reads its wait policy once, when it is loaded, before main: so when neither variable
 /// is set, this sets GOMP_SPINCOUNT and re-executes the program (/proc/self/exe) with the same
 /// arguments. Returns normally when nothing needs doing or the re-execution fails (then the
-/// run goes on with libgomp's default). Call it first thing in main, before any thread starts.
+/// run goes on with libgomp's default), and under valgrind. The process keeps its id. Call it
+/// first thing in main, before any thread starts.
 void choose_openmp_waiting(char** argv);
 
 }  // namespace sphdrop

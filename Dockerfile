@@ -27,7 +27,7 @@ FROM debian:bookworm AS runtime
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libosmesa6 libpng16-16 libfreetype6 fonts-dejavu-core libcpp-httplib0.11 \
-      libsqlite3-0 libpq5 libgomp1 curl \
+      libsqlite3-0 libpq5 libgomp1 curl ffmpeg \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /data --shell /usr/sbin/nologin sphdrop \
  && mkdir -p /data && chown sphdrop:sphdrop /data

@@ -24,7 +24,8 @@ const char* kRunHelp =
     "or the README); keys left out take their defaults. Use `-` as CONFIG.json to start from\n"
     "the defaults alone.\n\n"
     "  --out DIR         output directory (created): run.json, energy.csv, particles.pvd,\n"
-    "                    particles/*.vtp, frames/*.png, energy.png, shape.png, checkpoint.bin\n"
+    "                    particles/*.vtp, frames/*.png, energy.png, shape.png, movie.mp4,\n"
+    "                    checkpoint.bin\n"
     "  --set k.p=value   override one key, e.g. --set time.steps=2000 --set kernel.adke.k=0.6\n"
     "                    (value parsed as JSON when it parses, else as a string)\n"
     "  --threads N       OpenMP threads (default: all cores)\n"
@@ -133,6 +134,7 @@ int cmd_run(int argc, char** argv) {
   switch (r.status) {
     case RunStatus::Completed:
       std::printf("sphdrop run: %s -> %s\n", r.message.c_str(), args.out.c_str());
+      for (const auto& note : r.notes) std::printf("sphdrop run: %s\n", note.c_str());
       return 0;
     case RunStatus::Stopped:
       std::printf("sphdrop run: %s\n", r.message.c_str());

@@ -19,6 +19,7 @@ const Command commands[] = {
     {"sheet", sphdrop::cli::cmd_sheet, "compose figure sheets from run directories"},
     {"plot", sphdrop::cli::cmd_plot, "draw energy.png and shape.png from a run's energy.csv"},
     {"render", sphdrop::cli::cmd_render, "re-render a run's frames from its snapshots"},
+    {"movie", sphdrop::cli::cmd_movie, "encode a run's frames (or re-rendered ones) into an MP4"},
     {"serve", sphdrop::cli::cmd_serve, "start the HTTP job service (OGC API - Processes)"},
     {"worker", sphdrop::cli::cmd_worker, "run jobs from a shared (PostgreSQL) job store, no HTTP"},
     {"schema", sphdrop::cli::cmd_schema, "print the run-configuration JSON Schema or reference"},

@@ -15,6 +15,7 @@ std::string media_type_for(const fs::path& file) {
   if (ext == ".vtp" || ext == ".pvd") return "application/xml";
   if (ext == ".json") return "application/json";
   if (ext == ".txt" || ext == ".log") return "text/plain";
+  if (ext == ".mp4") return "video/mp4";
   return "application/octet-stream";
 }
 
@@ -35,6 +36,7 @@ std::string kind_of(const std::string& name) {
   if (ext == ".pvd") return "snapshot-index";
   if (ext == ".vtp") return "snapshot";
   if (dir == "frames" && ext == ".png") return "frame";
+  if (ext == ".mp4") return "movie";
   if (ext == ".bin" && name.rfind("checkpoint", 0) == 0) return "checkpoint";
   return "other";
 }

@@ -13,13 +13,13 @@ namespace sphdrop::jobs {
 
 struct OutputEntry {
   std::string name;        // relative path with '/' separators: "particles/particles_00042.vtp"
-  std::string kind;        // energy | snapshot | snapshot-index | frame | checkpoint | run | other
+  std::string kind;        // energy | snapshot | snapshot-index | frame | movie | checkpoint | run | other
   std::string media_type;  // text/csv, image/png, application/xml, application/json, ...
   std::uintmax_t bytes = 0;
   std::optional<long> step;  // from the NNNNN of numbered files
 };
 
-/// Media type from the file extension (csv, png, vtp, pvd, json, bin, txt, log).
+/// Media type from the file extension (csv, png, vtp, pvd, json, bin, txt, log, mp4).
 std::string media_type_for(const std::filesystem::path& file);
 /// True when `id` has the shape of a job ID (16 lowercase hex digits).
 bool is_job_id(const std::string& id);

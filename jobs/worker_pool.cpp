@@ -356,6 +356,7 @@ void WorkerPool::run_job(const std::string& worker, const JobRecord& job,
       o.status = JobStatus::Successful;
       o.progress = 100;
       o.message = result.message.empty() ? "completed" : result.message;
+      for (const auto& note : result.notes) o.message += "; " + note;
       finish(o, summary.str());
       return;
     case RunStatus::Failed:

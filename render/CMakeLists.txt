@@ -33,6 +33,8 @@ add_library(sphdrop_render
   run_directory.cpp
   sheet.cpp
   rerender.cpp
+  child_process.cpp
+  movie.cpp
 )
 target_link_libraries(sphdrop_render PUBLIC sphdrop_core
   PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype)

@@ -2,6 +2,7 @@
 
 #include "render/font.h"
 #include "render/frame_writer.h"
+#include "render/movie.h"
 #include "render/run_plots.h"
 
 #include <algorithm>
@@ -20,7 +21,10 @@ namespace {
 class PngFrameSink final : public FrameSink {
  public:
   explicit PngFrameSink(const RunConfig& config)
-      : options_(config.output.frame), frame_every_(config.output.frame_every) {
+      : options_(config.output.frame),
+        frame_every_(config.output.frame_every),
+        movie_(config.output.movie),
+        movie_fps_(config.output.movie_fps) {
     FrameWriter check(options_, {});  // validates the options and the font before any run
   }
 
@@ -35,11 +39,21 @@ class PngFrameSink final : public FrameSink {
   void finish(const std::filesystem::path& out_dir) override {
     if (!font_) font_.emplace();
     write_run_plots(out_dir, *font_);
+    if (!movie_) return;
+    MovieOptions movie;
+    movie.fps = movie_fps_;
+    const MovieResult made = encode_movie(out_dir / "frames", out_dir / "movie.mp4", movie);
+    notes_.push_back(made.summary());
   }
+
+  std::vector<std::string> notes() const override { return notes_; }
 
  private:
   FrameOptions options_;
   long frame_every_;
+  bool movie_;
+  int movie_fps_;
+  std::vector<std::string> notes_;
   std::filesystem::path dir_;
   std::optional<FrameWriter> writer_;
   std::optional<Font> font_;

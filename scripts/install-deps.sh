@@ -9,6 +9,7 @@ packages=(
   libpq-dev
   # tests: a real PostgreSQL server for the shared job store (initdb + pg_ctl in a temp dir)
   postgresql-15 postgresql-client-15 python3-requests
+  ffmpeg
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -57,6 +57,8 @@ RunConfig RunConfig::from_json(const config::json& input) {
   c.output.checkpoint_every = o["checkpoint_every"];
   c.output.keep_checkpoints = o["keep_checkpoints"];
   c.output.frames = o["frames"];
+  c.output.movie = o["movie"];
+  c.output.movie_fps = o["movie_fps"];
   const auto& fr = o["frame"];
   auto& fo = c.output.frame;
   fo.width = fr["width"];

@@ -27,6 +27,8 @@ struct OutputOptions {
   long energy_every = 100, snapshot_every = 5000, frame_every = 1000, checkpoint_every = 10000;
   bool keep_checkpoints = false;
   bool frames = true;
+  bool movie = true;   // movie.mp4 from the frames (only with frames)
+  int movie_fps = 10;
   FrameOptions frame;
 };
 

@@ -173,6 +173,10 @@ std::vector<Param> build_table() {
       boolean("output.keep_checkpoints", false,
               "Keep numbered checkpoints (checkpoint_NNNNNNNN.bin) besides checkpoint.bin."),
       boolean("output.frames", true, "Write PNG frames, energy.png and shape.png."),
+      boolean("output.movie", true,
+              "With `frames`: encode the frames into movie.mp4 (H.264) at the end of the run, by "
+              "the `ffmpeg` program; without ffmpeg the run still succeeds and says why."),
+      integer("output.movie_fps", 10, 1, 120, "Frames per second of movie.mp4."),
       integer("output.frame.width", 800, 16, 8192, "Frame width in pixels."),
       integer("output.frame.height", 800, 16, 8192, "Frame height in pixels."),
       choice("output.frame.style", "paper", {"paper", "field"},

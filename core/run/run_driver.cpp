@@ -129,7 +129,7 @@ class Runner {
       write_snapshot();  // the state that failed, for inspection
       throw RunFailure(FailureKind::Numerical, e.what());
     }
-    if (result.status == RunStatus::Completed) finish_outputs();
+    if (result.status == RunStatus::Completed) result.notes = finish_outputs();
     result.steps_done = sim_->step_count();
     result.time = sim_->time();
     result.wall_seconds = seconds();
@@ -296,10 +296,12 @@ class Runner {
     }
   }
 
-  void finish_outputs() {
+  std::vector<std::string> finish_outputs() {
     write_snapshot();
     write_frame();
-    if (hooks_.frames && cfg_.output.frames) hooks_.frames->finish(out_);
+    if (!hooks_.frames || !cfg_.output.frames) return {};
+    hooks_.frames->finish(out_);
+    return hooks_.frames->notes();
   }
 
   void write_run_json(const std::string& status, const RunResult* result) {
@@ -333,6 +335,7 @@ class Runner {
     if (result) {
       j["summary"]["wall_seconds"] = result->wall_seconds;
       j["summary"]["message"] = result->message;
+      if (!result->notes.empty()) j["notes"] = result->notes;
     }
     write_text_atomic(out_ / "run.json", j.dump(2) + "\n");
   }

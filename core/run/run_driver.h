@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace sphdrop {
 
@@ -31,6 +32,9 @@ class FrameSink {
   virtual ~FrameSink() = default;
   virtual void frame(const FrameData& frame, const std::filesystem::path& out_dir) = 0;
   virtual void finish(const std::filesystem::path& out_dir) = 0;
+  /// What `finish` has to tell the user besides success ("no movie: ffmpeg not found"); the
+  /// driver puts these into run.json's "notes" and RunResult::notes.
+  virtual std::vector<std::string> notes() const { return {}; }
 };
 
 struct RunHooks {
@@ -51,6 +55,7 @@ struct RunResult {
   RunStatus status = RunStatus::Completed;
   FailureKind failure_kind = FailureKind::Internal;
   std::string message;  // failure reason, or the summary line when completed
+  std::vector<std::string> notes;  // remarks of the outputs (the frame sink's notes)
   long steps_done = 0;
   double time = 0.0;
   double wall_seconds = 0.0;

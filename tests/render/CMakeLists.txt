@@ -24,6 +24,8 @@ set(render_tests
   run_directory
   sheet
   rerender
+  child_process
+  movie
 )
 foreach(name IN LISTS render_tests)
   sphdrop_add_test(render_${name}_test SOURCES ${name}_test.cpp
@@ -79,6 +81,16 @@ if(TARGET sphdrop)
   sphdrop_cli_test(sheet_bad_times "sheet ${r}/run0 --layout fig2 --times 1,x --out ${r}/x.png"
     "^sphdrop sheet: --times: 'x' is not a time[^\n]*\nrc=2\n$")
   sphdrop_cli_test(sheet_no_out "sheet ${r}/run0" "--out FILE.png is required.*rc=2")
+  sphdrop_cli_test(movie_help "movie --help" "usage: sphdrop movie.*rc=0")
+  sphdrop_cli_test(movie_own "movie ${r}/run2 --fps 5" "run2/movie.mp4 \\(5 frames at 5 fps, [^\n]*\\)\nrc=0\n$")
+  sphdrop_cli_test(movie_field "movie ${r}/run2 --style field --color-by temperature --width 200 --height 200 2>/dev/null"
+    "run2/movie-field-temperature.mp4 \\(5 frames at 10 fps, [^\n]*\\)\nrc=0\n$")
+  sphdrop_cli_test(movie_bad_fps "movie ${r}/run2 --fps 0" "^sphdrop movie: --fps: '0' must be an integer 1..120[^\n]*\nrc=2\n$")
+  sphdrop_cli_test(movie_bad_key "movie ${r}/run2 --set time.steps=3" "/time/steps: --set: only output.frame.*rc=2")
+  add_test(NAME render_cli_movie_no_ffmpeg COMMAND /usr/bin/env PATH=/nonexistent /bin/sh -c
+    "\"$<TARGET_FILE:sphdrop>\" movie ${r}/run2 2>&1; echo rc=$?")
+  set_tests_properties(render_cli_movie_no_ffmpeg PROPERTIES FIXTURES_REQUIRED render_cli LABELS render
+    PASS_REGULAR_EXPRESSION "^sphdrop movie: no movie: the program 'ffmpeg' was not found on PATH[^\n]*\nrc=1\n$")
   sphdrop_cli_test(plot_run "plot ${r}/run3" "run3/energy.png\n[^\n]*run3/shape.png\nrc=0")
   sphdrop_cli_test(plot_no_csv "plot ${r}/nothing" "^sphdrop plot: [^\n]*energy.csv: cannot open[^\n]*\nrc=1\n$")
 endif()

@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+
 using namespace sphdrop;
 
 namespace {
@@ -44,6 +46,40 @@ TEST_CASE("the sink writes frames and, at the end, energy.png and shape.png", "[
   CHECK(energy.image.width() == 1000);
   CHECK(shape.image.width() == 1000);
   CHECK(energy.text.at("Title") == "energy");
+}
+
+TEST_CASE("the sink encodes movie.mp4 at the end, and says why when it cannot", "[sink][movie]") {
+  const auto out = test::scratch_dir("sink_movie");
+  test::write_synthetic_run(out, config::json::object(), 1, 0.0);
+  const RunConfig config = config_with({"output.frame_every=100", "output.frame.width=101",
+                                        "output.frame.height=101", "output.movie_fps=4"});
+  {
+    auto sink = render::make_frame_sink(config);
+    for (long step = 0; step <= 500; step += 100)
+      sink->frame(test::synthetic_drop(12, 1.0 + step / 1000.0, step * 0.005, step), out);
+    sink->finish(out);
+    REQUIRE(sink->notes().size() == 1);
+    CHECK(sink->notes()[0].rfind("movie.mp4: 6 frames at 4 fps, ", 0) == 0);
+    CHECK(std::filesystem::file_size(out / "movie.mp4") > 0);
+  }
+  std::filesystem::remove(out / "movie.mp4");
+  {  // no ffmpeg on PATH: finish still succeeds, the note says why
+    const std::string path = std::getenv("PATH");
+    setenv("PATH", "/nonexistent", 1);
+    auto sink = render::make_frame_sink(config);
+    sink->finish(out);
+    setenv("PATH", path.c_str(), 1);
+    CHECK(sink->notes() == std::vector<std::string>{
+        "no movie: the program 'ffmpeg' was not found on PATH (Debian package ffmpeg)"});
+    CHECK_FALSE(std::filesystem::exists(out / "movie.mp4"));
+    CHECK(std::filesystem::exists(out / "energy.png"));
+  }
+  {  // output.movie = false: no movie, nothing to say
+    auto sink = render::make_frame_sink(config_with({"output.movie=false"}));
+    sink->finish(out);
+    CHECK(sink->notes().empty());
+    CHECK_FALSE(std::filesystem::exists(out / "movie.mp4"));
+  }
 }
 
 TEST_CASE("no sink when frames are off; bad options fail at creation", "[sink]") {

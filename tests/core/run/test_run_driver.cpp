@@ -71,6 +71,28 @@ TEST_CASE("a run writes run.json, energy.csv, snapshots and a checkpoint", "[run
   CHECK(run["summary"]["step"] == 100);
 }
 
+TEST_CASE("the frame sink's notes reach the result and run.json", "[run]") {
+  struct NotingSink : FrameSink {
+    int frames = 0;
+    bool finished = false;
+    void frame(const FrameData&, const fs::path&) override { ++frames; }
+    void finish(const fs::path&) override { finished = true; }
+    std::vector<std::string> notes() const override {
+      return finished ? std::vector<std::string>{"no movie: testing"} : std::vector<std::string>{};
+    }
+  } sink;
+  RunHooks hooks;
+  hooks.frames = &sink;
+  const fs::path dir = fresh_dir("notes");
+  const RunResult r = run_simulation(RunConfig::from_json(small_config(20)), dir, hooks);
+  REQUIRE(r.status == RunStatus::Completed);
+  CHECK(sink.finished);
+  CHECK(sink.frames == 2);  // first and last (frame_every 0)
+  CHECK(r.notes == std::vector<std::string>{"no movie: testing"});
+  const auto run = config::read_json_file((dir / "run.json").string());
+  CHECK(run["notes"] == config::json::array({"no movie: testing"}));
+}
+
 TEST_CASE("a blow-up ends the run as failed/numerical, not a crash", "[run]") {
   auto cfg = small_config(200);
   cfg["time"]["dt"] = 2.0;

@@ -41,6 +41,7 @@ target_compile_definitions(sphdrop_options INTERFACE SPHDROP_VERSION="${PROJECT_
 
 add_subdirectory(core)
 add_subdirectory(render)
+add_subdirectory(sweep)
 add_subdirectory(jobs)
 add_subdirectory(server)
 add_subdirectory(app)

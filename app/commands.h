@@ -10,6 +10,7 @@ int cmd_sheet(int argc, char** argv);    // cmd_render.cpp
 int cmd_plot(int argc, char** argv);     // cmd_render.cpp
 int cmd_render(int argc, char** argv);   // cmd_render.cpp
 int cmd_movie(int argc, char** argv);    // cmd_movie.cpp
+int cmd_sweep(int argc, char** argv);    // cmd_sweep.cpp
 int cmd_serve(int argc, char** argv);    // cmd_serve.cpp
 int cmd_worker(int argc, char** argv);   // cmd_worker.cpp
 

@@ -15,6 +15,7 @@ struct Command {
 
 const Command commands[] = {
     {"run", sphdrop::cli::cmd_run, "run a simulation: sphdrop run CONFIG.json --out DIR"},
+    {"sweep", sphdrop::cli::cmd_sweep, "run a parameter study: points in parallel, summary.csv, sheet"},
     {"analyze", sphdrop::cli::cmd_analyze, "measure a finished run: profile, surface tension, D(t)"},
     {"sheet", sphdrop::cli::cmd_sheet, "compose figure sheets from run directories"},
     {"plot", sphdrop::cli::cmd_plot, "draw energy.png and shape.png from a run's energy.csv"},

@@ -133,6 +133,8 @@ TEST_CASE("every shipped preset is a valid configuration", "[run][presets]") {
   int found = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(SPHDROP_SOURCE_DIR) / "examples")) {
     if (entry.path().extension() != ".json") continue;
+    const std::string stem = entry.path().stem().string();
+    if (stem.size() > 6 && stem.compare(stem.size() - 6, 6, "-sweep") == 0) continue;  // tests/sweep
     CAPTURE(entry.path().string());
     CHECK_NOTHROW(RunConfig::from_json(config::read_json_file(entry.path().string())));
     ++found;

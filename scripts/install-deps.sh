@@ -9,7 +9,7 @@ packages=(
   libpq-dev
   # tests: a real PostgreSQL server for the shared job store (initdb + pg_ctl in a temp dir)
   postgresql-15 postgresql-client-15 python3-requests
-  ffmpeg
+  ffmpeg python3 python3-venv python3-pandas python3-pytest python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -4,13 +4,16 @@
 // With --store postgresql://... it is one node of several (--workers 0: API only).
 #include "app/commands.h"
 #include "app/node_roles.h"
+#include "app/self_analyze.h"
 #include "jobs/artifacts.h"
 #include "jobs/job_service.h"
 #include "jobs/log.h"
 #include "jobs/lease_reaper.h"
+#include "jobs/sweep_assembler.h"
 #include "jobs/worker_pool.h"
 #include "render/frame_sink.h"
 #include "server/http_server.h"
+#include "sweep/sweep_sheet.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -63,7 +66,8 @@ const char* kServeHelp =
     "  --max-particles N        particles per job (default 20000)\n"
     "  --max-particle-steps X   particles x steps per job (default 2e9)\n"
     "  --max-queued N           accepted jobs waiting; more get 503 + Retry-After (default 100)\n"
-    "  --max-wall-seconds S     wall time per job; then failed, kind timeout (default 21600)\n";
+    "  --max-wall-seconds S     wall time per job; then failed, kind timeout (default 21600)\n"
+    "  --max-sweep-points N     points (child jobs) of one sph-drop-sweep job (default 64)\n";
 
 struct Args {
   fs::path data;
@@ -141,6 +145,8 @@ bool parse(int argc, char** argv, Args& a) {
       a.limits.max_queued = static_cast<long>(to_integer(arg, value(), 1, 1'000'000));
     } else if (arg == "--max-wall-seconds") {
       a.limits.max_wall_seconds = to_number(arg, value());
+    } else if (arg == "--max-sweep-points") {
+      a.limits.max_sweep_points = static_cast<long>(to_integer(arg, value(), 1, 10'000));
     } else {
       throw std::runtime_error("unknown option " + arg + " (see sphdrop serve --help)");
     }
@@ -161,6 +167,15 @@ int lock_data_dir(const fs::path& dir) {
     // the pid is informative only
   }
   return fd;
+}
+
+/// A sweep's combined sheet (the render module's, for the assembler in jobs/).
+void draw_sweep_sheet(const sweep::SweepPlan& plan, const std::vector<fs::path>& runs,
+                      const fs::path& out) {
+  std::vector<sweep::SheetEntry> entries;
+  for (std::size_t i = 0; i < runs.size() && i < plan.points.size(); ++i)
+    if (!runs[i].empty()) entries.push_back({runs[i], sweep::point_caption(plan, plan.points[i])});
+  sweep::write_sweep_sheet(entries, out);
 }
 
 
@@ -233,6 +248,13 @@ int cmd_serve(int argc, char** argv) {
       service.set_on_cancel([p = pool.get()](const std::string& id) { p->cancel(id); });
     }
 
+    jobs::SweepHooks sweep_hooks;
+    sweep_hooks.analyze = analyze_with_self;
+    sweep_hooks.draw_sheet = draw_sweep_sheet;
+    jobs::SweepAssemblerOptions so;
+    so.node = wo.node;
+    jobs::SweepAssembler sweeps(store, artifacts, sweep_hooks, so);
+
     server::WorkerFacts facts;
     facts.configured = a.workers;
     facts.threads_per_job = threads;
@@ -241,6 +263,7 @@ int cmd_serve(int argc, char** argv) {
     server::HttpServer http(service, a.server, facts);
     const int port = http.bind();
     if (pool) pool->start();
+    sweeps.start();
 
     std::thread listener([&http] { http.listen(); });
     jobs::log_line("serve", "listening on http://" + a.server.host + ":" + std::to_string(port) +
@@ -262,6 +285,7 @@ int cmd_serve(int argc, char** argv) {
     http.stop();
     listener.join();
     if (pool) pool->shutdown();
+    sweeps.shutdown();
     reaper.reset();
     jobs::log_line("serve", "stopped");
     if (lock_fd >= 0) ::close(lock_fd);

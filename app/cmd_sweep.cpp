@@ -3,7 +3,7 @@
 #include "app/commands.h"
 
 #include "core/config/schema.h"
-#include "render/child_process.h"
+#include "app/self_analyze.h"
 #include "sweep/local_sweep.h"
 
 #include <unistd.h>
@@ -93,20 +93,6 @@ json sweep_document(const Args& a) {
   for (const auto& s : a.sets) config::apply_override(doc["base"], s);
   for (const auto& v : a.vary) sweep::add_vary_option(doc, v);
   return doc;
-}
-
-/// `sphdrop analyze DIR --quiet` by this same executable, as a child process.
-std::string analyze_with_self(const fs::path& dir) {
-  render::ChildRequest r;
-  r.argv = {"/proc/self/exe", "analyze", dir.string(), "--quiet"};
-  r.stderr_file = dir / ".analyze-errors";
-  r.timeout_seconds = 600;
-  const auto result = render::run_child(r);
-  const std::string said = render::tail_of_file(r.stderr_file, 2);
-  std::error_code ec;
-  fs::remove(r.stderr_file, ec);
-  if (result.succeeded()) return "";
-  return result.describe(r.timeout_seconds) + (said.empty() ? "" : ": " + said);
 }
 
 std::string progress_line(const std::vector<sweep::PointState>& states) {

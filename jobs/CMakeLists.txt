@@ -16,6 +16,8 @@ add_library(sphdrop_jobs
   lease_reaper.cpp
   job_service.cpp
   real_runner.cpp
+  sweep_submission.cpp
+  sweep_assembler.cpp
 )
-target_link_libraries(sphdrop_jobs PUBLIC sphdrop_core PRIVATE SQLite::SQLite3 PkgConfig::LIBPQ)
+target_link_libraries(sphdrop_jobs PUBLIC sphdrop_core sphdrop_sweep_plan PRIVATE SQLite::SQLite3 PkgConfig::LIBPQ)
 add_library(sphdrop::jobs ALIAS sphdrop_jobs)

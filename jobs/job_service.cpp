@@ -158,6 +158,7 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
   job.process_id = kProcessId;
   json normalised = config::normalise(req.inputs);
   job.request = {{"inputs", normalised}, {"tags", tags}};
+  if (req.extra.is_object()) job.request.update(req.extra);
   json cfg = normalised;
   if (parent) {
     job.parent_id = parent->id;
@@ -174,6 +175,11 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
   if (req.idempotency_key)
     job.idempotency = NewJob::Key{req.principal, *req.idempotency_key, request_hash(job.request)};
 
+  if (req.prepare_only) {
+    out.kind = SubmitResponse::Kind::Prepared;
+    out.prepared = std::move(job);
+    return out;
+  }
   SubmitLimits limits;
   limits.max_queued = limits_.max_queued;
   const SubmitResult r = store_.submit(job, limits);

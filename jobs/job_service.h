@@ -24,27 +24,34 @@ struct Limits {
   long max_queued = 100;            // accepted jobs waiting; more: 503 + Retry-After
   double max_wall_seconds = 6 * 3600.0;  // per job; exceeded: failed, kind timeout
   int retry_after_seconds = 30;
+  long max_sweep_points = 64;  // points (child jobs) of one sph-drop-sweep job
 };
 
 struct SubmitRequest {
-  json inputs;                             // the run configuration
+  json inputs;                             // the run configuration (a sweep document for sweeps)
   json tags;                               // null or {"key": "string"}
   std::optional<std::string> idempotency_key;
   std::string principal = "anonymous";     // who submits (the token's name), scopes the key
   /// Problems the caller found in the envelope around the inputs; reported with the rest.
   std::vector<config::Problem> envelope_problems;
+  /// Extra members of the canonical request stored with the job ("subscriber", "outputs").
+  json extra = json::object();
+  /// Validate and build the job, but store nothing (submit_sweep's check of each point).
+  bool prepare_only = false;
 };
 
 struct SubmitResponse {
-  enum class Kind { Created, Replayed, Invalid, KeyConflict, QueueFull };
+  enum class Kind { Created, Replayed, Invalid, KeyConflict, QueueFull, Prepared };
   Kind kind = Kind::Invalid;
   std::optional<JobRecord> job;
+  std::optional<NewJob> prepared;  // Prepared (prepare_only): the job that would be stored
   std::vector<config::Problem> problems;  // Invalid: every problem, with JSON pointers
 };
 
 class JobService {
  public:
   static constexpr const char* kProcessId = "sph-drop";
+  static constexpr const char* kSweepProcessId = "sph-drop-sweep";
 
   JobService(JobStore& store, const ArtifactStore& artifacts, Limits limits);
 
@@ -53,6 +60,12 @@ class JobService {
   void set_on_cancel(std::function<void(const std::string&)> hook) { on_cancel_ = std::move(hook); }
 
   SubmitResponse submit(const SubmitRequest& request);
+  /// A sph-drop-sweep job (jobs/sweep_submission.cpp): `inputs` is a sweep document
+  /// (sweep/sweep_spec.h); every point is checked as an ordinary submission and stored as a
+  /// child job with the sweep, in one transaction. Problems name the sweep document's pointers.
+  SubmitResponse submit_sweep(const SubmitRequest& request);
+  /// A sweep's children in point order (from the sweep's own record), as stored now.
+  std::vector<JobRecord> sweep_children(const JobRecord& sweep);
   // Every client sees every job until per-principal isolation (issue 9) uses the viewers.
   std::optional<JobRecord> get(const std::string& id) { return store_.get(id, Viewer::all()); }
   ListPage list(ListQuery query) {

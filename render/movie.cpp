@@ -74,7 +74,10 @@ std::vector<std::string> ffmpeg_arguments(int fps, const fs::path& out) {
           "-framerate", std::to_string(fps), "-pattern_type", "glob", "-i", "frame_[0-9]*.png",
           // H.264 needs even sizes for 4:2:0; pad on the frames' white background
           "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2:color=white",
-          "-c:v", "libx264", "-pix_fmt", "yuv420p", "-movflags", "+faststart",
+          // veryfast at crf 20: half the CPU of the default medium/23 at a better PSNR
+          // (38.7 vs 37.7 dB on the paper's frames, 30 % larger; bench/movie_encode.sh)
+          "-c:v", "libx264", "-preset", "veryfast", "-crf", "20",
+          "-pix_fmt", "yuv420p", "-movflags", "+faststart",
           "-f", "mp4", out.string()};
 }
 

@@ -16,6 +16,7 @@ add_library(sphdrop_server
   routes_jobs.cpp
   routes_processes.cpp
   routes_service.cpp
+  sweep_documents.cpp
 )
 target_link_libraries(sphdrop_server PUBLIC sphdrop_jobs PkgConfig::HTTPLIB)
 add_library(sphdrop::server ALIAS sphdrop_server)

@@ -2,6 +2,7 @@
 
 #include "jobs/artifacts.h"
 #include "server/http_util.h"
+#include "server/sweep_documents.h"
 
 #include <cctype>
 
@@ -49,6 +50,13 @@ ServiceFacts ApiContext::facts() const {
   f.queued = c.accepted;
   f.running = c.running;
   return f;
+}
+
+json ApiContext::status_of(const jobs::JobRecord& job, const std::string& b) const {
+  json s = status_info(job, b);
+  if (job.process_id == jobs::JobService::kSweepProcessId)
+    add_sweep_status(s, job, svc.sweep_children(job), b);
+  return s;
 }
 
 }  // namespace sphdrop::server

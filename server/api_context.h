@@ -33,6 +33,8 @@ struct ApiContext {
   std::optional<jobs::JobRecord> find_job(const httplib::Request& req, httplib::Response& res) const;
   void no_such_job(httplib::Response& res, const std::string& id, const httplib::Request& req) const;
   ServiceFacts facts() const;
+  /// The job's statusInfo; a sweep's aggregated from its children (server/sweep_documents.h).
+  json status_of(const jobs::JobRecord& job, const std::string& base) const;
 };
 
 /// A route handler that calls `f` with the context.

@@ -2,6 +2,7 @@
 
 #include "core/config/schema.h"
 #include "server/openapi.h"
+#include "server/sweep_documents.h"
 
 #include <cctype>
 #include <cstdio>
@@ -107,7 +108,7 @@ json process_summary(const std::string& base) {
 }
 
 json process_list(const std::string& base) {
-  return {{"processes", json::array({process_summary(base)})},
+  return {{"processes", json::array({process_summary(base), sweep_process_summary(base)})},
           {"links", json::array({link(base + "/processes", "self", kJson)})}};
 }
 

@@ -3,6 +3,7 @@
 #include "server/api_context.h"
 #include "server/http_util.h"
 #include "server/openapi.h"
+#include "server/sweep_documents.h"
 
 #include <chrono>
 #include <sstream>
@@ -61,7 +62,7 @@ void list_jobs(ApiContext& ctx, const Request& req, Response& res) {
   jobs::ListPage page;
   if (!empty_result) page = ctx.svc.list(q);
   json list = json::array();
-  for (const auto& j : page.jobs) list.push_back(status_info(j, b));
+  for (const auto& j : page.jobs) list.push_back(ctx.status_of(j, b));
   std::string filters;
   if (!status_filter.empty()) filters += "&status=" + encode_query(status_filter);
   if (q.process_id) filters += "&processID=" + encode_query(*q.process_id);
@@ -79,7 +80,7 @@ void job_status(ApiContext& ctx, const Request& req, Response& res) {
   const auto job = ctx.find_job(req, res);
   if (!job) return;
   if (!jobs::is_final(job->status)) res.set_header("Retry-After", "2");  // polling hint
-  send_json(res, 200, status_info(*job, ctx.base(req)));
+  send_json(res, 200, ctx.status_of(*job, ctx.base(req)));
 }
 
 void dismiss(ApiContext& ctx, const Request& req, Response& res) {
@@ -92,7 +93,7 @@ void dismiss(ApiContext& ctx, const Request& req, Response& res) {
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
     if (auto now = ctx.svc.get(id)) job = now;
   }
-  send_json(res, 200, status_info(*job, ctx.base(req)));
+  send_json(res, 200, ctx.status_of(*job, ctx.base(req)));
 }
 
 void results(ApiContext& ctx, const Request& req, Response& res) {
@@ -121,6 +122,9 @@ void results(ApiContext& ctx, const Request& req, Response& res) {
                                         {"reason", job->failure_reason.value_or(job->message)}}}});
     }
     case JobStatus::Successful:
+      if (job->process_id == jobs::JobService::kSweepProcessId)
+        return send_json(res, 200, sweep_results_document(*job, ctx.svc.artifacts().list(job->id),
+                                                          ctx.svc.sweep_children(*job), ctx.base(req)));
       return send_json(res, 200,
                        results_document(*job, ctx.svc.artifacts().list(job->id), ctx.base(req)));
   }

@@ -3,6 +3,7 @@
 #include "server/api_context.h"
 #include "server/http_util.h"
 #include "server/openapi.h"
+#include "server/sweep_documents.h"
 
 #include <stdexcept>
 
@@ -13,8 +14,10 @@ namespace {
 using httplib::Request;
 using httplib::Response;
 
+bool is_sweep(const Request& req) { return std::string(req.matches[1]) == jobs::JobService::kSweepProcessId; }
+
 bool is_our_process(const Request& req, Response& res) {
-  if (std::string(req.matches[1]) == jobs::JobService::kProcessId) return true;
+  if (std::string(req.matches[1]) == jobs::JobService::kProcessId || is_sweep(req)) return true;
   send_problem(res, 404, ogc_type("no-such-process"), "No such process",
                "process " + loggable(req.matches[1]) + " does not exist", req.path);
   return false;
@@ -76,7 +79,7 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
   sr.tags = body.value("tags", json());
   sr.principal = ctx.principal(req);
 
-  const jobs::SubmitResponse out = ctx.svc.submit(sr);
+  const jobs::SubmitResponse out = is_sweep(req) ? ctx.svc.submit_sweep(sr) : ctx.svc.submit(sr);
   const jobs::Limits& limits = ctx.svc.limits();
   switch (out.kind) {
     case jobs::SubmitResponse::Kind::Created:
@@ -87,7 +90,7 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
         res.set_header("Preference-Applied", "respond-async");
       if (out.kind == jobs::SubmitResponse::Kind::Replayed)
         res.set_header("Idempotency-Replayed", "true");
-      return send_json(res, 201, status_info(*out.job, b));
+      return send_json(res, 201, ctx.status_of(*out.job, b));
     }
     case jobs::SubmitResponse::Kind::KeyConflict:
       return send_problem(res, 422, our_type("idempotency-key-reuse"), "Idempotency-Key reused",
@@ -98,6 +101,7 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
                           "the queue holds " + std::to_string(limits.max_queued) +
                               " accepted jobs, the limit; retry later",
                           req.path);
+    case jobs::SubmitResponse::Kind::Prepared:  // never asked for here
     case jobs::SubmitResponse::Kind::Invalid:
       return send_problem(res, 400, our_type("invalid-input"), "Invalid input",
                           std::to_string(out.problems.size()) + " problem(s) in the request",
@@ -131,7 +135,10 @@ void add_process_routes(ApiContext& ctx) {
             .response("200", oas::json_response("description", {{"type", "object"}}))
             .response("404", oas::problem("no-such-process"))
             .handled_by([&ctx](const Request& req, Response& res) {
-              if (is_our_process(req, res)) send_json(res, 200, process_description(ctx.base(req)));
+              if (!is_our_process(req, res)) return;
+              if (is_sweep(req))
+                return send_json(res, 200, sweep_process_description(ctx.base(req), config::json_schema()));
+              send_json(res, 200, process_description(ctx.base(req)));
             }));
   t.add(Route::post("/processes/{processID}/execution", "execute",
                     "Submit a job (always asynchronous)")

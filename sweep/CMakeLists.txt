@@ -1,10 +1,15 @@
-# sphdrop_sweep: parameter studies (a sweep document, its points, summary.csv and the combined
-# sheet) shared by `sphdrop sweep` and the service's sph-drop-sweep process.
-add_library(sphdrop_sweep
+# Parameter studies, shared by `sphdrop sweep` and the service's sph-drop-sweep process:
+# sphdrop_sweep_plan (the sweep document and summary.csv; core only, used by jobs/) and
+# sphdrop_sweep (the combined sheet and the local runner; with render/).
+add_library(sphdrop_sweep_plan
   sweep_spec.cpp
   summary.cpp
+)
+target_link_libraries(sphdrop_sweep_plan PUBLIC sphdrop_core)
+
+add_library(sphdrop_sweep
   sweep_sheet.cpp
   local_sweep.cpp
 )
-target_link_libraries(sphdrop_sweep PUBLIC sphdrop_core sphdrop_render)
+target_link_libraries(sphdrop_sweep PUBLIC sphdrop_sweep_plan sphdrop_core sphdrop_render)
 add_library(sphdrop::sweep ALIAS sphdrop_sweep)

@@ -22,7 +22,7 @@ void set_key(json& doc, const std::string& key, const json& value) {
 struct Source {
   std::string location;  // "/points/1" or "/vary"
   json values;           // key -> value
-  std::vector<std::string> value_pointers;  // per key of `values`, its pointer
+  json origins = json::object();  // key -> pointer of the value in the document
 };
 
 class Checker {
@@ -146,15 +146,18 @@ class Checker {
       Source s;
       s.location = doc_.contains("points") ? prefix_ + "/points/" + std::to_string(i) : prefix_ + "/vary";
       s.values = points[i];
+      for (auto it = points[i].begin(); it != points[i].end(); ++it)
+        s.origins[it.key()] = s.location + "/" + escape(it.key());
       sources.push_back(std::move(s));
     }
     if (doc_.contains("vary"))
       for (auto it = doc_["vary"].begin(); it != doc_["vary"].end(); ++it) {
         std::vector<Source> crossed;
         for (const auto& s : sources)
-          for (const auto& v : *it) {
+          for (std::size_t j = 0; j < it->size(); ++j) {
             Source c = s;
-            c.values[it.key()] = v;
+            c.values[it.key()] = (*it)[j];
+            c.origins[it.key()] = prefix_ + "/vary/" + escape(it.key()) + "/" + std::to_string(j);
             crossed.push_back(std::move(c));
           }
         sources.swap(crossed);
@@ -165,6 +168,7 @@ class Checker {
     const int width = std::max<int>(2, static_cast<int>(std::to_string(sources.size()).size()));
     for (std::size_t i = 0; i < sources.size(); ++i) {
       SweepPoint p;
+      p.origins = sources[i].origins;
       json doc = base_;
       for (const auto& key : out.keys)
         if (sources[i].values.contains(key)) {

@@ -23,6 +23,7 @@ struct SweepPoint {
   json config;                   // the normalised run configuration of this point
   std::string label;             // "kernel.adke.k=0.9, kernel.adke.sensitivity=0.6"
   std::string name;              // "p01": folder name, unique and ordered within the sweep
+  json origins = json::object(); // varied key -> pointer of its value in the sweep document
 };
 
 struct SweepPlan {

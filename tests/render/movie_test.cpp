@@ -93,6 +93,8 @@ TEST_CASE("ffmpeg's fixed arguments: H.264, yuv420p, faststart, even sizes", "[m
     return i + 1 < args.size() ? args[i + 1] : std::string("(missing)");
   };
   CHECK(after("-c:v") == "libx264");
+  CHECK(after("-preset") == "veryfast");
+  CHECK(after("-crf") == "20");
   CHECK(after("-pix_fmt") == "yuv420p");
   CHECK(after("-movflags") == "+faststart");
   CHECK(after("-framerate") == "12");

@@ -294,8 +294,14 @@ TEST_CASE("the landing page, conformance, process description, OpenAPI and servi
   CHECK(classes.count("http://www.opengis.net/spec/ogcapi-processes-1/1.0/conf/dismiss") == 1);
 
   const json procs = parse_body(c.Get("/processes"));
-  REQUIRE(procs["processes"].size() == 1);
+  REQUIRE(procs["processes"].size() == 2);
   CHECK(procs["processes"][0]["id"] == "sph-drop");
+  CHECK(procs["processes"][1]["id"] == "sph-drop-sweep");
+  const json sweep = parse_body(c.Get("/processes/sph-drop-sweep"));
+  CHECK(sweep["inputs"]["base"]["schema"] == config::json_schema());
+  CHECK(sweep["inputs"].contains("points"));
+  CHECK(sweep["inputs"].contains("vary"));
+  CHECK(sweep["outputs"].contains("summary"));
   const json desc = parse_body(c.Get("/processes/sph-drop"));
   CHECK(desc["jobControlOptions"] == json({"async-execute", "dismiss"}));
   // the inputs are the run-configuration schema itself, generated from one table

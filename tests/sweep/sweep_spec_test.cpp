@@ -54,6 +54,9 @@ TEST_CASE("listed points are crossed with the grid", "[sweep]") {
   CHECK(plan.points[0].label == "kernel.dilation=3, fluid.shear_viscosity=1");
   CHECK(plan.points[3].label == "kernel.adke.k=0.6, kernel.dilation=4, fluid.shear_viscosity=2");
   CHECK(plan.keys == std::vector<std::string>{"kernel.adke.k", "kernel.dilation", "fluid.shear_viscosity"});
+  CHECK(plan.points[3].origins == json{{"kernel.dilation", "/points/1/kernel.dilation"},
+                                       {"kernel.adke.k", "/points/1/kernel.adke.k"},
+                                       {"fluid.shear_viscosity", "/vary/fluid.shear_viscosity/1"}});
   CHECK_FALSE(plan.points[0].values.contains("kernel.adke.k"));  // empty cell, base value
   CHECK(plan.points[0].config["kernel"]["adke"]["k"] == 1.0);
 }

@@ -268,10 +268,10 @@ class Job:
     # --- sweeps -------------------------------------------------------------------------------
     def children(self):
         """The point jobs of a sweep, in point order."""
-        ids = self.info.get("sweep", {}).get("children")
-        if ids is None:
-            ids = self.refresh().get("sweep", {}).get("children", [])
-        return [Job(self.client, child, None) for child in ids]
+        children = self.info.get("sweep", {}).get("children")
+        if children is None:
+            children = self.refresh().get("sweep", {}).get("children", [])
+        return [Job(self.client, child["jobID"], None) for child in children]
 
     def summary(self):
         """A finished sweep's summary.csv: one row per point (varied values, status, final

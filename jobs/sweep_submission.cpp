@@ -76,7 +76,8 @@ SubmitResponse JobService::submit_sweep(const SubmitRequest& req) {
   const auto structure = sweep::check_sweep(req.inputs, static_cast<std::size_t>(limits_.max_sweep_points), "/inputs");
   out.problems.insert(out.problems.end(), structure.begin(), structure.end());
   if (!structure.empty()) return out;
-  const sweep::SweepPlan plan = sweep::plan_sweep(req.inputs, static_cast<std::size_t>(limits_.max_sweep_points));
+  const sweep::SweepPlan plan =
+      sweep::plan_sweep(req.inputs, static_cast<std::size_t>(limits_.max_sweep_points), "/inputs");
 
   std::vector<NewJob> children;
   std::vector<std::pair<const sweep::SweepPoint*, config::Problem>> found;

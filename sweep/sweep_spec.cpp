@@ -104,6 +104,10 @@ class Checker {
     if (!vary.is_object() || vary.empty()) return add(where, "must be a non-empty object of key -> [values]");
     for (auto it = vary.begin(); it != vary.end(); ++it) {
       const std::string at = where + "/" + escape(it.key());
+      if (!config::find_parameter(it.key())) {
+        add(at, "unknown key " + it.key());
+        continue;
+      }
       if (!it->is_array() || it->empty()) {
         add(at, "must be a non-empty array of values");
         continue;

@@ -34,3 +34,6 @@ else()
   message(WARNING "PostgreSQL server programs not found in ${SPHDROP_PG_BIN} (apt-get install "
                   "postgresql-15): the PostgreSQL store tests are not registered")
 endif()
+
+# Sweeps: submission of a sweep and its children, and the assembler (tests/jobs/test_sweeps.cpp).
+sphdrop_add_test(test_jobs_sweeps SOURCES test_sweeps.cpp LIBS sphdrop_jobs LABELS jobs)

@@ -67,7 +67,8 @@ const char* kServeHelp =
     "  --max-particle-steps X   particles x steps per job (default 2e9)\n"
     "  --max-queued N           accepted jobs waiting; more get 503 + Retry-After (default 100)\n"
     "  --max-wall-seconds S     wall time per job; then failed, kind timeout (default 21600)\n"
-    "  --max-sweep-points N     points (child jobs) of one sph-drop-sweep job (default 64)\n";
+    "  --max-sweep-points N     points (child jobs) of one sph-drop-sweep job (default 64)\n"
+    "  --max-archive-bytes N    output bytes put into one outputs.zip (default 4 GiB)\n";
 
 struct Args {
   fs::path data;
@@ -145,6 +146,8 @@ bool parse(int argc, char** argv, Args& a) {
       a.limits.max_queued = static_cast<long>(to_integer(arg, value(), 1, 1'000'000));
     } else if (arg == "--max-wall-seconds") {
       a.limits.max_wall_seconds = to_number(arg, value());
+    } else if (arg == "--max-archive-bytes") {
+      a.limits.max_archive_bytes = static_cast<std::uintmax_t>(to_integer(arg, value(), 1, 1LL << 50));
     } else if (arg == "--max-sweep-points") {
       a.limits.max_sweep_points = static_cast<long>(to_integer(arg, value(), 1, 10'000));
     } else {

@@ -3,6 +3,8 @@
 # rules) used by server/.
 find_package(SQLite3 REQUIRED)
 pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
+# libzip (Debian libzip-dev) writes outputs.zip: a maintained library rather than our own ZIP code
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 
 add_library(sphdrop_jobs
   job.cpp
@@ -18,6 +20,7 @@ add_library(sphdrop_jobs
   real_runner.cpp
   sweep_submission.cpp
   sweep_assembler.cpp
+  output_archive.cpp
 )
-target_link_libraries(sphdrop_jobs PUBLIC sphdrop_core sphdrop_sweep_plan PRIVATE SQLite::SQLite3 PkgConfig::LIBPQ)
+target_link_libraries(sphdrop_jobs PUBLIC sphdrop_core sphdrop_sweep_plan PRIVATE SQLite::SQLite3 PkgConfig::LIBPQ PkgConfig::LIBZIP)
 add_library(sphdrop::jobs ALIAS sphdrop_jobs)

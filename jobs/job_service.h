@@ -25,6 +25,7 @@ struct Limits {
   double max_wall_seconds = 6 * 3600.0;  // per job; exceeded: failed, kind timeout
   int retry_after_seconds = 30;
   long max_sweep_points = 64;  // points (child jobs) of one sph-drop-sweep job
+  std::uintmax_t max_archive_bytes = 4ULL << 30;  // files put into one outputs.zip
 };
 
 struct SubmitRequest {

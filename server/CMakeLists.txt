@@ -12,6 +12,7 @@ add_library(sphdrop_server
   openapi.cpp
   request_gate.cpp
   route_table.cpp
+  routes_archive.cpp
   routes_downloads.cpp
   routes_jobs.cpp
   routes_processes.cpp

@@ -10,6 +10,7 @@
 
 #include <httplib.h>
 
+#include <atomic>
 #include <optional>
 #include <string>
 
@@ -21,6 +22,7 @@ struct ApiContext {
   WorkerFacts workers;
   RouteTable routes;
   int port = -1;  // the bound port, once bind() ran
+  std::atomic<int> archives_in_flight{0};  // outputs.zip builds running now
 
   ApiContext(jobs::JobService& s, ServerOptions o, WorkerFacts w)
       : svc(s), opt(std::move(o)), workers(std::move(w)) {}
@@ -47,6 +49,7 @@ inline RouteHandler with_context(ApiContext& ctx,
 void add_process_routes(ApiContext& ctx);   // landing page, conformance, processes, execution
 void add_job_routes(ApiContext& ctx);       // job list, status, dismiss, results, outputs
 void add_download_routes(ApiContext& ctx);  // /jobs/{jobID}/outputs/{name}
+void add_archive_routes(ApiContext& ctx);   // /jobs/{jobID}/outputs.zip
 void add_service_routes(ApiContext& ctx);   // health, service-info, openapi.json
 
 }  // namespace sphdrop::server

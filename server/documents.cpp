@@ -139,6 +139,8 @@ json process_description(const std::string& base) {
                           "application/json")},
       {"checkpoint", file_output("Final state (checkpoint.bin); continue with initial.from_job",
                                  "application/octet-stream")},
+      {"movie", file_output("The frames as an H.264 movie (movie.mp4)", "video/mp4")},
+      {"archive", file_output("Every output file in one ZIP archive (outputs.zip)", "application/zip")},
   };
   // The whole run configuration as one JSON Schema, for clients that validate the body.
   d["x-inputs-schema"] = schema;
@@ -210,7 +212,9 @@ json results_document(const JobRecord& j, const std::vector<jobs::OutputEntry>& 
     if (e.name == "particles.pvd") r["snapshots"] = {{"href", href}, {"type", e.media_type}};
     if (e.name == "run.json") r["run"] = {{"href", href}, {"type", e.media_type}};
     if (e.name == "checkpoint.bin") r["checkpoint"] = {{"href", href}, {"type", e.media_type}};
+    if (e.name == "movie.mp4") r["movie"] = {{"href", href}, {"type", e.media_type}};
   }
+  r["archive"] = {{"href", job_href + "/outputs.zip"}, {"type", "application/zip"}};
   if (r.contains("snapshots")) r["snapshots"]["count"] = snapshots;
   if (last_snapshot)
     r["final_snapshot"] = {{"href", job_href + "/outputs/" + encode_path(last_snapshot->name)},

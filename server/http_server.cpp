@@ -121,6 +121,7 @@ struct HttpServer::Impl {
     add_process_routes(ctx);
     add_job_routes(ctx);
     add_download_routes(ctx);
+    add_archive_routes(ctx);
     add_service_routes(ctx);
     configure();
     ctx.routes.install(http);

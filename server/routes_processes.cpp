@@ -23,11 +23,47 @@ bool is_our_process(const Request& req, Response& res) {
   return false;
 }
 
+/// The execute request's `outputs`: {outputID: {"transmissionMode": "reference"}} for outputs
+/// the process declares. Every output is a file sent by reference (an href), so "value" is
+/// refused rather than ignored.
+void check_outputs(const json& outputs, const json& declared, jobs::SubmitRequest& sr) {
+  if (!outputs.is_object()) {
+    sr.envelope_problems.push_back({"/outputs", "must be an object {outputID: {\"transmissionMode\": \"reference\"}}"});
+    return;
+  }
+  for (auto it = outputs.begin(); it != outputs.end(); ++it) {
+    const std::string at = "/outputs/" + pointer_token(it.key());
+    if (!declared.contains(it.key())) {
+      std::string ids;
+      for (auto d = declared.begin(); d != declared.end(); ++d) ids += (ids.empty() ? "" : ", ") + d.key();
+      sr.envelope_problems.push_back({at, "not an output of this process (" + ids + ")"});
+      continue;
+    }
+    if (!it->is_object()) {
+      sr.envelope_problems.push_back({at, "must be an object"});
+      continue;
+    }
+    for (auto m = it->begin(); m != it->end(); ++m) {
+      if (m.key() == "transmissionMode") {
+        if (!(m->is_string() && m->get<std::string>() == "reference"))
+          sr.envelope_problems.push_back({at + "/transmissionMode",
+                                          "only \"reference\": every output is a file, linked by href"});
+      } else if (m.key() != "format") {
+        sr.envelope_problems.push_back({at + "/" + pointer_token(m.key()), "unknown member"});
+      }
+    }
+  }
+}
+
 /// Members of the execute request other than inputs and tags: checked, never ignored silently.
-void check_envelope(const json& body, jobs::SubmitRequest& sr) {
+void check_envelope(const json& body, const json& declared_outputs, jobs::SubmitRequest& sr) {
   for (auto it = body.begin(); it != body.end(); ++it) {
     const std::string& k = it.key();
-    if (k == "inputs" || k == "tags" || k == "outputs") continue;
+    if (k == "inputs" || k == "tags") continue;
+    if (k == "outputs") {
+      check_outputs(*it, declared_outputs, sr);
+      continue;
+    }
     if (k == "response") {
       if (!(it->is_string() && it->get<std::string>() == "document"))
         sr.envelope_problems.push_back({"/response", "only \"document\" is supported"});
@@ -64,7 +100,9 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
                         "the body must be an object {\"inputs\": <run configuration>}", req.path,
                         {{"errors", json::array({{{"pointer", ""}, {"detail", "must be an object"}}})}});
   jobs::SubmitRequest sr;
-  check_envelope(body, sr);
+  const json declared = is_sweep(req) ? sweep_process_description("", json::object())["outputs"]
+                                      : process_description("")["outputs"];
+  check_envelope(body, declared, sr);
   if (req.has_header("Idempotency-Key")) {
     const std::string key = req.get_header_value("Idempotency-Key");
     bool ok = !key.empty() && key.size() <= 255;

@@ -4,6 +4,7 @@ carrying the service's problem detail."""
 
 import csv
 import io
+import zipfile
 
 import pytest
 import requests
@@ -127,3 +128,44 @@ def test_tokens(token_server):
 def test_the_service_down_is_a_connection_error():
     with pytest.raises(requests.ConnectionError):
         Client("http://127.0.0.1:9", timeout=2).processes()
+
+
+def test_outputs_zip_holds_every_output(server, tmp_path):
+    client = Client(server.url)
+    job = client.submit(tiny_run(steps=200))
+    job.wait(poll=0.05)
+    listing = {o["name"]: o["bytes"] for o in job.outputs()}
+    path = job.archive(to=tmp_path)
+    assert path.name == job.id + "-outputs.zip"
+    with zipfile.ZipFile(path) as z:
+        assert z.testzip() is None
+        infos = {i.filename: i for i in z.infolist()}
+        assert {n: i.file_size for n, i in infos.items()} == listing
+        assert z.read("energy.csv").decode() == job.text("energy.csv")
+        assert infos["movie.mp4"].compress_type == zipfile.ZIP_STORED      # already compressed
+        assert infos["frames/frame_00000.png"].compress_type == zipfile.ZIP_STORED
+        assert infos["energy.csv"].compress_type == zipfile.ZIP_DEFLATED
+    assert not [p for p in (server.data / "jobs" / job.id).iterdir() if p.name.startswith(".outputs-")]
+    with pytest.raises(ApiError) as e:
+        Client(server.url).request("GET", "/jobs/0123456789abcdef/outputs.zip")
+    assert e.value.status == 404
+
+
+def test_results_by_reference(server):
+    client = Client(server.url)
+    job = client.submit(tiny_run(steps=100), outputs={"energy_log": {"transmissionMode": "reference"},
+                                                      "movie": {"transmissionMode": "reference"}})
+    job.wait(poll=0.05)
+    results = job.results()
+    for output in ("energy_log", "snapshots", "run", "movie", "archive", "frames"):
+        assert results[output]["href"].startswith(server.url + "/jobs/" + job.id + "/outputs"), output
+    described = client.process("sph-drop")["outputs"]
+    assert {"movie", "archive"} <= set(described)
+    assert client.process("sph-drop")["outputTransmission"] == ["reference"]
+    for href in (results["movie"]["href"], results["archive"]["href"]):
+        assert client.request("GET", href).status_code == 200
+
+    with pytest.raises(ApiError) as e:
+        client.submit(tiny_run(), outputs={"energy_log": {"transmissionMode": "value"}, "nope": {}})
+    assert {x["pointer"] for x in e.value.errors} == {"/outputs/energy_log/transmissionMode", "/outputs/nope"}
+    assert "only \"reference\"" in str(e.value)

@@ -6,6 +6,7 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libeigen3-dev libosmesa6-dev libpng-dev \
       nlohmann-json3-dev libcpp-httplib-dev libsqlite3-dev libpq-dev libfreetype-dev fonts-dejavu-core \
+      libzip-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY CMakeLists.txt ./
@@ -13,6 +14,7 @@ COPY core core
 COPY render render
 COPY jobs jobs
 COPY server server
+COPY sweep sweep
 COPY app app
 COPY tests tests
 COPY bench bench
@@ -27,7 +29,7 @@ FROM debian:bookworm AS runtime
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libosmesa6 libpng16-16 libfreetype6 fonts-dejavu-core libcpp-httplib0.11 \
-      libsqlite3-0 libpq5 libgomp1 curl ffmpeg \
+      libsqlite3-0 libpq5 libgomp1 libzip4 curl ffmpeg \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /data --shell /usr/sbin/nologin sphdrop \
  && mkdir -p /data && chown sphdrop:sphdrop /data

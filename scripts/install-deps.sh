@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git curl ca-certificates
   libeigen3-dev libosmesa6-dev libpng-dev nlohmann-json3-dev libcpp-httplib-dev
-  catch2 libsqlite3-dev libfreetype-dev fonts-dejavu-core
+  catch2 libsqlite3-dev libfreetype-dev fonts-dejavu-core libzip-dev
   libpq-dev
   # tests: a real PostgreSQL server for the shared job store (initdb + pg_ctl in a temp dir)
   postgresql-15 postgresql-client-15 python3-requests

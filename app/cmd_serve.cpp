@@ -61,6 +61,8 @@ const char* kServeHelp =
     "  --http-threads N         HTTP connections served at once (default 32)\n"
     "  --token-file F           require Authorization: Bearer <token>; F holds one token\n"
     "                           per line ('#' comments). /health stays open\n"
+    "  --presets DIR            example configurations the HTML form offers (default\n"
+    "                           /usr/share/sphdrop/examples, else the source tree's examples)\n"
     "limits (listed at /service-info):\n"
     "  --max-body-bytes N       request body limit (default 262144)\n"
     "  --max-particles N        particles per job (default 20000)\n"
@@ -97,6 +99,18 @@ double to_number(const std::string& name, const std::string& v) {
   if (v.empty() || *end || !(x > 0) || x > 1e300)
     throw std::runtime_error(name + " must be a positive number");
   return x;
+}
+
+/// The installed examples (the image's /usr/share/sphdrop/examples), else the source tree's
+/// next to a build folder (build/app/sphdrop -> examples/).
+fs::path default_presets_dir() {
+  std::error_code ec;
+  if (fs::is_directory("/usr/share/sphdrop/examples", ec)) return "/usr/share/sphdrop/examples";
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  for (fs::path dir = exe.parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
+    if (fs::is_regular_file(dir / "examples" / "quick-demo.json", ec)) return dir / "examples";
+  return {};
 }
 
 bool parse(int argc, char** argv, Args& a) {
@@ -146,6 +160,8 @@ bool parse(int argc, char** argv, Args& a) {
       a.limits.max_queued = static_cast<long>(to_integer(arg, value(), 1, 1'000'000));
     } else if (arg == "--max-wall-seconds") {
       a.limits.max_wall_seconds = to_number(arg, value());
+    } else if (arg == "--presets") {
+      a.server.presets_dir = value();
     } else if (arg == "--max-archive-bytes") {
       a.limits.max_archive_bytes = static_cast<std::uintmax_t>(to_integer(arg, value(), 1, 1LL << 50));
     } else if (arg == "--max-sweep-points") {
@@ -155,6 +171,7 @@ bool parse(int argc, char** argv, Args& a) {
     }
   }
   if (a.data.empty()) throw std::runtime_error("missing --data DIR (see --help)");
+  if (a.server.presets_dir.empty()) a.server.presets_dir = default_presets_dir();
   return true;
 }
 

@@ -50,6 +50,7 @@ void add_process_routes(ApiContext& ctx);   // landing page, conformance, proces
 void add_job_routes(ApiContext& ctx);       // job list, status, dismiss, results, outputs
 void add_download_routes(ApiContext& ctx);  // /jobs/{jobID}/outputs/{name}
 void add_archive_routes(ApiContext& ctx);   // /jobs/{jobID}/outputs.zip
+void add_page_routes(ApiContext& ctx);      // HTML pages of the above, /static/*, /presets (last)
 void add_service_routes(ApiContext& ctx);   // health, service-info, openapi.json
 
 }  // namespace sphdrop::server

@@ -123,6 +123,7 @@ struct HttpServer::Impl {
     add_download_routes(ctx);
     add_archive_routes(ctx);
     add_service_routes(ctx);
+    add_page_routes(ctx);
     configure();
     ctx.routes.install(http);
   }

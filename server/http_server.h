@@ -12,6 +12,7 @@
 #include "server/auth.h"
 #include "server/route_table.h"
 
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -25,6 +26,7 @@ struct ServerOptions {
   int keep_alive_seconds = 1;
   std::string base_url;   // "http://host:port" for links; empty: from the Host header
   TokenSet tokens;        // empty: no authentication
+  std::filesystem::path presets_dir;  // example configurations for the pages' form (/presets)
 };
 
 /// Live facts about the workers, for /health and /service-info.

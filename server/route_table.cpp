@@ -97,11 +97,34 @@ void RouteTable::add(Route route) {
   routes_.push_back(std::move(route));
 }
 
+bool wants_html(const httplib::Request& req) {
+  if (req.has_param("f")) return req.get_param_value("f") == "html";
+  const std::string accept = req.get_header_value("Accept");
+  const auto html = accept.find("text/html");
+  if (html == std::string::npos) return false;
+  const auto json_at = std::min(accept.find("application/json"), accept.find("+json"));
+  return html < json_at;
+}
+
+void RouteTable::attach_html(const std::string& operation_id, RouteHandler page) {
+  for (auto& r : routes_)
+    if (r.operation_id == operation_id) {
+      if (r.method != "GET") throw std::logic_error("route " + operation_id + ": HTML pages are for GET");
+      r.html = std::move(page);
+      return;
+    }
+  throw std::logic_error("attach_html: no route " + operation_id);
+}
+
 void RouteTable::install(httplib::Server& server) const {
   for (const auto& r : routes_) {
     const std::string pattern = routing_pattern(r.path);
     const RouteHandler& h = r.handler;
-    auto call = [h](const httplib::Request& req, httplib::Response& res) { h(req, res); };
+    const RouteHandler& page = r.html;
+    auto call = [h, page](const httplib::Request& req, httplib::Response& res) {
+      if (page && wants_html(req)) page(req, res);
+      else h(req, res);
+    };
     if (r.method == "GET") server.Get(pattern, call);
     else if (r.method == "POST") server.Post(pattern, call);
     else if (r.method == "PUT") server.Put(pattern, call);
@@ -131,6 +154,8 @@ json RouteTable::openapi_paths() const {
     if (!r.request_body.is_null()) op["requestBody"] = r.request_body;
     if (r.open) op["security"] = json::array();
     op["responses"] = r.responses;
+    if (r.html && op["responses"].contains("200"))  // the page is the same resource's other form
+      op["responses"]["200"]["content"]["text/html"] = {{"schema", {{"type", "string"}}}};
     paths[document_path(r.path)][lower_method(r.method)] = op;
   }
   return paths;

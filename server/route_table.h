@@ -34,6 +34,9 @@ struct Route {
   json responses;                   // OpenAPI Responses Object: {"200": {...}, "404": {...}}
   bool open = false;                // served without authentication (documented security: [])
   RouteHandler handler;
+  /// Optional HTML page of the same resource, served instead of `handler` when the request asks
+  /// for text/html (`?f=html`, or an Accept header preferring it; `?f=json` forces JSON).
+  RouteHandler html;
 
   // Builders, so that a route reads as one statement:
   //   Route::get("/jobs/{jobID}", "getStatus", "Job status")
@@ -73,12 +76,20 @@ struct Route {
   }
 };
 
+/// Content negotiation between a resource's JSON and its HTML page (pygeoapi's convention):
+/// `f=html` / `f=json` decide; otherwise HTML when the Accept header lists text/html before
+/// any JSON type (browsers), JSON for everything else (API clients, `*/*`).
+bool wants_html(const httplib::Request& req);
+
 class RouteTable {
  public:
   /// Adds a route; throws std::logic_error on a duplicate method + path or operationId, an
   /// unknown method or a malformed path template.
   void add(Route route);
   const std::vector<Route>& routes() const { return routes_; }
+
+  /// Gives the route with this operationId an HTML page (throws std::logic_error if unknown).
+  void attach_html(const std::string& operation_id, RouteHandler page);
 
   /// Registers every route's handler with the server (call once, before listening).
   void install(httplib::Server& server) const;

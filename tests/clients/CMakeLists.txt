@@ -12,6 +12,7 @@ if(missing_modules)
   return()
 endif()
 set(client_dir ${PROJECT_SOURCE_DIR}/clients/python)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)  # pytest --basetemp needs its parent
 add_test(NAME python_client
   COMMAND ${SPHDROP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${client_dir}/tests
           --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp/pytest)

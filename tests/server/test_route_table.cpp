@@ -83,7 +83,9 @@ TEST_CASE("every registered route is in /openapi.json and every documented opera
     REQUIRE(paths.contains(path));
     REQUIRE(paths[path].contains(lower(r.method)));
     CHECK(paths[path][lower(r.method)]["operationId"] == r.operation_id);
-    CHECK(paths[path][lower(r.method)]["responses"] == r.responses);
+    json responses = r.responses;  // a route with an HTML page also documents text/html
+    if (r.html) responses["200"]["content"]["text/html"] = {{"schema", {{"type", "string"}}}};
+    CHECK(paths[path][lower(r.method)]["responses"] == responses);
   }
   for (auto p = paths.begin(); p != paths.end(); ++p)
     for (auto m = p->begin(); m != p->end(); ++m) documented.insert({m.key(), p.key()});

@@ -1,59 +1,15 @@
-"""A real `sphdrop serve` for the client tests: started once per session on a free port with a
-fresh data directory (SPHDROP_BIN names the executable; default: the build tree's)."""
+"""Fixtures of the client tests: a real `sphdrop serve` (live_server.py), plain and with tokens."""
 
-import os
 import pathlib
-import signal
-import subprocess
 import sys
-import time
 
 import pytest
-import requests
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))  # the client from the source tree
+sys.path.insert(0, str(HERE))
 
-DEFAULT_BIN = HERE.parents[2] / "build" / "app" / "sphdrop"
-
-
-def tiny_run(steps=200, lattice=8):
-    """A run of a fraction of a second with frames (so also a movie) and snapshots."""
-    return {"initial": {"lattice": [lattice, lattice]},
-            "time": {"steps": steps},
-            "output": {"energy_every": 10, "snapshot_every": 100, "frame_every": 50,
-                       "checkpoint_every": 0, "frame": {"width": 96, "height": 96}}}
-
-
-class Server:
-    def __init__(self, tmp, token=None, extra=()):
-        binary = os.environ.get("SPHDROP_BIN", str(DEFAULT_BIN))
-        self.data = tmp / "data"
-        port_file = tmp / "port"
-        args = [binary, "serve", "--data", str(self.data), "--port", "0", "--port-file", str(port_file),
-                "--workers", "1", "--threads-per-job", "1", *extra]
-        if token:
-            (tmp / "tokens").write_text("# test\n" + token + "\n")
-            args += ["--token-file", str(tmp / "tokens")]
-        self.log = open(tmp / "serve.log", "wb")
-        self.process = subprocess.Popen(args, stdout=self.log, stderr=subprocess.STDOUT)
-        deadline = time.monotonic() + 30
-        while not (port_file.exists() and port_file.read_text().strip()):
-            if self.process.poll() is not None or time.monotonic() > deadline:
-                raise RuntimeError("sphdrop serve did not start; see %s" % (tmp / "serve.log"))
-            time.sleep(0.05)
-        self.url = "http://127.0.0.1:%s" % port_file.read_text().strip()
-        while requests.get(self.url + "/health", timeout=5).status_code != 200:
-            time.sleep(0.05)
-
-    def stop(self):
-        self.process.send_signal(signal.SIGTERM)
-        try:
-            self.process.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            self.process.kill()
-            self.process.wait()
-        self.log.close()
+from live_server import Server, tiny_run  # noqa: E402,F401  (tiny_run: for the tests)
 
 
 @pytest.fixture(scope="session")

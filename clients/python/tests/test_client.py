@@ -9,7 +9,7 @@ import zipfile
 import pytest
 import requests
 
-from conftest import tiny_run
+from live_server import tiny_run
 from sphdrop_client import ApiError, Client, JobFailed
 
 

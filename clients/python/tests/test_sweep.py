@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from conftest import tiny_run
+from live_server import tiny_run
 from sphdrop_client import ApiError, Client, JobFailed
 
 

@@ -90,13 +90,17 @@ class Client:
         return self.get_json("/health")
 
     # --- jobs ---------------------------------------------------------------------------------
-    def submit(self, config, idempotency_key=None, tags=None, subscriber=None,
+    def submit(self, config, idempotency_key=None, tags=None, subscriber=None, outputs=None,
                process=RUN_PROCESS):
         """Submits one run (the `inputs` of an sph-drop job: the same document as `sphdrop run`
         takes; keys left out take their defaults). Returns the Job. With `idempotency_key`, a
         repeated call with the same config returns the same job; a different config with the
-        same key raises ApiError (422)."""
+        same key raises ApiError (422). `subscriber`: {"successUri", "inProgressUri",
+        "failedUri"} the service POSTs the status document to. `outputs`: {outputID:
+        {"transmissionMode": "reference"}} (every output is returned by reference)."""
         body = {"inputs": config}
+        if outputs:
+            body["outputs"] = outputs
         if tags:
             body["tags"] = tags
         if subscriber:
@@ -236,8 +240,11 @@ class Job:
         target = pathlib.Path(to)
         if target.is_dir() or str(to).endswith(os.sep):
             target = target / pathlib.PurePosixPath(name).name
+        return self._download(self.output_url(name), target)
+
+    def _download(self, url, target):
         target.parent.mkdir(parents=True, exist_ok=True)
-        response = self.client.request("GET", self.output_url(name), stream=True)
+        response = self.client.request("GET", url, stream=True)
         fd, tmp = tempfile.mkstemp(dir=str(target.parent), prefix="." + target.name, suffix=".part")
         try:
             with os.fdopen(fd, "wb") as out:
@@ -245,7 +252,7 @@ class Job:
                     out.write(chunk)
             expected = response.headers.get("Content-Length")
             if expected is not None and os.path.getsize(tmp) != int(expected):
-                raise IOError("%s: got %d of %s bytes" % (name, os.path.getsize(tmp), expected))
+                raise IOError("%s: got %d of %s bytes" % (url, os.path.getsize(tmp), expected))
             os.replace(tmp, target)
         except BaseException:
             if os.path.exists(tmp):
@@ -254,6 +261,13 @@ class Job:
         finally:
             response.close()
         return target
+
+    def archive(self, to="."):
+        """Downloads every output file in one ZIP (outputs.zip) into the folder or file `to`."""
+        target = pathlib.Path(to)
+        if target.is_dir():
+            target = target / ("%s-outputs.zip" % self.id)
+        return self._download(self.client.url + self._path("/outputs.zip"), target)
 
     def text(self, name):
         """An output file's content as text."""

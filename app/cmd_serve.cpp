@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -61,6 +62,8 @@ const char* kServeHelp =
     "  --http-threads N         HTTP connections served at once (default 32)\n"
     "  --token-file F           require Authorization: Bearer <token>; F holds one token\n"
     "                           per line ('#' comments). /health stays open\n"
+    "  --callback-allow HOSTS   hosts (comma-separated names or addresses) that a job's\n"
+    "                           subscriber URLs may name (default: loopback only)\n"
     "  --presets DIR            example configurations the HTML form offers (default\n"
     "                           /usr/share/sphdrop/examples, else the source tree's examples)\n"
     "limits (listed at /service-info):\n"
@@ -160,6 +163,11 @@ bool parse(int argc, char** argv, Args& a) {
       a.limits.max_queued = static_cast<long>(to_integer(arg, value(), 1, 1'000'000));
     } else if (arg == "--max-wall-seconds") {
       a.limits.max_wall_seconds = to_number(arg, value());
+    } else if (arg == "--callback-allow") {
+      std::stringstream hosts(value());
+      std::string host;
+      while (std::getline(hosts, host, ','))
+        if (!host.empty()) a.server.callbacks.allowed_hosts.push_back(host);
     } else if (arg == "--presets") {
       a.server.presets_dir = value();
     } else if (arg == "--max-archive-bytes") {

@@ -13,6 +13,7 @@ configure_file(static_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/static_assets.cp
 add_library(sphdrop_server
   api_context.cpp
   auth.cpp
+  callbacks.cpp
   documents.cpp
   http_server.cpp
   http_util.cpp

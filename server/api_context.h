@@ -23,6 +23,7 @@ struct ApiContext {
   RouteTable routes;
   int port = -1;  // the bound port, once bind() ran
   std::atomic<int> archives_in_flight{0};  // outputs.zip builds running now
+  CallbackNotifier* callbacks = nullptr;    // follows jobs submitted with a subscriber
 
   ApiContext(jobs::JobService& s, ServerOptions o, WorkerFacts w)
       : svc(s), opt(std::move(o)), workers(std::move(w)) {}

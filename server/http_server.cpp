@@ -112,12 +112,17 @@ void log_request(const Request& req, const Response& res) {
 
 struct HttpServer::Impl {
   ApiContext ctx;
+  CallbackNotifier callbacks;
   Listener http;
   std::thread thread;
   std::atomic<bool> listening{false};
   std::atomic<bool> listen_returned{false};
 
-  Impl(jobs::JobService& s, ServerOptions o, WorkerFacts w) : ctx(s, std::move(o), std::move(w)) {
+  Impl(jobs::JobService& s, ServerOptions o, WorkerFacts w)
+      : ctx(s, std::move(o), std::move(w)),
+        callbacks(ctx.opt.callbacks, [this](const std::string& id) { return callback_status(id); }) {
+    ctx.callbacks = &callbacks;
+    follow_subscribed_jobs();
     add_process_routes(ctx);
     add_job_routes(ctx);
     add_download_routes(ctx);
@@ -126,6 +131,30 @@ struct HttpServer::Impl {
     add_page_routes(ctx);
     configure();
     ctx.routes.install(http);
+  }
+
+  /// The status document a callback carries (links from --base-url, else the bound address).
+  std::optional<json> callback_status(const std::string& id) {
+    const auto job = ctx.svc.get(id);
+    if (!job) return std::nullopt;
+    const std::string base = !ctx.opt.base_url.empty() ? ctx.opt.base_url
+                                                       : "http://" + ctx.opt.host + ":" + std::to_string(ctx.port);
+    return ctx.status_of(*job, base);
+  }
+
+  /// After a restart: the unfinished jobs whose request names a subscriber.
+  void follow_subscribed_jobs() {
+    jobs::ListQuery q;
+    q.statuses = {jobs::JobStatus::Accepted, jobs::JobStatus::Running};
+    q.limit = 1000;
+    for (;;) {
+      const auto page = ctx.svc.list(q);
+      for (const auto& j : page.jobs)
+        if (j.request.is_object() && j.request.contains("subscriber")) callbacks.track(j.id, j.request["subscriber"]);
+      if (!page.next_before) break;
+      q.before_seq = page.next_before;
+    }
+    callbacks.start();
   }
 
   void configure() {
@@ -186,6 +215,7 @@ int HttpServer::start() {
 
 void HttpServer::stop() {
   auto& i = *impl_;
+  i.callbacks.stop();
   if (i.listening) {
     // stop() only takes once listen_after_bind() has set is_running; repeat until it returned.
     while (!i.listen_returned) {

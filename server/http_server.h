@@ -10,6 +10,7 @@
 
 #include "jobs/job_service.h"
 #include "server/auth.h"
+#include "server/callbacks.h"
 #include "server/route_table.h"
 
 #include <filesystem>
@@ -27,6 +28,7 @@ struct ServerOptions {
   std::string base_url;   // "http://host:port" for links; empty: from the Host header
   TokenSet tokens;        // empty: no authentication
   std::filesystem::path presets_dir;  // example configurations for the pages' form (/presets)
+  CallbackPolicy callbacks;           // whom `subscriber` URLs may name (loopback by default)
 };
 
 /// Live facts about the workers, for /health and /service-info.

@@ -56,7 +56,8 @@ void check_outputs(const json& outputs, const json& declared, jobs::SubmitReques
 }
 
 /// Members of the execute request other than inputs and tags: checked, never ignored silently.
-void check_envelope(const json& body, const json& declared_outputs, jobs::SubmitRequest& sr) {
+void check_envelope(const json& body, const json& declared_outputs, const CallbackPolicy& callbacks,
+                    jobs::SubmitRequest& sr) {
   for (auto it = body.begin(); it != body.end(); ++it) {
     const std::string& k = it.key();
     if (k == "inputs" || k == "tags") continue;
@@ -68,7 +69,9 @@ void check_envelope(const json& body, const json& declared_outputs, jobs::Submit
       if (!(it->is_string() && it->get<std::string>() == "document"))
         sr.envelope_problems.push_back({"/response", "only \"document\" is supported"});
     } else if (k == "subscriber") {
-      sr.envelope_problems.push_back({"/subscriber", "callbacks are not supported; poll the job"});
+      const auto problems = check_subscriber(*it, callbacks);
+      for (const auto& [pointer, detail] : problems) sr.envelope_problems.push_back({pointer, detail});
+      if (problems.empty()) sr.extra["subscriber"] = *it;  // stored with the job's request
     } else {
       sr.envelope_problems.push_back({"/" + pointer_token(k), "unknown member"});
     }
@@ -102,7 +105,7 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
   jobs::SubmitRequest sr;
   const json declared = is_sweep(req) ? sweep_process_description("", json::object())["outputs"]
                                       : process_description("")["outputs"];
-  check_envelope(body, declared, sr);
+  check_envelope(body, declared, ctx.opt.callbacks, sr);
   if (req.has_header("Idempotency-Key")) {
     const std::string key = req.get_header_value("Idempotency-Key");
     bool ok = !key.empty() && key.size() <= 255;
@@ -128,6 +131,8 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
         res.set_header("Preference-Applied", "respond-async");
       if (out.kind == jobs::SubmitResponse::Kind::Replayed)
         res.set_header("Idempotency-Replayed", "true");
+      else if (ctx.callbacks && sr.extra.contains("subscriber"))
+        ctx.callbacks->track(out.job->id, sr.extra["subscriber"]);
       return send_json(res, 201, ctx.status_of(*out.job, b));
     }
     case jobs::SubmitResponse::Kind::KeyConflict:

@@ -45,10 +45,13 @@ def test_submit_watch_and_play(server, browser, shots):
     # the progress bar moves while the job runs
     seen, shot_mid = [], False
     deadline = time.monotonic() + 180
-    while text_of(browser, "status") != "successful":
-        assert time.monotonic() < deadline, "job did not finish; last progress %s" % seen[-1:]
-        assert text_of(browser, "status") in ("accepted", "running"), text_of(browser, "message")
+    while True:
+        status = text_of(browser, "status")
         value = int(browser.find_element(By.ID, "progress").get_attribute("value"))
+        if status == "successful":
+            break
+        assert time.monotonic() < deadline, "job did not finish; last progress %s" % seen[-1:]
+        assert status in ("accepted", "running"), text_of(browser, "message")
         if not seen or value != seen[-1]:
             seen.append(value)
         if not shot_mid and 20 <= value <= 80:

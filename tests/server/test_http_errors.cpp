@@ -89,8 +89,9 @@ TEST_CASE("a table of bad requests: right status, problem body, server still hea
        400, "/problems/invalid-input", {"/inputs/initial/from_job"}},
       {"bad tags", post(kExec, R"({"inputs": {}, "tags": {"n": 5}})"), 400, "/problems/invalid-input",
        {"/tags/n"}},
+      // callbacks only to loopback unless the operator allows other hosts (--callback-allow)
       {"subscriber", post(kExec, R"({"inputs": {}, "subscriber": {"successUri": "http://x"}})"), 400,
-       "/problems/invalid-input", {"/subscriber"}},
+       "/problems/invalid-input", {"/subscriber/successUri"}},
       {"form body", post(kExec, "inputs=1", "application/x-www-form-urlencoded"), 415,
        "/problems/unsupported-media-type", {}},
       {"bad Idempotency-Key", post(kExec, "{\"inputs\": {}}", "application/json",

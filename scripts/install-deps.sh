@@ -10,6 +10,7 @@ packages=(
   # tests: a real PostgreSQL server for the shared job store (initdb + pg_ctl in a temp dir)
   postgresql-15 postgresql-client-15 python3-requests
   ffmpeg python3 python3-venv python3-pandas python3-pytest python3-matplotlib
+  chromium chromium-driver python3-selenium
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -84,6 +84,7 @@ void add_sweep_status(json& s, const JobRecord& sweep, const std::vector<JobReco
   json counts = {{"accepted", 0}, {"running", 0}, {"successful", 0}, {"failed", 0}, {"dismissed", 0}};
   json listed = json::array();
   long progress_sum = 0;
+  double wall = sweep.wall_seconds;  // the assembler's, plus every child's
   for (const auto& p : points_of(sweep)) {
     const std::string id = p.value("job", std::string());
     json child = {{"jobID", id}, {"point", p.value("name", "")}, {"label", p.value("label", "")},
@@ -96,6 +97,7 @@ void add_sweep_status(json& s, const JobRecord& sweep, const std::vector<JobReco
       child["progress"] = progress;
       counts[jobs::to_string(c.status)] = counts[jobs::to_string(c.status)].get<long>() + 1;
       progress_sum += progress;
+      wall += c.wall_seconds;
     } else {
       child["status"] = "missing";  // removed by its owner
       progress_sum += 100;
@@ -105,6 +107,7 @@ void add_sweep_status(json& s, const JobRecord& sweep, const std::vector<JobReco
   const long n = static_cast<long>(listed.size());
   const long done = counts["successful"].get<long>() + counts["failed"].get<long>() +
                     counts["dismissed"].get<long>();
+  s["wall_seconds"] = wall;
   s["sweep"] = {{"points", n}, {"counts", counts}, {"children", listed},
                 {"summary", base + "/jobs/" + sweep.id + "/outputs/summary.csv"}};
   if (sweep.status == JobStatus::Accepted && n > 0) {

@@ -21,7 +21,7 @@ json sweep_process_description(const std::string& base, const json& run_schema);
 
 /// Adds to a sweep's statusInfo: while the sweep waits for its children, status "running"
 /// once one of them started, progress their mean (final ones count 100), a message with the
-/// counts; always a "sweep" member {points, counts, children: [{jobID, point, label, status,
+/// counts; wall_seconds summed over the children; always a "sweep" member {points, counts, children: [{jobID, point, label, status,
 /// progress, href}]} and links (rel "item") to the children.
 void add_sweep_status(json& status, const jobs::JobRecord& sweep,
                       const std::vector<jobs::JobRecord>& children, const std::string& base);

@@ -15,6 +15,7 @@ import argparse
 import json
 import pathlib
 import sys
+import time
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1] / "clients" / "python"))
@@ -48,6 +49,7 @@ def main():
         for key in ("energy_every", "frame_every", "snapshot_every", "checkpoint_every"):
             base["output"][key] = max(1, min(base["output"][key], args.steps // 10 or 1))
 
+    t0 = time.monotonic()
     client = Client(args.url, token=args.token)
     sweep = client.sweep(base, points=sweep_doc["points"], tags={"figure": "1"})
     print("sweep %s: %d points" % (sweep.id, sweep.info["sweep"]["points"]), flush=True)
@@ -56,7 +58,8 @@ def main():
         print("  %3d%%  %s" % (status["progress"], status.get("message", "")), flush=True)
 
     final = sweep.wait(progress=show, poll=args.poll)
-    print("sweep %s: %s in %.0f s of run time" % (sweep.id, final["message"], final.get("wall_seconds", 0)))
+    print("sweep %s: %s; %.0f s from submission to results (%.0f s of run time in all)"
+          % (sweep.id, final["message"], time.monotonic() - t0, final.get("wall_seconds", 0)))
 
     fig, ax = plt.subplots(figsize=(7, 4.5), dpi=120)
     for child in sweep.children():

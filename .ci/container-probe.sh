@@ -23,3 +23,11 @@ head -1 /tmp/probe-energy.csv | grep -q '^step,time,e_kinetic' || { echo "probe:
 rows=$(($(wc -l < /tmp/probe-energy.csv) - 1))
 echo "probe: job $job successful, energy.csv has $rows rows"
 curl -fsS "$url/jobs/$job/outputs" | python3 -c 'import json,sys; d=json.load(sys.stdin); print("probe: outputs listed:", len(d.get("outputs", d)))'
+# the image has ffmpeg (movie.mp4), libzip (outputs.zip) and the pages
+curl -fsS "$url/jobs/$job/outputs/movie.mp4" -o /tmp/probe-movie.mp4
+head -c 12 /tmp/probe-movie.mp4 | grep -q ftyp || { echo "probe: no H.264 movie (is ffmpeg in the image?)"; exit 1; }
+curl -fsS "$url/jobs/$job/outputs.zip" -o /tmp/probe-outputs.zip
+python3 -c 'import sys, zipfile; z = zipfile.ZipFile("/tmp/probe-outputs.zip"); assert z.testzip() is None; print("probe: outputs.zip holds", len(z.namelist()), "files")'
+curl -fsS -H 'Accept: text/html' "$url/jobs/$job" | grep -q '<progress id="progress"' || { echo "probe: no job page"; exit 1; }
+curl -fsS "$url/presets" | python3 -c 'import json,sys; n = len(json.load(sys.stdin)["presets"]); assert n >= 5, n; print("probe: presets", n)'
+echo "probe: movie, outputs.zip, job page and presets served"

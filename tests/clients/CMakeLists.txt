@@ -18,9 +18,10 @@ add_test(NAME python_client
           --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp/pytest)
 set_tests_properties(python_client PROPERTIES LABELS "python"
   ENVIRONMENT "SPHDROP_BIN=$<TARGET_FILE:sphdrop>" TIMEOUT 300)
-# `pip install ./clients/python` works (offline: the installed setuptools, no build isolation)
+# `pip install ./clients/python` works (offline: the installed setuptools, no build isolation);
+# from a copy, so that setuptools' build/ and *.egg-info stay out of the source tree
 set(venv ${CMAKE_CURRENT_BINARY_DIR}/tmp/venv)
 add_test(NAME python_client_pip_install
-  COMMAND sh -c "rm -rf ${venv} && ${SPHDROP_SYSTEM_PYTHON} -m venv --system-site-packages ${venv} && ${venv}/bin/pip install -q --no-index --no-build-isolation ${client_dir} && cd / && ${venv}/bin/python -c 'import sphdrop_client, sys; print(sphdrop_client.__version__, sphdrop_client.__file__)'")
+  COMMAND sh -c "rm -rf ${venv} ${venv}-src && cp -r ${client_dir} ${venv}-src && rm -rf ${venv}-src/tests && ${SPHDROP_SYSTEM_PYTHON} -m venv --system-site-packages ${venv} && ${venv}/bin/pip install -q --no-index --no-build-isolation ${venv}-src && cd / && ${venv}/bin/python -c 'import sphdrop_client, sys; print(sphdrop_client.__version__, sphdrop_client.__file__)'")
 set_tests_properties(python_client_pip_install PROPERTIES LABELS "python"
   PASS_REGULAR_EXPRESSION "^0.1.0 [^\n]*/tmp/venv/lib/python3[^\n]*/site-packages/sphdrop_client/__init__.py\n$")

@@ -3,6 +3,7 @@
 #include "jobs/job_service.h"
 #include "jobs/log.h"
 #include "sweep/summary.h"
+#include "sweep/text_file.h"
 
 #include <chrono>
 #include <fstream>
@@ -11,25 +12,10 @@
 namespace sphdrop::jobs {
 namespace fs = std::filesystem;
 
-namespace {
-
-void write_text(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(file.filename().string() + ": cannot be written");
-  }
-  fs::rename(tmp, file);
-}
-
-/// The sweep's record of its points: name, label, values, job.
-const json& points_of(const JobRecord& sweep) {
+const json& sweep_points(const JobRecord& sweep) {
   static const json none = json::array();
   return sweep.config.is_object() && sweep.config.contains("points") ? sweep.config["points"] : none;
 }
-
-}  // namespace
 
 std::vector<JobRecord> sweep_children(JobStore& store, const JobRecord& sweep, int max) {
   ListQuery q(Viewer::all());
@@ -38,7 +24,7 @@ std::vector<JobRecord> sweep_children(JobStore& store, const JobRecord& sweep, i
   std::map<std::string, JobRecord> by_id;
   for (auto& j : store.list(q).jobs) by_id.emplace(j.id, std::move(j));
   std::vector<JobRecord> ordered;
-  for (const auto& p : points_of(sweep)) {
+  for (const auto& p : sweep_points(sweep)) {
     const auto it = by_id.find(p.value("job", std::string()));
     if (it != by_id.end()) ordered.push_back(it->second);
   }
@@ -53,7 +39,7 @@ sweep::SweepPlan plan_of(const JobRecord& sweep, const std::vector<JobRecord>& c
   }
   std::map<std::string, const JobRecord*> by_id;
   for (const auto& c : children) by_id[c.id] = &c;
-  for (const auto& p : points_of(sweep)) {
+  for (const auto& p : sweep_points(sweep)) {
     sweep::SweepPoint point;
     point.name = p.value("name", std::string());
     point.label = p.value("label", std::string());
@@ -124,7 +110,7 @@ void SweepAssembler::assemble(const JobRecord& sweep) {
   const auto t0 = std::chrono::steady_clock::now();
   Outcome outcome;
   try {
-    const auto children = sweep_children(store_, sweep, static_cast<int>(points_of(sweep).size()) + 1);
+    const auto children = sweep_children(store_, sweep, static_cast<int>(sweep_points(sweep).size()) + 1);
     const sweep::SweepPlan plan = plan_of(sweep, children);
     const fs::path dir = artifacts_.job_dir(sweep.id);
     fs::create_directories(dir);
@@ -135,7 +121,7 @@ void SweepAssembler::assemble(const JobRecord& sweep) {
     int successful = 0, failed = 0, dismissed = 0;
     std::map<std::string, const JobRecord*> by_id;
     for (const auto& c : children) by_id[c.id] = &c;
-    for (const auto& p : points_of(sweep)) {
+    for (const auto& p : sweep_points(sweep)) {
       const std::string id = p.value("job", std::string());
       const auto it = by_id.find(id);
       const fs::path child_dir = artifacts_.job_dir(id);
@@ -166,9 +152,9 @@ void SweepAssembler::assemble(const JobRecord& sweep) {
       runs.push_back(fs::exists(child_dir / "particles.pvd") ? child_dir : fs::path());
       results.push_back(std::move(r));
     }
-    write_text(dir / "summary.csv", sweep::summary_csv(plan, results));
-    write_text(dir / "sweep.json", json{{"program", "sphdrop"}, {"sweep", sweep.id},
-                                        {"keys", plan.keys}, {"points", points_of(sweep)}}
+    sweep::write_text_atomic(dir / "summary.csv", sweep::summary_csv(plan, results));
+    sweep::write_text_atomic(dir / "sweep.json", json{{"program", "sphdrop"}, {"sweep", sweep.id},
+                                        {"keys", plan.keys}, {"points", sweep_points(sweep)}}
                                            .dump(2) + "\n");
     std::string sheet_note;
     if (hooks_.draw_sheet) {

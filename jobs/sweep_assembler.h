@@ -36,6 +36,9 @@ struct SweepAssemblerOptions {
   std::string node = "local";
 };
 
+/// The sweep's record of its points, [{name, label, values, job}] (empty for another job).
+const json& sweep_points(const JobRecord& sweep);
+
 /// The children of a sweep in point order, as stored now (at most `max` are looked up).
 std::vector<JobRecord> sweep_children(JobStore& store, const JobRecord& sweep, int max);
 

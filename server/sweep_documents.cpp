@@ -1,6 +1,7 @@
 #include "server/sweep_documents.h"
 
 #include "jobs/job_service.h"
+#include "jobs/sweep_assembler.h"
 #include "server/documents.h"
 
 #include <map>
@@ -17,11 +18,6 @@ const char* const kJsonType = "application/json";
 json link_to(const std::string& href, const std::string& rel, const std::string& type,
              const std::string& title) {
   return {{"href", href}, {"rel", rel}, {"type", type}, {"title", title}};
-}
-
-const json& points_of(const JobRecord& sweep) {
-  static const json none = json::array();
-  return sweep.config.is_object() && sweep.config.contains("points") ? sweep.config["points"] : none;
 }
 
 json file_output(const char* title, const char* media) {
@@ -85,7 +81,7 @@ void add_sweep_status(json& s, const JobRecord& sweep, const std::vector<JobReco
   json listed = json::array();
   long progress_sum = 0;
   double wall = sweep.wall_seconds;  // the assembler's, plus every child's
-  for (const auto& p : points_of(sweep)) {
+  for (const auto& p : jobs::sweep_points(sweep)) {
     const std::string id = p.value("job", std::string());
     json child = {{"jobID", id}, {"point", p.value("name", "")}, {"label", p.value("label", "")},
                   {"href", base + "/jobs/" + id}};

@@ -4,6 +4,7 @@
 add_library(sphdrop_sweep_plan
   sweep_spec.cpp
   summary.cpp
+  text_file.cpp
 )
 target_link_libraries(sphdrop_sweep_plan PUBLIC sphdrop_core)
 

@@ -4,6 +4,7 @@
 #include "core/run/run_driver.h"
 #include "render/frame_sink.h"
 #include "sweep/sweep_sheet.h"
+#include "sweep/text_file.h"
 
 #include <algorithm>
 #include <atomic>
@@ -18,16 +19,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-void write_text(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(file.string() + ": cannot write");
-  }
-  fs::rename(tmp, file);
-}
 
 /// A successful run of exactly this configuration already in the folder.
 bool already_done(const fs::path& dir, const json& config) {
@@ -146,7 +137,7 @@ LocalSweepResult run_local_sweep(const SweepPlan& plan, const json& document,
                                  const LocalSweepOptions& options) {
   const auto t0 = Clock::now();
   fs::create_directories(options.out);
-  write_text(options.out / "sweep.json", plan_json(plan, document).dump(2) + "\n");
+  write_text_atomic(options.out / "sweep.json", plan_json(plan, document).dump(2) + "\n");
   LocalSweep(plan, options).run_all();
 
   LocalSweepResult result;
@@ -161,7 +152,7 @@ LocalSweepResult run_local_sweep(const SweepPlan& plan, const json& document,
     result.results.push_back(std::move(r));
   }
   result.summary = options.out / "summary.csv";
-  write_text(result.summary, summary_csv(plan, result.results));
+  write_text_atomic(result.summary, summary_csv(plan, result.results));
   try {
     if (sheet.empty()) throw std::runtime_error("no point has particle snapshots");
     result.sheet = options.out / "sheet.png";

@@ -42,6 +42,10 @@ class FileActions {
     paths_.push_back(path);
     if (ok_) ok_ = posix_spawn_file_actions_addopen(&actions_, fd, paths_.back().c_str(), flags, 0644) == 0;
   }
+  /// The child gets no other descriptor of ours (the server's sockets, database, files).
+  void close_the_rest() {
+    if (ok_) ok_ = posix_spawn_file_actions_addclosefrom_np(&actions_, 3) == 0;
+  }
   void chdir(const std::filesystem::path& dir) {
     if (dir.empty()) return;
     paths_.push_back(dir.string());
@@ -92,6 +96,7 @@ ChildResult run_child(const ChildRequest& request) {
   actions.open(STDIN_FILENO, "", O_RDONLY);
   actions.open(STDOUT_FILENO, request.stdout_file, O_WRONLY | O_CREAT | O_TRUNC);
   actions.open(STDERR_FILENO, request.stderr_file, O_WRONLY | O_CREAT | O_TRUNC);
+  actions.close_the_rest();
   actions.chdir(request.working_dir);
   if (!actions.ok()) {
     result.error = "posix_spawn file actions failed";

@@ -1,6 +1,7 @@
 // Starting an external program (ffmpeg, ffprobe) the safe way: a fixed argument vector given to
 // posix_spawn (no shell, so no quoting or injection), stdin from /dev/null, stdout and stderr
-// into files, an optional working directory, and a wall-clock limit after which it is killed.
+// into files, no other inherited descriptor, an optional working directory, and a wall-clock
+// limit after which it is killed.
 #pragma once
 
 #include <filesystem>

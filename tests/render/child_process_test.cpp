@@ -6,6 +6,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -85,4 +88,21 @@ TEST_CASE("tail_of_file keeps the last non-empty lines", "[child]") {
   std::ofstream(dir / "log.txt") << "one\n\ntwo\nthree\n  \nfour\n";
   CHECK(render::tail_of_file(dir / "log.txt", 2) == "three | four");
   CHECK(render::tail_of_file(dir / "missing.txt").empty());
+}
+
+TEST_CASE("the child inherits none of our other descriptors", "[child]") {
+  const auto dir = test::scratch_dir("child_fds");
+  const int fd = ::open((dir / "held.txt").c_str(), O_WRONLY | O_CREAT, 0644);  // no O_CLOEXEC
+  REQUIRE(fd >= 0);
+  REQUIRE(::dup2(fd, 57) == 57);
+  render::ChildRequest r;
+  r.argv = {"/bin/sh", "-c", "if [ -e /proc/$$/fd/57 ]; then echo inherited; else echo closed; fi"};
+  r.stdout_file = dir / "out.txt";
+  REQUIRE(render::run_child(r).succeeded());
+  ::close(57);
+  ::close(fd);
+  std::ifstream in(dir / "out.txt");
+  std::string said;
+  std::getline(in, said);
+  CHECK(said == "closed");
 }

@@ -4,15 +4,18 @@
 // With --store postgresql://... it is one node of several (--workers 0: API only).
 #include "app/commands.h"
 #include "app/node_roles.h"
+#include "app/self_analyze.h"
 #include "jobs/artifacts.h"
 #include "jobs/disk_reserve.h"
 #include "jobs/job_service.h"
 #include "jobs/log.h"
 #include "jobs/lease_reaper.h"
 #include "jobs/retention.h"
+#include "jobs/sweep_assembler.h"
 #include "jobs/worker_pool.h"
 #include "render/frame_sink.h"
 #include "server/http_server.h"
+#include "sweep/sweep_sheet.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -26,6 +29,7 @@
 #include <fstream>
 #include <optional>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -67,6 +71,10 @@ const char* kServeHelp =
     "                           all. /health stays open\n"
     "  --retention-days X       remove finished jobs (records and files) X days after they\n"
     "                           finished; they answer 410 for X days more (default: keep)\n"
+    "  --callback-allow HOSTS   hosts (comma-separated names or addresses) that a job's\n"
+    "                           subscriber URLs may name (default: loopback only)\n"
+    "  --presets DIR            example configurations the HTML form offers (default\n"
+    "                           /usr/share/sphdrop/examples, else the source tree's examples)\n"
     "limits (listed at /service-info):\n"
     "  --max-body-bytes N       request body limit (default 262144)\n"
     "  --max-particles N        particles per job (default 20000)\n"
@@ -86,6 +94,8 @@ const char* kServeHelp =
     "  --quota-queued N         accepted jobs\n"
     "  --quota-active N         accepted and running jobs\n"
     "  --quota-bytes N          disk taken by its jobs' folders plus the new job's estimate\n"
+    "  --max-sweep-points N     points (child jobs) of one sph-drop-sweep job (default 64)\n"
+    "  --max-archive-bytes N    output bytes put into one outputs.zip (default 4 GiB)\n"
     "HTTP connections (hostile clients; a proxy in front should be stricter):\n"
     "  --keep-alive-seconds S   idle connection closed after S (default 5)\n"
     "  --head-timeout S         request line and headers within S, else 408 (default 10)\n"
@@ -123,6 +133,18 @@ double to_number(const std::string& name, const std::string& v) {
   if (v.empty() || *end || !(x > 0) || x > 1e300)
     throw std::runtime_error(name + " must be a positive number");
   return x;
+}
+
+/// The installed examples (the image's /usr/share/sphdrop/examples), else the source tree's
+/// next to a build folder (build/app/sphdrop -> examples/).
+fs::path default_presets_dir() {
+  std::error_code ec;
+  if (fs::is_directory("/usr/share/sphdrop/examples", ec)) return "/usr/share/sphdrop/examples";
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  for (fs::path dir = exe.parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
+    if (fs::is_regular_file(dir / "examples" / "quick-demo.json", ec)) return dir / "examples";
+  return {};
 }
 
 bool parse(int argc, char** argv, Args& a) {
@@ -208,11 +230,23 @@ bool parse(int argc, char** argv, Args& a) {
       a.limits.owner_max_bytes = static_cast<double>(to_integer(arg, value(), 1 << 16, 1LL << 50));
     } else if (arg == "--disk-reserve-bytes") {
       a.disk_reserve_bytes = static_cast<std::uintmax_t>(to_integer(arg, value(), 0, 1LL << 40));
+    } else if (arg == "--callback-allow") {
+      std::stringstream hosts(value());
+      std::string host;
+      while (std::getline(hosts, host, ','))
+        if (!host.empty()) a.server.callbacks.allowed_hosts.push_back(host);
+    } else if (arg == "--presets") {
+      a.server.presets_dir = value();
+    } else if (arg == "--max-archive-bytes") {
+      a.limits.max_archive_bytes = static_cast<std::uintmax_t>(to_integer(arg, value(), 1, 1LL << 50));
+    } else if (arg == "--max-sweep-points") {
+      a.limits.max_sweep_points = static_cast<long>(to_integer(arg, value(), 1, 10'000));
     } else {
       throw std::runtime_error("unknown option " + arg + " (see sphdrop serve --help)");
     }
   }
   if (a.data.empty()) throw std::runtime_error("missing --data DIR (see --help)");
+  if (a.server.presets_dir.empty()) a.server.presets_dir = default_presets_dir();
   return true;
 }
 
@@ -228,6 +262,15 @@ int lock_data_dir(const fs::path& dir) {
     // the pid is informative only
   }
   return fd;
+}
+
+/// A sweep's combined sheet (the render module's, for the assembler in jobs/).
+void draw_sweep_sheet(const sweep::SweepPlan& plan, const std::vector<fs::path>& runs,
+                      const fs::path& out) {
+  std::vector<sweep::SheetEntry> entries;
+  for (std::size_t i = 0; i < runs.size() && i < plan.points.size(); ++i)
+    if (!runs[i].empty()) entries.push_back({runs[i], sweep::point_caption(plan, plan.points[i])});
+  sweep::write_sweep_sheet(entries, out);
 }
 
 
@@ -309,6 +352,13 @@ int cmd_serve(int argc, char** argv) {
     std::optional<jobs::Retention> retention;
     if (a.retention_days > 0) retention.emplace(service, a.retention_days);
 
+    jobs::SweepHooks sweep_hooks;
+    sweep_hooks.analyze = analyze_with_self;
+    sweep_hooks.draw_sheet = draw_sweep_sheet;
+    jobs::SweepAssemblerOptions so;
+    so.node = wo.node;
+    jobs::SweepAssembler sweeps(store, artifacts, sweep_hooks, so);
+
     server::WorkerFacts facts;
     facts.configured = a.workers;
     facts.threads_per_job = threads;
@@ -317,6 +367,7 @@ int cmd_serve(int argc, char** argv) {
     server::HttpServer http(service, a.server, facts);
     const int port = http.bind();
     if (pool) pool->start();
+    sweeps.start();
 
     std::thread listener([&http] { http.listen(); });
     jobs::log_line("serve", "listening on http://" + a.server.host + ":" + std::to_string(port) +
@@ -338,6 +389,7 @@ int cmd_serve(int argc, char** argv) {
     http.stop();
     listener.join();
     if (pool) pool->shutdown();
+    sweeps.shutdown();
     reaper.reset();
     jobs::log_line("serve", "stopped");
     if (lock_fd >= 0) ::close(lock_fd);

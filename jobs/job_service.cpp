@@ -70,6 +70,19 @@ std::string JobService::request_hash(const json& canonical_request) {
   return buf;
 }
 
+void JobService::refuse_for_quota(SubmitResult::Outcome outcome, const std::string& principal,
+                                  SubmitResponse& out) const {
+  out.kind = SubmitResponse::Kind::QuotaExceeded;
+  if (outcome == SubmitResult::Outcome::OwnerQueuedQuota)
+    out.problems.push_back({"", principal + " has " + std::to_string(limits_.owner_max_queued) +
+                                    " accepted jobs, its quota (owner_max_queued); retry when "
+                                    "one has started"});
+  else
+    out.problems.push_back({"", principal + " has " + std::to_string(limits_.owner_max_active) +
+                                    " accepted and running jobs, its quota (owner_max_active); "
+                                    "retry when one has finished"});
+}
+
 SubmitResponse JobService::submit(const SubmitRequest& req) {
   SubmitResponse out;
   auto& problems = out.problems;
@@ -177,6 +190,7 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
   job.id = new_job_id();
   job.process_id = kProcessId;
   job.request = {{"inputs", normalised}, {"tags", tags}};
+  if (req.extra.is_object()) job.request.update(req.extra);
   job.config = run.normalised;
   job.tags = tags;
   if (parent) job.parent_id = parent->id;
@@ -186,6 +200,11 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
   if (req.idempotency_key)
     job.idempotency = NewJob::Key{req.principal, *req.idempotency_key, request_hash(job.request)};
 
+  if (req.prepare_only) {
+    out.kind = SubmitResponse::Kind::Prepared;
+    out.prepared = std::move(job);
+    return out;
+  }
   SubmitLimits limits;
   limits.max_queued = limits_.max_queued;
   limits.owner_max_queued = limits_.owner_max_queued;
@@ -215,17 +234,7 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
     case SubmitResult::Outcome::KeyConflict: out.kind = SubmitResponse::Kind::KeyConflict; break;
     case SubmitResult::Outcome::QueueFull: out.kind = SubmitResponse::Kind::QueueFull; break;
     case SubmitResult::Outcome::OwnerQueuedQuota:
-      out.kind = SubmitResponse::Kind::QuotaExceeded;
-      out.problems.push_back({"", req.principal + " has " + std::to_string(limits_.owner_max_queued) +
-                                      " accepted jobs, its quota (owner_max_queued); retry when "
-                                      "one has started"});
-      break;
-    case SubmitResult::Outcome::OwnerActiveQuota:
-      out.kind = SubmitResponse::Kind::QuotaExceeded;
-      out.problems.push_back({"", req.principal + " has " + std::to_string(limits_.owner_max_active) +
-                                      " accepted and running jobs, its quota (owner_max_active); "
-                                      "retry when one has finished"});
-      break;
+    case SubmitResult::Outcome::OwnerActiveQuota: refuse_for_quota(r.outcome, req.principal, out); break;
   }
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include "render/font.h"
 #include "render/frame_writer.h"
+#include "render/movie.h"
 #include "render/run_plots.h"
 #include "render/sheet.h"
 
@@ -41,7 +42,9 @@ class PngFrameSink final : public FrameSink {
   explicit PngFrameSink(const RunConfig& config)
       : options_(config.output.frame),
         frame_every_(config.output.frame_every),
-        caption_(caption_of(config)) {
+        caption_(caption_of(config)),
+        movie_(config.output.movie),
+        movie_fps_(config.output.movie_fps) {
     FrameWriter check(options_, {});  // validates the options and the font before any run
   }
 
@@ -72,8 +75,19 @@ class PngFrameSink final : public FrameSink {
     }
     if (!font_) font_.emplace();
     write_run_plots(out_dir, *font_);
-    std::lock_guard<std::mutex> lock(mutex_);
-    written_.insert(written_.end(), {"energy.png", "shape.png"});
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      written_.insert(written_.end(), {"energy.png", "shape.png"});
+    }
+    if (!movie_) return;
+    MovieOptions movie;
+    movie.fps = movie_fps_;
+    const MovieResult made = encode_movie(out_dir / "frames", out_dir / "movie.mp4", movie);
+    notes_.push_back(made.summary());
+    if (made.made) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      written_.push_back("movie.mp4");
+    }
   }
 
   std::vector<std::string> take_written() override {
@@ -82,6 +96,8 @@ class PngFrameSink final : public FrameSink {
     out.swap(written_);
     return out;
   }
+
+  std::vector<std::string> notes() const override { return notes_; }
 
  private:
   struct Job {
@@ -140,6 +156,9 @@ class PngFrameSink final : public FrameSink {
   FrameOptions options_;
   long frame_every_;
   std::string caption_;
+  bool movie_;
+  int movie_fps_;
+  std::vector<std::string> notes_;  // of finish(), on the caller's thread
   std::optional<Font> font_;  // for the plots, on the caller's thread
 
   std::mutex mutex_;

@@ -1,5 +1,5 @@
 // The run driver's frame hook: PNG frames into OUT/frames/ while a run goes, energy.png and
-// shape.png into OUT/ when it ends. Frames are painted on the sink's own thread from a copy of
+// shape.png (and movie.mp4) into OUT/ when it ends. Frames are painted on the sink's own thread from a copy of
 // the frame data, so the simulation does not wait for them (at most two frames queue up; a
 // third frame() waits for the drawing thread).
 #pragma once
@@ -18,7 +18,8 @@ long frame_index(long step, long frame_every);
 /// A sink writing OUT/frames/frame_NNNNN.png (NNNNN = frame_index(step, output.frame_every))
 /// with the view box, colour limits and camera fixed for the run (persisted in
 /// OUT/frames/view.json, reused by a resumed run), each captioned with the run's kernel
-/// settings, and at finish() OUT/energy.png and OUT/shape.png from OUT/energy.csv. Returns
+/// settings, and at finish() OUT/energy.png and OUT/shape.png from OUT/energy.csv and, when output.movie, OUT/movie.mp4 from the frames
+/// (render/movie.h; the movie's summary, or why there is none, is the sink's note). Returns
 /// nullptr when output.frames is false. Checks the frame options and loads the font now (throws
 /// std::invalid_argument naming the key / std::runtime_error).
 ///

@@ -12,6 +12,7 @@
 
 #include <httplib.h>
 
+#include <atomic>
 #include <optional>
 #include <string>
 
@@ -25,6 +26,8 @@ struct ApiContext {
   HttpMetrics metrics;
   const ConnectionCounters* connections = nullptr;  // of the server, once it exists
   int port = -1;  // the bound port, once bind() ran
+  std::atomic<int> archives_in_flight{0};  // outputs.zip builds running now
+  CallbackNotifier* callbacks = nullptr;    // follows jobs submitted with a subscriber
 
   ApiContext(jobs::JobService& s, ServerOptions o, WorkerFacts w)
       : svc(s), opt(std::move(o)), workers(std::move(w)) {}
@@ -43,6 +46,8 @@ struct ApiContext {
   /// 410 when the viewer's job `id` was removed, 404 otherwise.
   void no_such_job(httplib::Response& res, const std::string& id, const httplib::Request& req) const;
   ServiceFacts facts() const;
+  /// The job's statusInfo; a sweep's aggregated from its children (server/sweep_documents.h).
+  json status_of(const jobs::JobRecord& job, const std::string& base) const;
 };
 
 /// A route handler that calls `f` with the context.
@@ -55,6 +60,8 @@ inline RouteHandler with_context(ApiContext& ctx,
 void add_process_routes(ApiContext& ctx);   // landing page, conformance, processes, execution
 void add_job_routes(ApiContext& ctx);       // job list, status, dismiss, results, outputs
 void add_download_routes(ApiContext& ctx);  // /jobs/{jobID}/outputs/{name}
+void add_archive_routes(ApiContext& ctx);   // /jobs/{jobID}/outputs.zip
+void add_page_routes(ApiContext& ctx);      // HTML pages of the above, /static/*, /presets (last)
 void add_service_routes(ApiContext& ctx);   // health, service-info, openapi.json
 
 }  // namespace sphdrop::server

@@ -2,8 +2,10 @@
 // submission (POST /processes/{processID}/execution).
 #include "server/api_context.h"
 #include "server/http_util.h"
+#include "server/input_schema.h"
 #include "server/json_body.h"
 #include "server/openapi.h"
+#include "server/sweep_documents.h"
 
 #include <stdexcept>
 
@@ -14,23 +16,64 @@ namespace {
 using httplib::Request;
 using httplib::Response;
 
+bool is_sweep(const Request& req) { return std::string(req.matches[1]) == jobs::JobService::kSweepProcessId; }
+
 bool is_our_process(const Request& req, Response& res) {
-  if (std::string(req.matches[1]) == jobs::JobService::kProcessId) return true;
+  if (std::string(req.matches[1]) == jobs::JobService::kProcessId || is_sweep(req)) return true;
   send_problem(res, 404, ogc_type("no-such-process"), "No such process",
                "process " + loggable(req.matches[1]) + " does not exist", req.path);
   return false;
 }
 
+/// The execute request's `outputs`: {outputID: {"transmissionMode": "reference"}} for outputs
+/// the process declares. Every output is a file sent by reference (an href), so "value" is
+/// refused rather than ignored.
+void check_outputs(const json& outputs, const json& declared, jobs::SubmitRequest& sr) {
+  if (!outputs.is_object()) {
+    sr.envelope_problems.push_back({"/outputs", "must be an object {outputID: {\"transmissionMode\": \"reference\"}}"});
+    return;
+  }
+  for (auto it = outputs.begin(); it != outputs.end(); ++it) {
+    const std::string at = "/outputs/" + pointer_token(it.key());
+    if (!declared.contains(it.key())) {
+      std::string ids;
+      for (auto d = declared.begin(); d != declared.end(); ++d) ids += (ids.empty() ? "" : ", ") + d.key();
+      sr.envelope_problems.push_back({at, "not an output of this process (" + ids + ")"});
+      continue;
+    }
+    if (!it->is_object()) {
+      sr.envelope_problems.push_back({at, "must be an object"});
+      continue;
+    }
+    for (auto m = it->begin(); m != it->end(); ++m) {
+      if (m.key() == "transmissionMode") {
+        if (!(m->is_string() && m->get<std::string>() == "reference"))
+          sr.envelope_problems.push_back({at + "/transmissionMode",
+                                          "only \"reference\": every output is a file, linked by href"});
+      } else if (m.key() != "format") {
+        sr.envelope_problems.push_back({at + "/" + pointer_token(m.key()), "unknown member"});
+      }
+    }
+  }
+}
+
 /// Members of the execute request other than inputs and tags: checked, never ignored silently.
-void check_envelope(const json& body, jobs::SubmitRequest& sr) {
+void check_envelope(const json& body, const json& declared_outputs, const CallbackPolicy& callbacks,
+                    jobs::SubmitRequest& sr) {
   for (auto it = body.begin(); it != body.end(); ++it) {
     const std::string& k = it.key();
-    if (k == "inputs" || k == "tags" || k == "outputs") continue;
+    if (k == "inputs" || k == "tags") continue;
+    if (k == "outputs") {
+      check_outputs(*it, declared_outputs, sr);
+      continue;
+    }
     if (k == "response") {
       if (!(it->is_string() && it->get<std::string>() == "document"))
         sr.envelope_problems.push_back({"/response", "only \"document\" is supported"});
     } else if (k == "subscriber") {
-      sr.envelope_problems.push_back({"/subscriber", "callbacks are not supported; poll the job"});
+      const auto problems = check_subscriber(*it, callbacks);
+      for (const auto& [pointer, detail] : problems) sr.envelope_problems.push_back({pointer, detail});
+      if (problems.empty()) sr.extra["subscriber"] = *it;  // stored with the job's request
     } else {
       sr.envelope_problems.push_back({"/" + pointer_token(k), "unknown member"});
     }
@@ -58,7 +101,9 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
                         "the body must be an object {\"inputs\": <run configuration>}", req.path,
                         {{"errors", json::array({{{"pointer", ""}, {"detail", "must be an object"}}})}});
   jobs::SubmitRequest sr;
-  check_envelope(body, sr);
+  const json declared = is_sweep(req) ? sweep_process_description("", json::object())["outputs"]
+                                      : process_description("")["outputs"];
+  check_envelope(body, declared, ctx.opt.callbacks, sr);
   if (req.has_header("Idempotency-Key")) {
     const std::string key = req.get_header_value("Idempotency-Key");
     bool ok = !key.empty() && key.size() <= 255;
@@ -76,7 +121,7 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
   sr.principal = who.name;
   sr.admin = who.admin || !ctx.opt.tokens.enabled();
 
-  const jobs::SubmitResponse out = ctx.svc.submit(sr);
+  const jobs::SubmitResponse out = is_sweep(req) ? ctx.svc.submit_sweep(sr) : ctx.svc.submit(sr);
   const jobs::Limits& limits = ctx.svc.limits();
   switch (out.kind) {
     case jobs::SubmitResponse::Kind::Created:
@@ -87,7 +132,9 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
         res.set_header("Preference-Applied", "respond-async");
       if (out.kind == jobs::SubmitResponse::Kind::Replayed)
         res.set_header("Idempotency-Replayed", "true");
-      return send_json(res, 201, status_info(*out.job, b));
+      else if (ctx.callbacks && sr.extra.contains("subscriber"))
+        ctx.callbacks->track(out.job->id, sr.extra["subscriber"]);
+      return send_json(res, 201, ctx.status_of(*out.job, b));
     }
     case jobs::SubmitResponse::Kind::KeyConflict:
       return send_problem(res, 422, our_type("idempotency-key-reuse"), "Idempotency-Key reused",
@@ -108,6 +155,7 @@ void submit(ApiContext& ctx, const Request& req, Response& res) {
       return send_problem(res, 507, our_type("insufficient-storage"), "Insufficient storage",
                           out.problems.empty() ? "the service's disk is full" : out.problems[0].detail,
                           req.path);
+    case jobs::SubmitResponse::Kind::Prepared:  // never asked for here
     case jobs::SubmitResponse::Kind::Invalid:
       return send_problem(res, 400, our_type("invalid-input"), "Invalid input",
                           std::to_string(out.problems.size()) + " problem(s) in the request",
@@ -163,7 +211,10 @@ void add_process_routes(ApiContext& ctx) {
             .response("200", oas::json_response("description", {{"type", "object"}}))
             .response("404", oas::problem("no-such-process"))
             .handled_by([&ctx](const Request& req, Response& res) {
-              if (is_our_process(req, res)) send_json(res, 200, process_description(ctx.base(req)));
+              if (!is_our_process(req, res)) return;
+              if (is_sweep(req))
+                return send_json(res, 200, sweep_process_description(ctx.base(req), service_input_schema_oas30()));
+              send_json(res, 200, process_description(ctx.base(req)));
             }));
   t.add(Route::post("/processes/{processID}/execution", "execute",
                     "Submit a job (always asynchronous)")

@@ -46,6 +46,9 @@ class FrameSink {
   /// The files written since the last call, relative to out_dir ("frames/frame_00001.png"),
   /// for the run's output manifest.
   virtual std::vector<std::string> take_written() { return {}; }
+  /// What `finish` has to tell the user besides success ("no movie: ffmpeg not found"); the
+  /// driver puts these into run.json's "notes" and RunResult::notes.
+  virtual std::vector<std::string> notes() const { return {}; }
 };
 
 struct RunHooks {
@@ -72,6 +75,7 @@ struct RunResult {
   RunStatus status = RunStatus::Completed;
   FailureKind failure_kind = FailureKind::Internal;
   std::string message;  // failure reason, or the summary line when completed
+  std::vector<std::string> notes;  // remarks of the outputs (the frame sink's notes)
   long steps_done = 0;
   double time = 0.0;
   double wall_seconds = 0.0;

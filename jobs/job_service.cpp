@@ -70,17 +70,34 @@ std::string JobService::request_hash(const json& canonical_request) {
   return buf;
 }
 
-void JobService::refuse_for_quota(SubmitResult::Outcome outcome, const std::string& principal,
-                                  SubmitResponse& out) const {
-  out.kind = SubmitResponse::Kind::QuotaExceeded;
-  if (outcome == SubmitResult::Outcome::OwnerQueuedQuota)
-    out.problems.push_back({"", principal + " has " + std::to_string(limits_.owner_max_queued) +
-                                    " accepted jobs, its quota (owner_max_queued); retry when "
-                                    "one has started"});
-  else
-    out.problems.push_back({"", principal + " has " + std::to_string(limits_.owner_max_active) +
-                                    " accepted and running jobs, its quota (owner_max_active); "
-                                    "retry when one has finished"});
+void JobService::settle(const SubmitResult& r, const std::string& principal,
+                        const std::string& accepted_line, SubmitResponse& out) {
+  switch (r.outcome) {
+    case SubmitResult::Outcome::Created:
+      out.kind = SubmitResponse::Kind::Created;
+      out.job = r.job;
+      log_line("job", accepted_line);
+      if (on_submitted_) on_submitted_();
+      return;
+    case SubmitResult::Outcome::Replayed:
+      out.kind = SubmitResponse::Kind::Replayed;
+      out.job = r.job;
+      return;
+    case SubmitResult::Outcome::KeyConflict: out.kind = SubmitResponse::Kind::KeyConflict; return;
+    case SubmitResult::Outcome::QueueFull: out.kind = SubmitResponse::Kind::QueueFull; return;
+    case SubmitResult::Outcome::OwnerQueuedQuota:
+      out.kind = SubmitResponse::Kind::QuotaExceeded;
+      out.problems.push_back({"", principal + " has " + std::to_string(limits_.owner_max_queued) +
+                                      " accepted jobs, its quota (owner_max_queued); retry when "
+                                      "one has started"});
+      return;
+    case SubmitResult::Outcome::OwnerActiveQuota:
+      out.kind = SubmitResponse::Kind::QuotaExceeded;
+      out.problems.push_back({"", principal + " has " + std::to_string(limits_.owner_max_active) +
+                                      " accepted and running jobs, its quota (owner_max_active); "
+                                      "retry when one has finished"});
+      return;
+  }
 }
 
 SubmitResponse JobService::submit(const SubmitRequest& req) {
@@ -218,24 +235,10 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
     out.problems.push_back({"", "the job store cannot be written: the service's disk is full"});
     return out;
   }
-  switch (r.outcome) {
-    case SubmitResult::Outcome::Created:
-      out.kind = SubmitResponse::Kind::Created;
-      out.job = r.job;
-      log_line("job", job.id + " accepted particles=" + std::to_string(job.particles) +
-                          " steps=" + std::to_string(job.steps) +
-                          (parent ? " from_job=" + parent->id : std::string()));
-      if (on_submitted_) on_submitted_();
-      break;
-    case SubmitResult::Outcome::Replayed:
-      out.kind = SubmitResponse::Kind::Replayed;
-      out.job = r.job;
-      break;
-    case SubmitResult::Outcome::KeyConflict: out.kind = SubmitResponse::Kind::KeyConflict; break;
-    case SubmitResult::Outcome::QueueFull: out.kind = SubmitResponse::Kind::QueueFull; break;
-    case SubmitResult::Outcome::OwnerQueuedQuota:
-    case SubmitResult::Outcome::OwnerActiveQuota: refuse_for_quota(r.outcome, req.principal, out); break;
-  }
+  settle(r, req.principal,
+         job.id + " accepted particles=" + std::to_string(job.particles) + " steps=" +
+             std::to_string(job.steps) + (parent ? " from_job=" + parent->id : std::string()),
+         out);
   return out;
 }
 

@@ -127,9 +127,10 @@ class JobService {
   static std::string request_hash(const json& canonical_request);
 
  private:
-  /// A submission the store refused for one of the principal's quotas: 429 and why.
-  void refuse_for_quota(SubmitResult::Outcome outcome, const std::string& principal,
-                        SubmitResponse& out) const;
+  /// The answer to a submission from the store's outcome (quota refusals say which quota);
+  /// a created job is logged with `accepted_line` and wakes the workers.
+  void settle(const SubmitResult& r, const std::string& principal, const std::string& accepted_line,
+              SubmitResponse& out);
   /// The cost limits on the whole run: steps of every phase, outputs, rendering.
   void check_work(const RunConfig& run, long particles, std::vector<config::Problem>& problems) const;
   /// Why a new job of `owner` would exceed its disk quota, or nothing.

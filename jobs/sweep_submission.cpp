@@ -117,24 +117,10 @@ SubmitResponse JobService::submit_sweep(const SubmitRequest& req) {
   limits.owner_max_queued = limits_.owner_max_queued;
   limits.owner_max_active = limits_.owner_max_active;
   const SubmitResult r = store_.submit_sweep(parent, children, limits);
-  switch (r.outcome) {
-    case SubmitResult::Outcome::Created:
-      out.kind = SubmitResponse::Kind::Created;
-      out.job = r.job;
-      log_line("job", parent.id + " accepted sweep points=" + std::to_string(children.size()) +
-                          " particles=" + std::to_string(parent.particles) +
-                          " steps=" + std::to_string(parent.steps));
-      if (on_submitted_) on_submitted_();
-      break;
-    case SubmitResult::Outcome::Replayed:
-      out.kind = SubmitResponse::Kind::Replayed;
-      out.job = r.job;
-      break;
-    case SubmitResult::Outcome::KeyConflict: out.kind = SubmitResponse::Kind::KeyConflict; break;
-    case SubmitResult::Outcome::QueueFull: out.kind = SubmitResponse::Kind::QueueFull; break;
-    case SubmitResult::Outcome::OwnerQueuedQuota:
-    case SubmitResult::Outcome::OwnerActiveQuota: refuse_for_quota(r.outcome, req.principal, out); break;
-  }
+  settle(r, req.principal,
+         parent.id + " accepted sweep points=" + std::to_string(children.size()) +
+             " particles=" + std::to_string(parent.particles) + " steps=" + std::to_string(parent.steps),
+         out);
   return out;
 }
 

@@ -40,23 +40,30 @@ struct Limits {
   long owner_max_queued = 0;   // accepted jobs
   long owner_max_active = 0;   // accepted and running jobs
   double owner_max_bytes = 0;  // the principal's job folders, plus the new job's estimate
+  long max_sweep_points = 64;  // points (child jobs) of one sph-drop-sweep job
+  std::uintmax_t max_archive_bytes = 4ULL << 30;  // files put into one outputs.zip
 };
 
 struct SubmitRequest {
-  json inputs;                             // the run configuration
+  json inputs;                             // the run configuration (a sweep document for sweeps)
   json tags;                               // null or {"key": "string"}
   std::optional<std::string> idempotency_key;
   std::string principal = "anonymous";     // who submits (the token's name): owner, key scope
   bool admin = false;                      // the principal may chain from anyone's job
   /// Problems the caller found in the envelope around the inputs; reported with the rest.
   std::vector<config::Problem> envelope_problems;
+  /// Extra members of the canonical request stored with the job ("subscriber", "outputs").
+  json extra = json::object();
+  /// Validate and build the job, but store nothing (submit_sweep's check of each point).
+  bool prepare_only = false;
 };
 
 struct SubmitResponse {
   enum class Kind { Created, Replayed, Invalid, KeyConflict, QueueFull, QuotaExceeded,
-                    InsufficientStorage };
+                    InsufficientStorage, Prepared };
   Kind kind = Kind::Invalid;
   std::optional<JobRecord> job;
+  std::optional<NewJob> prepared;  // Prepared (prepare_only): the job that would be stored
   std::vector<config::Problem> problems;  // Invalid: every problem, with JSON pointers;
                                           // QuotaExceeded, InsufficientStorage: why, at ""
 };
@@ -77,6 +84,7 @@ struct DismissResult {
 class JobService {
  public:
   static constexpr const char* kProcessId = "sph-drop";
+  static constexpr const char* kSweepProcessId = "sph-drop-sweep";
 
   JobService(JobStore& store, const ArtifactStore& artifacts, Limits limits);
 
@@ -102,6 +110,12 @@ class JobService {
   int purge_finished(Millis finished_before);
   /// Drops the tombstones of jobs removed before `removed_before` (then: 404, not 410).
   int forget_tombstones(Millis removed_before) { return store_.forget_tombstones(removed_before); }
+  /// A sph-drop-sweep job (jobs/sweep_submission.cpp): `inputs` is a sweep document
+  /// (sweep/sweep_spec.h); every point is checked as an ordinary submission and stored as a
+  /// child job with the sweep, in one transaction. Problems name the sweep document's pointers.
+  SubmitResponse submit_sweep(const SubmitRequest& request);
+  /// A sweep's children in point order (from the sweep's own record), as stored now.
+  std::vector<JobRecord> sweep_children(const JobRecord& sweep);
   QueueCounts counts() { return store_.counts(); }
   /// Jobs by status (every status; for /metrics).
   JobCounts count(const CountQuery& query) { return store_.count(query); }
@@ -113,6 +127,10 @@ class JobService {
   static std::string request_hash(const json& canonical_request);
 
  private:
+  /// The answer to a submission from the store's outcome (quota refusals say which quota);
+  /// a created job is logged with `accepted_line` and wakes the workers.
+  void settle(const SubmitResult& r, const std::string& principal, const std::string& accepted_line,
+              SubmitResponse& out);
   /// The cost limits on the whole run: steps of every phase, outputs, rendering.
   void check_work(const RunConfig& run, long particles, std::vector<config::Problem>& problems) const;
   /// Why a new job of `owner` would exceed its disk quota, or nothing.

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git curl ca-certificates
   libeigen3-dev libosmesa6-dev libpng-dev nlohmann-json3-dev libcpp-httplib-dev
-  catch2 libsqlite3-dev libfreetype-dev fonts-dejavu-core
+  catch2 libsqlite3-dev libfreetype-dev fonts-dejavu-core libzip-dev
   libpq-dev
   # tests: a real PostgreSQL server for the shared job store (initdb + pg_ctl in a temp dir)
   postgresql-15 postgresql-client-15
@@ -14,6 +14,8 @@ packages=(
   # the sanitizer and fuzzing stages (.ci/sanitizers.sh)
   clang-14 libfuzzer-14-dev libclang-rt-14-dev libomp-14-dev
   libexpat1-dev  # tests only: the SVG output is read back with an XML parser
+  ffmpeg python3-venv python3-pandas python3-matplotlib
+  chromium chromium-driver python3-selenium
 )
 missing=()
 for p in "${packages[@]}"; do

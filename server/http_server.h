@@ -10,9 +10,11 @@
 
 #include "jobs/job_service.h"
 #include "server/auth.h"
+#include "server/callbacks.h"
 #include "server/route_table.h"
 
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -31,6 +33,8 @@ struct ServerOptions {
   std::size_t max_json_depth = 32;           // nested arrays/objects in a body; deeper: 400
   std::string base_url;   // "http://host:port" for links; empty: from the Host header
   TokenSet tokens;        // empty: no authentication
+  std::filesystem::path presets_dir;  // example configurations for the pages' form (/presets)
+  CallbackPolicy callbacks;           // whom `subscriber` URLs may name (loopback by default)
 };
 
 /// Live facts about the workers, for /health and /service-info.

@@ -34,6 +34,8 @@ struct OutputOptions {
   long energy_every{}, snapshot_every{}, frame_every{}, checkpoint_every{};
   bool keep_checkpoints{};
   bool frames{};
+  bool movie{};      // movie.mp4 from the frames (only with frames)
+  int movie_fps{};
   FrameOptions frame;
 };
 

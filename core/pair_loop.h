@@ -196,30 +196,41 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
         s.F = s.dWdh = 0.0;
         if constexpr (pilot) {
           const double h0_sq = geo.h0 * geo.h0, inv_h0 = 1.0 / geo.h0;
-          const bool gradient = gradient_in_range<PairRange::Pilot, Terms...> || shorts;
-          const bool h_derivative = h_derivative_in_range<PairRange::Pilot, Terms...> || dwdh;
-          for (std::size_t a = range.lo; a < range.hi; ++a)
-            for (const std::uint32_t* it = list.begin(a); it != list.end(a); ++it) {
-              const std::uint32_t b = *it;
-              s.dx = x[a] - x[b];
-              const double r2 = s.dx.squaredNorm();
-              if (r2 >= h0_sq) continue;
-              ++mine;
-              s.a = static_cast<std::uint32_t>(a);
-              s.b = b;
-              s.r = std::sqrt(r2);
-              if (gradient) {
-                const auto k = Kernel::value_and_factor_inv(s.r, inv_h0);
-                s.w = k.value;
-                s.F = k.factor;
-              } else {
-                s.w = Kernel::value_inv(s.r, inv_h0);
+          // recording or not is decided once per pass, so that the pair loop has no branch
+          auto visit_pilot = [&](auto recording) {
+            constexpr bool rec = decltype(recording)::value;
+            constexpr bool gradient = gradient_in_range<PairRange::Pilot, Terms...> || rec;
+            const bool h_derivative = h_derivative_in_range<PairRange::Pilot, Terms...> || dwdh;
+            for (std::size_t a = range.lo; a < range.hi; ++a)
+              for (const std::uint32_t* it = list.begin(a); it != list.end(a); ++it) {
+                const std::uint32_t b = *it;
+                s.dx = x[a] - x[b];
+                const double r2 = s.dx.squaredNorm();
+                if (r2 >= h0_sq) continue;
+                ++mine;
+                s.a = static_cast<std::uint32_t>(a);
+                s.b = b;
+                s.r = std::sqrt(r2);
+                if constexpr (gradient) {
+                  const auto k = Kernel::value_and_factor_inv(s.r, inv_h0);
+                  s.w = k.value;
+                  s.F = k.factor;
+                } else {
+                  s.w = Kernel::value_inv(s.r, inv_h0);
+                }
+                if (rec || h_derivative_in_range<PairRange::Pilot, Terms...>)
+                  if (h_derivative) s.dWdh = Kernel::h_derivative_inv(s.r, inv_h0);
+                detail::apply_terms<PairRange::Pilot>(s, out[a], out[b], terms...);
+                if constexpr (rec) {
+                  if (shorts) shorts->push_back({s.a, b, s.F});
+                  if (dwdh) dwdh->push_back(s.dWdh);
+                }
               }
-              if (h_derivative) s.dWdh = Kernel::h_derivative_inv(s.r, inv_h0);
-              detail::apply_terms<PairRange::Pilot>(s, out[a], out[b], terms...);
-              if (shorts) shorts->push_back({s.a, b, s.F});
-              if (dwdh) dwdh->push_back(s.dWdh);
-            }
+          };
+          if (shorts || dwdh)
+            visit_pilot(std::true_type{});
+          else
+            visit_pilot(std::false_type{});
         } else {
           // Cohesive terms see the pairs within H_ab, Smoothing terms those within h_ab. With
           // H_ab = c h_ab (c >= 1) the second set is inside the first: one test, and

@@ -237,9 +237,11 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
           // 1/h_ab = c/H_ab; with a fixed H either may be the longer.
           const CohesiveRange& range_H = geo.cohesive;
           constexpr bool cohesive_dWdh = h_derivative_in_range<PairRange::Cohesive, Terms...>;
-          const bool smoothing_dWdh = h_derivative_in_range<PairRange::Smoothing, Terms...> || dwdh;
-          auto visit = [&](auto fixed_H) {
+          auto visit = [&](auto fixed_H, auto recording_dWdh) {
             constexpr bool fixed = decltype(fixed_H)::value;
+            constexpr bool rec_dWdh = decltype(recording_dWdh)::value;  // decided once per pass
+            constexpr bool smoothing_dWdh =
+                h_derivative_in_range<PairRange::Smoothing, Terms...> || rec_dWdh;
             const double c = cohesive ? range_H.c : 1.0;
             const double inv_L = fixed ? 1.0 / range_H.length : 0.0;
             for (std::size_t a = range.lo; a < range.hi; ++a)
@@ -271,17 +273,17 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   const auto k = Kernel::value_and_factor_inv(s.r, inv_h);
                   s.w = k.value;
                   s.F = k.factor;
-                  if (smoothing_dWdh) s.dWdh = Kernel::h_derivative_inv(s.r, inv_h);
+                  if constexpr (smoothing_dWdh) s.dWdh = Kernel::h_derivative_inv(s.r, inv_h);
                   detail::apply_terms<PairRange::Smoothing>(s, out[a], out[b], terms...);
                   if (shorts) shorts->push_back({s.a, b, s.F});
-                  if (dwdh) dwdh->push_back(s.dWdh);
+                  if constexpr (rec_dWdh) dwdh->push_back(s.dWdh);
                 }
               }
           };
           if (range_H.fixed())
-            visit(std::true_type{});
+            dwdh ? visit(std::true_type{}, std::true_type{}) : visit(std::true_type{}, std::false_type{});
           else
-            visit(std::false_type{});
+            dwdh ? visit(std::false_type{}, std::true_type{}) : visit(std::false_type{}, std::false_type{});
         }
         if (shorts) trim_capacity(*shorts);
         if (dwdh) trim_capacity(*dwdh);

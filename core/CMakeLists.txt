@@ -3,6 +3,8 @@ add_library(sphdrop_core
   config/run_config.cpp
   eos/van_der_waals.cpp
   neighbors/neighbor_list.cpp
+  io/atomic_file.cpp
+  io/energy_table.cpp
   io/fields.cpp
   io/vtp.cpp
   io/checkpoint.cpp
@@ -13,7 +15,9 @@ add_library(sphdrop_core
   run/run_driver.cpp
   run/output_manifest.cpp
   run/work_estimate.cpp
+  run/openmp_waiting.cpp
   analysis/analysis.cpp
+  analysis/final_state.cpp
   right_hand_side.cpp
   simulation.cpp
 )

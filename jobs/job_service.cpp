@@ -129,8 +129,8 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
                                                         : "must be an object: the run configuration"});
     return out;
   }
-  auto schema_problems = config::validate(req.inputs, "/inputs");
-  problems.insert(problems.end(), schema_problems.begin(), schema_problems.end());
+  config::Checked checked = config::check(req.inputs, "/inputs");  // the one validation
+  problems.insert(problems.end(), checked.problems.begin(), checked.problems.end());
 
   // The service never reads server-side paths named by clients: runs chain by job ID.
   if (const json* cp = find_path(req.inputs, {"initial", "from_checkpoint"}); cp && !cp->is_null())
@@ -177,8 +177,8 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
 
   // Valid: normalise and keep the request canonical. A chained job keeps from_job (a job ID);
   // the worker finds the other job's checkpoint, so no server path is ever in its documents.
-  json normalised = config::normalise(req.inputs);
-  const RunConfig run = RunConfig::from_json(normalised);  // the exact document the worker runs
+  json normalised = std::move(checked.normalised);  // validated once, by check() above
+  const RunConfig run = RunConfig::from_normalised(normalised);  // the document the worker runs
   if (parent) {
     const json parent_dimension = parent->config.value("dimension", json(2));
     if (parent_dimension != normalised["dimension"])

@@ -98,6 +98,7 @@ void paint_plane(Canvas& canvas, Renderer& renderer, const FrameSpec& spec, cons
   PlotNotes notes(canvas, layout.plot, std::max(8, fs * 4 / 5));
   if (layout.decorated && !note.empty()) notes.text(PlotNotes::TopLeft, note);
   draw_overlays(canvas, spec, frame, mapping, notes);
+  notes.flush();
   if (!layout.decorated) return;
   draw_axes(canvas, layout.plot, {spec.view.xmin, spec.view.xmax, false, "x"},
             {spec.view.ymin, spec.view.ymax, false, "y"}, axes_style(fs));
@@ -115,7 +116,10 @@ void paint_lit(Canvas& canvas, Renderer& renderer, const FrameSpec& spec, const 
   draw_orientation_triad(canvas, spec.camera, layout.plot, fs);
   draw_titles(canvas, layout, titles, time);
   if (spec.field) draw_colour_bar(canvas, layout.colour_bar, spec, fs);
-  if (!note.empty()) PlotNotes(canvas, layout.plot, std::max(8, fs * 4 / 5)).text(PlotNotes::TopLeft, note);
+  if (note.empty()) return;
+  PlotNotes notes(canvas, layout.plot, std::max(8, fs * 4 / 5));
+  notes.text(PlotNotes::TopLeft, note);
+  notes.flush();
 }
 
 }  // namespace

@@ -270,9 +270,16 @@ PixelRect PlotNotes::reserve(Corner corner, int w, int h) {
 }
 
 void PlotNotes::text(Corner corner, const std::string& text, Rgb colour) {
-  const PixelRect size = canvas_.text_box(text, font_px_, 0, 0, {});
-  const PixelRect box = reserve(corner, size.w + 2 * pad_, size.h + pad_);
-  canvas_.text(text, font_px_, box.x + pad_, box.y + pad_ / 2, {0.0, 0.0}, colour);
+  pending_.push_back({corner, text, colour});
+}
+
+void PlotNotes::flush() {
+  for (const Pending& p : pending_) {
+    const PixelRect size = canvas_.text_box(p.text, font_px_, 0, 0, {});
+    const PixelRect box = reserve(p.corner, size.w + 2 * pad_, size.h + pad_);
+    canvas_.text(p.text, font_px_, box.x + pad_, box.y + pad_ / 2, {0.0, 0.0}, p.colour);
+  }
+  pending_.clear();
 }
 
 void draw_overlays(Canvas& canvas, const FrameSpec& spec, const FrameData& frame,
@@ -283,6 +290,7 @@ void draw_overlays(Canvas& canvas, const FrameSpec& spec, const FrameData& frame
   if (o.interface) draw_interface(canvas, spec, frame, mapping, notes);
   if (o.ellipse) draw_ellipse(canvas, frame, mapping, notes);
   if (o.velocity) draw_velocity(canvas, frame, mapping, notes);
+  notes.flush();
 }
 
 }  // namespace sphdrop::render

@@ -61,16 +61,27 @@ class PlotNotes {
   PlotNotes(Canvas& canvas, const PixelRect& plot, int font_px);
   int font_px() const { return font_px_; }
   int pad() const { return pad_; }
+  PlotNotes(const PlotNotes&) = delete;
+  PlotNotes& operator=(const PlotNotes&) = delete;
   /// The box of `w` x `h` pixels nearest `corner` that overlaps no earlier note (filled white).
   PixelRect reserve(Corner corner, int w, int h);
-  /// A line of text in its own box.
+  /// A line of text in its own box, drawn by flush(): after every overlay,
+  /// so that no arrow, ring or ellipse is painted over a note.
   void text(Corner corner, const std::string& text, Rgb colour = kBlack);
+  /// Draws the queued text notes.
+  void flush();
 
  private:
+  struct Pending {
+    Corner corner;
+    std::string text;
+    Rgb colour;
+  };
   Canvas& canvas_;
   PixelRect plot_;
   int font_px_, pad_;
   std::vector<PixelRect> taken_;
+  std::vector<Pending> pending_;
 };
 
 /// Draws the requested overlays over a plot whose data-to-pixel mapping is `mapping`, with

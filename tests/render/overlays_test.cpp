@@ -189,3 +189,28 @@ TEST_CASE("smoothing-length circles have radius h_a", "[overlay]") {
   CHECK(sample.size() >= 15);
   CHECK(sample.size() <= 25);
 }
+
+TEST_CASE("plot notes are drawn after the overlays, so nothing paints over them", "[overlay]") {
+  Font font;
+  Image image(320, 320);
+  RasterCanvas canvas(image, font);
+  const PixelRect plot{20, 20, 280, 280};
+  PlotNotes notes(canvas, plot, 14);
+  notes.text(PlotNotes::BottomLeft, "interface: rho < 1.74");
+  canvas.fill(plot, Rgb{255, 0, 0});  // an overlay drawn after the note was asked for
+  notes.flush();
+  // the note's box sits in the bottom-left corner, white behind dark text
+  int white = 0, dark = 0, red = 0;
+  for (int y = plot.bottom() - 30; y < plot.bottom(); ++y)
+    for (int x = plot.x + 6; x < plot.x + 60; ++x) {
+      const Rgb c = image.at(x, y);
+      if (c.r > 230 && c.g > 230 && c.b > 230) ++white;
+      else if (c.r < 100 && c.g < 100) ++dark;
+      else if (c.r > 230 && c.g < 50) ++red;
+    }
+  CHECK(white > 100);
+  CHECK(dark > 0);
+  CHECK(red < white);
+  CHECK(image.at(plot.right() - 5, plot.y + 5) == (Rgb{255, 0, 0}));  // away from the note: the overlay
+  CHECK(std::count(canvas.texts().begin(), canvas.texts().end(), "interface: rho < 1.74") == 1);
+}

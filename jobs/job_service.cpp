@@ -15,6 +15,13 @@ namespace sphdrop::jobs {
 
 namespace {
 
+/// Tags are echoed into logs, pages and PostgreSQL's jsonb (which refuses U+0000).
+bool has_control_character(const std::string& text) {
+  for (unsigned char c : text)
+    if (c < 0x20 || c == 0x7f) return true;
+  return false;
+}
+
 const json* find_path(const json& doc, std::initializer_list<const char*> path) {
   const json* node = &doc;
   for (const char* key : path) {
@@ -117,8 +124,12 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
         const std::string ptr = "/tags/" + escape_pointer_token(it.key());
         if (it.key().empty() || it.key().size() > 64)
           problems.push_back({ptr, "tag names must have 1 to 64 characters"});
+        else if (has_control_character(it.key()))
+          problems.push_back({ptr, "tag names must not hold control characters"});
         else if (!it->is_string() || it->get<std::string>().size() > 256)
           problems.push_back({ptr, "must be a string of at most 256 characters"});
+        else if (has_control_character(it->get<std::string>()))
+          problems.push_back({ptr, "must not hold control characters (U+0000 to U+001F, U+007F)"});
       }
       if (problems.empty()) tags = req.tags;
     }

@@ -24,7 +24,10 @@ void health(ApiContext& ctx, const Request&, Response& res) {
   const int alive = w.alive ? w.alive() : 0;
   h["workers"] = {{"configured", w.configured}, {"alive", alive}, {"busy", w.busy ? w.busy() : 0}};
   if (alive < w.configured) ok = false;
-  if (!ok) h["status"] = "unavailable";
+  if (!ok) {
+    h["status"] = "unavailable";
+    res.set_header("Retry-After", "5");
+  }
   send_json(res, ok ? 200 : 503, h);
 }
 

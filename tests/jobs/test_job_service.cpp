@@ -332,3 +332,15 @@ TEST_CASE("a disk with less than min_free_bytes free: submissions are refused as
   // invalid input is still reported as such
   CHECK(rig.submit({{"time", {{"steps", -1}}}}).kind == SubmitResponse::Kind::Invalid);
 }
+
+TEST_CASE("tags with control characters are refused at their pointer", "[service]") {
+  Rig rig;
+  // U+0000 is what PostgreSQL's jsonb cannot store; newlines would forge log lines
+  auto nul = rig.submit(small(), {{"study", std::string("a\0b", 3)}});
+  CHECK(nul.kind == SubmitResponse::Kind::Invalid);
+  CHECK(has_pointer(nul, "/tags/study"));
+  auto newline = rig.submit(small(), {{"x\ny", "fine"}});
+  CHECK(newline.kind == SubmitResponse::Kind::Invalid);
+  CHECK(has_pointer(newline, "/tags/x\ny"));
+  CHECK(rig.submit(small(), {{"study", "T = 0.2, \u03b7 = 1"}}).kind == SubmitResponse::Kind::Created);
+}

@@ -352,6 +352,7 @@ TEST_CASE("/health reports 503 when the worker pool is gone", "[http]") {
   REQUIRE(h);
   CHECK(h->status == 503);
   CHECK(json::parse(h->body)["status"] == "unavailable");
+  CHECK(h->get_header_value("Retry-After") == "5");  // load balancers and clients back off
 }
 
 TEST_CASE("the job list is newest first with cursor paging and filters", "[http]") {

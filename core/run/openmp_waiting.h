@@ -2,14 +2,17 @@
 // about 300,000 iterations (milliseconds) before it sleeps; on a machine where other processes
 // (or the service's other jobs and HTTP threads) hold the cores, the spinning thread takes the
 // core from the thread it waits for, and 2 threads ran 12x slower than 1 (bench/busy-machine.sh).
-// A short spin (GOMP_SPINCOUNT = kSpinCount, ~tens of microseconds) keeps the quiet-machine
-// barrier as fast as spinning while bounding the waste under load.
+// A shorter spin (GOMP_SPINCOUNT = kSpinCount) bounds the waste under load. Measured side by
+// side on 2 idle cores (fig1-adke-d3, 30,000 steps, 2 threads): 1000 cost 45 % (17.7 s against
+// 12.2 s with libgomp's default: threads sleep and wake at every barrier), 10,000 7 %, 30,000
+// nothing (11.9 s); beside two busy loops 2 threads / 1 thread = 0.95 at 30,000, 1.1 at 10,000,
+// 5.9-7.2 at 100,000 and the default.
 #pragma once
 
 namespace sphdrop {
 
 /// The spin count set when the user sets neither OMP_WAIT_POLICY nor GOMP_SPINCOUNT.
-inline constexpr const char* kSpinCount = "1000";
+inline constexpr const char* kSpinCount = "30000";
 
 /// libgomp reads its wait policy once, when it is loaded, before main: so when neither variable
 /// is set, this sets GOMP_SPINCOUNT and re-executes the program (/proc/self/exe) with the same

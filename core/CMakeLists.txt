@@ -13,6 +13,9 @@ add_library(sphdrop_core
   run/run_driver.cpp
   analysis/analysis.cpp
   right_hand_side.cpp
+  analysis/drop_state.cpp
+  analysis/oscillation_fit.cpp
+  analysis/statistics.cpp
   simulation.cpp
 )
 target_link_libraries(sphdrop_core PUBLIC sphdrop_options Eigen3::Eigen nlohmann_json::nlohmann_json

@@ -85,9 +85,15 @@ RadialProfile radial_profile(const std::vector<double>& x, const std::vector<dou
 
 RingStructure ring_structure(const std::vector<double>& x, const std::vector<double>& y,
                              double bin, double spacing, double contrast) {
+  if (x.empty()) return {};
+  return ring_structure_of_radii(radii(x, y, centre_of_mass(x, y, nullptr)), bin, spacing,
+                                 contrast);
+}
+
+RingStructure ring_structure_of_radii(const std::vector<double>& r, double bin, double spacing,
+                                      double contrast) {
   RingStructure rs;
-  if (x.empty()) return rs;
-  const auto r = radii(x, y, centre_of_mass(x, y, nullptr));
+  if (r.empty()) return rs;
   const double r_max = *std::max_element(r.begin(), r.end());
   const std::size_t bins = static_cast<std::size_t>(r_max / bin) + 3;
   std::vector<double> hist(bins, 0.0);
@@ -127,6 +133,59 @@ RingStructure ring_structure(const std::vector<double>& x, const std::vector<dou
     rs.thickness = rs.radii.back() - rs.radii.front() + spacing;
   }
   return rs;
+}
+
+SurfaceLayers surface_layers(const std::vector<double>& x, const std::vector<double>& y,
+                             const std::vector<double>& rho, double bin, double threshold) {
+  SurfaceLayers out;
+  const std::size_t n = std::min({x.size(), y.size(), rho.size()});
+  if (n == 0) return out;
+  const auto r = radii(x, y, centre_of_mass(x, y, nullptr));
+  double r2 = 0;
+  for (std::size_t i = 0; i < n; ++i) r2 += r[i] * r[i];
+  const double R = std::sqrt(2 * r2 / n);
+  double rho_core = 0;
+  std::size_t n_core = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (r[i] < 0.5 * R) rho_core += rho[i], ++n_core;
+  if (n_core == 0) return out;
+  out.bulk_density = rho_core / n_core;
+  const double spacing = 1.0 / std::sqrt(n_core / (pi * 0.25 * R * R));
+  std::vector<double> deficit;
+  for (std::size_t i = 0; i < n; ++i)
+    if (rho[i] < threshold * out.bulk_density) deficit.push_back(r[i]);
+  out.deficit_particles = deficit.size();
+  if (deficit.empty()) return out;
+  out.r_inner = *std::min_element(deficit.begin(), deficit.end());
+  out.r_outer = *std::max_element(deficit.begin(), deficit.end());
+  out.r_mean = std::accumulate(deficit.begin(), deficit.end(), 0.0) / deficit.size();
+  out.equivalent_layers = deficit.size() * spacing / (2 * pi * out.r_mean);
+  // no contrast test: the deficit particles have no bulk inside them to be separated from
+  out.layers = ring_structure_of_radii(deficit, bin, spacing, 1e300).rings;
+  return out;
+}
+
+ExtentShape extent_shape(const std::vector<double>& x, const std::vector<double>& y) {
+  ExtentShape e;
+  if (x.size() < 2) return e;
+  const Shape s = shape(x, y, std::vector<double>(x.size(), 1.0));
+  e.angle = 0.5 * std::atan2(2 * s.ixy, s.ixx - s.iyy);  // major axis of the inertia ellipse
+  const double c = std::cos(e.angle), sn = std::sin(e.angle);
+  double u_lo = 1e308, u_hi = -1e308, v_lo = 1e308, v_hi = -1e308;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double dx = x[i] - s.cx, dy = y[i] - s.cy;
+    const double u = c * dx + sn * dy, v = -sn * dx + c * dy;
+    u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u);
+    v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
+  }
+  e.semi_major = 0.5 * (u_hi - u_lo);
+  e.semi_minor = 0.5 * (v_hi - v_lo);
+  if (e.semi_minor > e.semi_major) {  // a near-circle: the inertia axes are arbitrary
+    std::swap(e.semi_major, e.semi_minor);
+    e.angle += 0.5 * pi;
+  }
+  e.aspect_ratio = e.semi_minor > 0 ? e.semi_major / e.semi_minor : 0;
+  return e;
 }
 
 Pairing pairing(const std::vector<double>& x, const std::vector<double>& y,

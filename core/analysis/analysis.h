@@ -37,6 +37,36 @@ struct RingStructure {
 RingStructure ring_structure(const std::vector<double>& x, const std::vector<double>& y,
                              double bin, double spacing, double contrast = 0.5);
 
+/// The same count on given distances from a centre (a subset of a drop's particles).
+RingStructure ring_structure_of_radii(const std::vector<double>& r, double bin, double spacing,
+                                      double contrast = 0.5);
+
+/// Surface layers by density deficit: the particles whose SPH density is below
+/// `threshold` times the bulk density (the mean over r < R/2, R = sqrt(2 <r^2>) about the centre
+/// of mass). Unlike the ring count of the whole drop, which follows the crystalline order of the
+/// bulk, this counts only the layers that are thinner than the bulk. `layers` counts the full
+/// rings among the deficit particles (ring_structure_of_radii, without the contrast test);
+/// `equivalent_layers` is their number over the particles of one ring at their mean radius,
+/// 2 pi r_mean / d, with d = 1/sqrt(n_core) the bulk spacing.
+struct SurfaceLayers {
+  int layers = 0;
+  double equivalent_layers = 0;
+  std::size_t deficit_particles = 0;
+  double bulk_density = 0;
+  double r_inner = 0, r_mean = 0, r_outer = 0;  // radii of the deficit particles
+};
+SurfaceLayers surface_layers(const std::vector<double>& x, const std::vector<double>& y,
+                             const std::vector<double>& rho, double bin, double threshold = 0.95);
+
+/// Shape from the particle extents along the principal axes of the inertia tensor:
+/// half the range of the projections on each axis, and their ratio (>= 1). The paper may have
+/// measured its a/b so; the inertia ratio weighs the whole drop, the extents only its tips.
+struct ExtentShape {
+  double semi_major = 0, semi_minor = 0, aspect_ratio = 1;
+  double angle = 0;  // of the major axis from x, radians
+};
+ExtentShape extent_shape(const std::vector<double>& x, const std::vector<double>& y);
+
 /// Particle pairing (the tensile instability of SPH with a fixed kernel, Melean et al. 2004):
 /// nearest-neighbour distances of the particles selected by `use`, and the fraction of them
 /// whose nearest neighbour is closer than `threshold` times `spacing` (the mean spacing

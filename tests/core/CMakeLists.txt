@@ -4,5 +4,7 @@ sphdrop_add_test(test_core_neighbors SOURCES neighbors/test_neighbor_list.cpp LI
 sphdrop_add_test(test_core_physics SOURCES physics/test_lattice_state.cpp physics/test_pair_forces.cpp
   physics/test_conservation.cpp physics/test_force_consistency.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_config SOURCES config/test_schema.cpp LIBS sphdrop_core LABELS core)
-sphdrop_add_test(test_core_analysis SOURCES analysis/test_analysis.cpp LIBS sphdrop_core LABELS core)
+sphdrop_add_test(test_core_analysis SOURCES analysis/test_analysis.cpp
+  analysis/test_statistics.cpp analysis/test_oscillation_fit.cpp analysis/test_capillary_theory.cpp
+  analysis/test_drop_state.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_run SOURCES run/test_run_driver.cpp io/test_checkpoint.cpp io/test_fields.cpp LIBS sphdrop_core LABELS core)

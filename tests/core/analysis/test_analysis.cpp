@@ -176,3 +176,59 @@ TEST_CASE("tangential migration: zero for an affine flow, positive towards the y
   const TangentialMigration back = tangential_migration(slid.x, slid.y, disc.x, disc.y);
   CHECK(back.shift < -0.03);
 }
+
+TEST_CASE("surface layers by density deficit: only the thinned rings count", "[analysis]") {
+  // a disc of bulk density 1.83 with rings outside: `thin` of them at 0.8 x bulk density,
+  // the inner ones at bulk density (crystalline order that is not a density deficit)
+  auto drop = [](int thin) {
+    Cloud c = uniform_ellipse(7.0, 7.0, 270);
+    std::vector<double> rho(c.x.size(), 1.83);
+    const double radii[] = {8.0, 8.75, 9.5, 10.25};
+    for (int k = 0; k < 4; ++k) {
+      const int n = static_cast<int>(2 * pi * radii[k] / 0.75);
+      for (int j = 0; j < n; ++j) {
+        c.x.push_back(radii[k] * std::cos(2 * pi * (j + 0.5 * k) / n));
+        c.y.push_back(radii[k] * std::sin(2 * pi * (j + 0.5 * k) / n));
+        rho.push_back(k >= 4 - thin ? 0.8 * 1.83 : 1.83);
+      }
+    }
+    return surface_layers(c.x, c.y, rho, 0.1875);
+  };
+  const SurfaceLayers one = drop(1), two = drop(2), none = drop(0);
+  CHECK(one.layers == 1);
+  CHECK(one.deficit_particles == static_cast<std::size_t>(2 * pi * 10.25 / 0.75));
+  CHECK(one.r_mean == Approx(10.25).margin(0.02));  // about the centre of mass
+  CHECK(one.bulk_density == Approx(1.83));
+  CHECK(two.layers == 2);
+  CHECK(two.r_inner == Approx(9.5).margin(0.2));
+  CHECK(none.layers == 0);
+  CHECK(none.deficit_particles == 0);
+  // equivalent layers: deficit particles over one ring of the bulk spacing (here close to 0.75)
+  CHECK(one.equivalent_layers == Approx(1.0).margin(0.25));
+  CHECK(two.equivalent_layers == Approx(2.0).margin(0.5));
+}
+
+TEST_CASE("a/b by particle extents along the principal axes", "[analysis]") {
+  Cloud c = uniform_ellipse(6.0, 2.0, 40000);
+  const double angle = 0.5;  // rotate by 0.5 rad
+  for (std::size_t i = 0; i < c.x.size(); ++i) {
+    const double x = c.x[i], y = c.y[i];
+    c.x[i] = std::cos(angle) * x - std::sin(angle) * y + 4.0;
+    c.y[i] = std::sin(angle) * x + std::cos(angle) * y - 1.0;
+  }
+  const ExtentShape e = extent_shape(c.x, c.y);
+  CHECK(e.semi_major == Approx(6.0).margin(0.05));
+  CHECK(e.semi_minor == Approx(2.0).margin(0.05));
+  CHECK(e.aspect_ratio == Approx(3.0).epsilon(0.03));
+  CHECK(e.angle == Approx(angle).margin(0.01));
+  // inertia and extents agree for a uniform ellipse, not for a disc with two tips
+  CHECK(shape(c.x, c.y, c.m).aspect_ratio == Approx(3.0).epsilon(0.01));
+  Cloud tipped = uniform_ellipse(5.0, 5.0, 5000);
+  for (int k = 0; k < 20; ++k)  // two short spikes along x, out to 7.5
+    for (double sign : {-1.0, 1.0}) {
+      tipped.x.push_back(sign * (5.0 + 0.125 * (k + 1))), tipped.y.push_back(0);
+      tipped.m.push_back(1);
+    }
+  CHECK(extent_shape(tipped.x, tipped.y).aspect_ratio == Approx(1.5).epsilon(0.05));
+  CHECK(shape(tipped.x, tipped.y, tipped.m).aspect_ratio < 1.05);
+}

@@ -1,0 +1,74 @@
+// Measurements of a drop state re-evaluated by the engine: the pair-virial pressure against
+// the equation of state where the fluid is homogeneous, and the snapshot round trip.
+#include "core/analysis/drop_state.h"
+#include "core/scenarios.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace sphdrop;
+
+namespace {
+
+PhysicsParams fixed_kernel() {
+  PhysicsParams p;
+  p.h0 = 2.25;  // D = 3, spacing 0.75, k = 1, eps = 0
+  p.neighbor_skin = 0.2;
+  return p;
+}
+
+Simulation<2> lattice(int side, const PhysicsParams& params) {
+  InitialOptions in;
+  in.lattice = {side, side};
+  Simulation<2> sim(params, make_lattice<2>(in));
+  sim.set_uniform_temperature(0.2);
+  return sim;
+}
+
+}  // namespace
+
+TEST_CASE("virial pressure of a homogeneous interior is the EOS pressure p + p_co",
+          "[analysis][drop_state]") {
+  // In a uniform fluid at rest sum_b m_b r_ab . grad W_ab = -d rho (integration by parts), so
+  // the pair virial of the stress gives p and that of the cohesive force -a rho rho_bar: the
+  // virial pressure of a region far from the surface is the EOS value. A 44 x 44 lattice: the
+  // core r < R/2 = 9.5 plus the cohesive range 4.5 stays inside the square's half-width 16.5.
+  const Simulation<2> sim = lattice(44, fixed_kernel());
+  const auto s = analysis::measure_drop(sim, 0.75, 0.1875);
+  CHECK(s.pressure_eos == Approx(3.2864 - 6.3221).epsilon(2e-3));  // V7: the lattice's bulk state
+  CHECK(s.pressure_virial == Approx(s.pressure_eos).epsilon(0.01));
+  CHECK(s.rho_core == Approx(1.78299).epsilon(1e-4));
+  CHECK(s.T_core == Approx(0.2).epsilon(1e-9));
+  CHECK(s.sigma_virial == Approx(s.pressure_virial * s.radius));
+}
+
+TEST_CASE("a snapshot re-evaluates to the state it was taken from", "[analysis][drop_state]") {
+  PhysicsParams params = fixed_kernel();
+  params.adke_k = 0.9, params.adke_eps = 0.6;
+  Simulation<2> sim = lattice(12, params);
+  for (int i = 0; i < 20; ++i) sim.step();
+  sim.refresh();  // the step's last evaluation was at the predicted velocities and energies
+  const auto& p = sim.particles();
+  io::Snapshot snap;
+  snap.time = sim.time();
+  snap.step = sim.step_count();
+  const std::size_t n = p.size();
+  snap.points.assign(3 * n, 0.0);
+  io::PointArray v{"velocity", 3, std::vector<double>(3 * n, 0.0), false};
+  io::PointArray U{"internal_energy", 1, p.U, false}, m{"mass", 1, p.m, false};
+  io::PointArray id{"id", 1, std::vector<double>(p.id.begin(), p.id.end()), true};
+  for (std::size_t a = 0; a < n; ++a)
+    for (int d = 0; d < 2; ++d) snap.points[3 * a + d] = p.x[a][d], v.values[3 * a + d] = p.v[a][d];
+  snap.arrays = {v, U, m, id};
+  const auto direct = analysis::measure_drop(sim, 0.75, 0.1875);
+  const auto again = analysis::measure_snapshot<2>(snap, params, 0.75, 0.1875);
+  CHECK(again.time == direct.time);
+  CHECK(again.pressure_virial == Approx(direct.pressure_virial).epsilon(1e-12));
+  CHECK(again.T_core == Approx(direct.T_core).epsilon(1e-12));
+  CHECK(again.radius == Approx(direct.radius).epsilon(1e-14));
+  // a snapshot without internal energies is refused with the array named
+  snap.arrays = {v, m, id};
+  CHECK_THROWS_WITH(analysis::measure_snapshot<2>(snap, params, 0.75, 0.1875),
+                    Catch::Contains("internal_energy"));
+}

@@ -175,6 +175,25 @@ json final_state(const RunConfig& cfg, const fs::path& dir, double bin) {
                          {"r_inner", layers.r_inner},
                          {"r_mean", layers.r_mean},
                          {"r_outer", layers.r_outer}};
+  {  // V11: where the temperature is not uniform, and whether it is a checkerboard
+    std::vector<unsigned char> sub(n, 0), surface(n, 0);
+    for (std::size_t a = 0; a < n; ++a) {
+      surface[a] = p.rho[a] < 0.95 * layers.bulk_density;
+      sub[a] = !core[a] && !surface[a];
+    }
+    const double shell = 1.25 * spacing_core;  // the first neighbour shell of a hexagonal bulk
+    json tex;
+    for (const auto& [name, mask] : {std::pair<const char*, const std::vector<unsigned char>*>{"core", &core},
+                                     {"sub_surface", &sub}, {"surface_layer", &surface}}) {
+      const auto t = analysis::field_texture(x, y, p.T, *mask, shell);
+      tex[name] = {{"particles", t.particles}, {"mean", t.mean}, {"sd", t.sd}, {"min", t.min},
+                   {"max", t.max}, {"neighbour_correlation", t.neighbour_correlation},
+                   {"smoothed_sd", t.smoothed_sd}};
+    }
+    tex["shell_radius"] = shell;
+    tex["regions"] = "core r < R/2; surface layer rho < 0.95 rho_bulk; sub-surface the rest";
+    j["temperature_texture"] = tex;
+  }
   const auto extents = analysis::extent_shape(x, y);
   j["extents"] = {{"semi_major", extents.semi_major},
                   {"semi_minor", extents.semi_minor},

@@ -165,6 +165,53 @@ SurfaceLayers surface_layers(const std::vector<double>& x, const std::vector<dou
   return out;
 }
 
+FieldTexture field_texture(const std::vector<double>& x, const std::vector<double>& y,
+                           const std::vector<double>& f, const std::vector<unsigned char>& use,
+                           double radius) {
+  FieldTexture t;
+  const std::size_t n = std::min({x.size(), y.size(), f.size(), use.size()});
+  std::vector<std::size_t> sel;
+  for (std::size_t i = 0; i < n; ++i)
+    if (use[i]) sel.push_back(i);
+  t.particles = sel.size();
+  if (sel.size() < 3) return t;
+  t.min = t.max = f[sel[0]];
+  for (std::size_t i : sel) t.mean += f[i], t.min = std::min(t.min, f[i]), t.max = std::max(t.max, f[i]);
+  t.mean /= sel.size();
+  std::vector<double> d, shell, smooth;
+  const double r2 = radius * radius;
+  for (std::size_t i : sel) {
+    double sum = 0;
+    int count = 0;
+    for (std::size_t j : sel)
+      if (j != i && (x[i] - x[j]) * (x[i] - x[j]) + (y[i] - y[j]) * (y[i] - y[j]) < r2)
+        sum += f[j] - t.mean, ++count;
+    if (count == 0) continue;
+    d.push_back(f[i] - t.mean);
+    shell.push_back(sum / count);
+    smooth.push_back(0.5 * (f[i] - t.mean + sum / count));
+  }
+  auto sd_of = [](const std::vector<double>& v) {
+    const double m = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+    double s2 = 0;
+    for (double e : v) s2 += (e - m) * (e - m);
+    return std::sqrt(s2 / v.size());
+  };
+  if (d.size() < 3) return t;
+  t.sd = sd_of(d);
+  t.smoothed_sd = sd_of(smooth);
+  const double md = std::accumulate(d.begin(), d.end(), 0.0) / d.size();
+  const double ms = std::accumulate(shell.begin(), shell.end(), 0.0) / shell.size();
+  double cov = 0, vd = 0, vs = 0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    cov += (d[k] - md) * (shell[k] - ms);
+    vd += (d[k] - md) * (d[k] - md);
+    vs += (shell[k] - ms) * (shell[k] - ms);
+  }
+  t.neighbour_correlation = vd > 0 && vs > 0 ? cov / std::sqrt(vd * vs) : 0;
+  return t;
+}
+
 ExtentShape extent_shape(const std::vector<double>& x, const std::vector<double>& y) {
   ExtentShape e;
   if (x.size() < 2) return e;

@@ -58,6 +58,22 @@ struct SurfaceLayers {
 SurfaceLayers surface_layers(const std::vector<double>& x, const std::vector<double>& y,
                              const std::vector<double>& rho, double bin, double threshold = 0.95);
 
+/// Spatial texture of a particle field f (the temperature) over the particles selected by
+/// `use`: d_a = f_a - mean, s_a = mean of d_b over the other particles within `radius` of a (its
+/// neighbour shell). A smooth field has corr(d, s) near +1, noise near 0, a checkerboard (each
+/// particle against its neighbours) near -1. `smoothed_sd` is the spread of (d_a + s_a) / 2,
+/// which removes a checkerboard and keeps a smooth field: a checkerboard has a raw spread far
+/// above it.
+struct FieldTexture {
+  std::size_t particles = 0;
+  double mean = 0, sd = 0, min = 0, max = 0;
+  double neighbour_correlation = 0;
+  double smoothed_sd = 0;
+};
+FieldTexture field_texture(const std::vector<double>& x, const std::vector<double>& y,
+                           const std::vector<double>& f, const std::vector<unsigned char>& use,
+                           double radius);
+
 /// Shape from the particle extents along the principal axes of the inertia tensor:
 /// half the range of the projections on each axis, and their ratio (>= 1). The paper may have
 /// measured its a/b so; the inertia ratio weighs the whole drop, the extents only its tips.

@@ -232,3 +232,33 @@ TEST_CASE("a/b by particle extents along the principal axes", "[analysis]") {
   CHECK(extent_shape(tipped.x, tipped.y).aspect_ratio == Approx(1.5).epsilon(0.05));
   CHECK(shape(tipped.x, tipped.y, tipped.m).aspect_ratio < 1.05);
 }
+
+TEST_CASE("field texture: a checkerboard, a smooth gradient and noise", "[analysis]") {
+  Cloud c;
+  std::vector<double> checker, smooth, noise;
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) {
+      c.x.push_back(0.75 * i), c.y.push_back(0.75 * j);
+      checker.push_back(0.32 + 0.016 * ((i + j) % 2 ? 1 : -1));
+      smooth.push_back(0.32 + 0.001 * i);
+      noise.push_back(0.32 + 0.01 * n01(rng));
+    }
+  const std::vector<unsigned char> all(c.x.size(), 1);
+  const double shell = 1.1 * 0.75;  // the four nearest neighbours of the square lattice
+  const FieldTexture ch = field_texture(c.x, c.y, checker, all, shell);
+  CHECK(ch.neighbour_correlation < -0.95);
+  CHECK(ch.sd == Approx(0.016).epsilon(0.01));
+  CHECK(ch.smoothed_sd < 0.25 * ch.sd);
+  CHECK(ch.max - ch.min == Approx(0.032));
+  const FieldTexture sm = field_texture(c.x, c.y, smooth, all, shell);
+  CHECK(sm.neighbour_correlation > 0.95);
+  CHECK(sm.smoothed_sd == Approx(sm.sd).epsilon(0.1));
+  const FieldTexture no = field_texture(c.x, c.y, noise, all, shell);
+  CHECK(std::abs(no.neighbour_correlation) < 0.1);
+  // only the selected particles: the left half alone
+  std::vector<unsigned char> left(c.x.size(), 0);
+  for (std::size_t k = 0; k < c.x.size(); ++k) left[k] = c.x[k] < 0.75 * 15;
+  CHECK(field_texture(c.x, c.y, smooth, left, shell).particles == 450);
+}

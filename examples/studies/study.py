@@ -1,0 +1,590 @@
+#!/usr/bin/python3
+"""Validation studies of sphdrop against the linear theory of drops (docs/validation.md,
+docs/theory.md): one command runs a study's simulations with `sphdrop run`, measures each with
+`sphdrop analyze`, fits and compares with theory, and writes
+
+    OUT/STUDY/results.json   every number of the study, with its uncertainty and the run costs
+    OUT/STUDY/table.md       the study's table (measured against theory)
+    OUT/STUDY/figure.png     the study's figure
+    OUT/runs/NAME/           each simulation (shared between studies: a run of the same name
+                             is the same run, e.g. the equilibrated drop), NAME.log its output
+
+STUDY is the SPEC file's name without .json.
+
+usage: examples/studies/study.py SPEC.json [SPEC.json ...] --out OUT [--jobs N] [--threads N]
+                                 [--analysis-only]
+
+A SPEC.json names the study (`"study"`: capillary, damping, laplace, timestep, convergence,
+drop3d) and its runs, in order:
+
+    "runs": {"NAME": {"config": "examples/....json",      a run configuration (repo-relative)
+                      "from": "OTHER",                    optional: start from OTHER's checkpoint
+                      "set": {"key.path": value, ...},    --set overrides
+                      "analyze": ["--window", "400:"],    optional sphdrop analyze options
+                      "meta": {...}}}                     what the study reads (eta, size, ...)
+
+Runs that already completed in OUT/runs are not repeated; a run whose command line differs
+from the one that made it is refused (rename it in the spec). Needs python3-numpy and
+python3-matplotlib (Debian), the system /usr/bin/python3.
+"""
+import argparse
+import concurrent.futures
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+# ---- running ------------------------------------------------------------------------------
+
+def completed(run_dir):
+    try:
+        with open(os.path.join(run_dir, "run.json")) as f:
+            return json.load(f).get("status") == "successful"
+    except (OSError, ValueError):
+        return False
+
+
+def run_command(binary, out, name, run, threads):
+    cmd = [binary, "run", os.path.join(REPO, run["config"]), "--out", os.path.join(out, name),
+           "--threads", str(threads), "--quiet"]
+    sets = dict(run.get("set", {}))
+    if "from" in run:
+        sets["initial.from_checkpoint"] = os.path.join(out, run["from"], "checkpoint.bin")
+    for key, value in sets.items():
+        cmd += ["--set", f"{key}={json.dumps(value)}"]
+    return cmd
+
+
+def execute(binary, out, runs, jobs, threads):
+    """Runs every run whose dependencies are done, `jobs` at a time."""
+    pending = {n: r for n, r in runs.items() if not completed(os.path.join(out, n))}
+    for n in runs:
+        if n not in pending:
+            print(f"study: {n}: already done")
+    failed = set()
+    running = {}
+    with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
+        while pending or running:
+            for name in list(pending):
+                if len(running) >= jobs:
+                    break
+                dep = pending[name].get("from")
+                if dep in failed:
+                    print(f"study: {name}: skipped, {dep} failed")
+                    failed.add(name)
+                    del pending[name]
+                elif dep is None or completed(os.path.join(out, dep)):
+                    cmd = run_command(binary, out, name, pending.pop(name), threads)
+                    log = os.path.join(out, name + ".log")
+                    print(f"study: {name}: started")
+                    running[pool.submit(run_logged, cmd, log)] = name
+            if not running:
+                for name in pending:  # waiting for a run that is neither pending nor done
+                    print(f"study: {name}: skipped, {pending[name].get('from')} did not complete")
+                    failed.add(name)
+                break
+            done, _ = concurrent.futures.wait(running, return_when=concurrent.futures.FIRST_COMPLETED)
+            for fut in done:
+                name = running.pop(fut)
+                rc, last = fut.result()
+                print(f"study: {name}: {'done' if rc == 0 else 'FAILED'}: {last}")
+                if rc != 0:
+                    failed.add(name)
+    return failed
+
+
+def run_logged(cmd, log):
+    with open(log, "w") as f:
+        rc = subprocess.call(cmd, stdout=f, stderr=subprocess.STDOUT)
+    with open(log) as f:
+        lines = [l.strip() for l in f if l.strip()]
+    return rc, lines[-1] if lines else ""
+
+
+def analyze(binary, out, name, run):
+    run_dir = os.path.join(out, name)
+    if not completed(run_dir) and not os.path.exists(os.path.join(run_dir, "energy.csv")):
+        return None
+    subprocess.check_call([binary, "analyze", run_dir, "--quiet"] + run.get("analyze", []))
+    with open(os.path.join(run_dir, "analysis.json")) as f:
+        a = json.load(f)
+    with open(os.path.join(run_dir, "run.json")) as f:
+        r = json.load(f)
+    a["run_status"] = r.get("status")
+    a["wall_seconds"] = r.get("summary", {}).get("wall_seconds")
+    a["config"] = r.get("config")
+    a["meta"] = run.get("meta", {})
+    return a
+
+
+def energy(out, name):
+    import pandas
+    return pandas.read_csv(os.path.join(out, name, "energy.csv"))
+
+
+# ---- shared pieces ------------------------------------------------------------------------
+
+def pm(value, error, digits=3):
+    """'value ± error' with `digits` significant digits of the error."""
+    if error is None or not np.isfinite(error) or error <= 0:
+        return f"{value:.4g}"
+    places = max(0, digits - 1 - int(math.floor(math.log10(error))))
+    return f"{value:.{places}f} ± {error:.{places}f}"
+
+
+def avg(a, key):
+    """(mean, error) of a window average in an analysis."""
+    w = a["window"][key]
+    return w["mean"], w["error"]
+
+
+def fit(a, envelope="exponential"):
+    return a["history"]["deformation"]["fit"][envelope]
+
+
+def weighted_line(x, y, sigma):
+    """y = c0 + c1 x by weighted least squares: (c0, c1, err0, err1, chi2/dof)."""
+    x, y, w = np.asarray(x, float), np.asarray(y, float), 1 / np.asarray(sigma, float) ** 2
+    A = np.vstack([np.ones_like(x), x]).T
+    cov = np.linalg.inv(A.T @ (A * w[:, None]))
+    c = cov @ (A.T @ (w * y))
+    chi2 = float(np.sum(w * (y - A @ c) ** 2))
+    dof = max(len(x) - 2, 1)
+    return c[0], c[1], math.sqrt(cov[0, 0]), math.sqrt(cov[1, 1]), chi2 / dof
+
+
+def capillary_omega(dim, sigma, rho, R, n=2):
+    k = n * (n * n - 1) if dim == 2 else n * (n - 1) * (n + 2)
+    return math.sqrt(k * sigma / (rho * R ** 3))
+
+
+def viscous_gamma(dim, nu, R, n=2):
+    k = 2 * n * (n - 1) if dim == 2 else (n - 1) * (2 * n + 1)
+    return k * nu / R ** 2
+
+
+def theory_period(dim, a_drop):
+    """n = 2 capillary period and its error from a drop's window sigma, rho, R."""
+    s, se = avg(a_drop, "sigma_virial")
+    rho, rhoe = avg(a_drop, "rho_core")
+    R, Re = avg(a_drop, "radius")
+    w = capillary_omega(dim, s, rho, R)
+    rel = math.sqrt((0.5 * se / s) ** 2 + (0.5 * rhoe / rho) ** 2 + (1.5 * Re / R) ** 2)
+    return 2 * math.pi / w, 2 * math.pi / w * rel
+
+
+def plot_fits(ax, out, name, a, label):
+    e = energy(runs, name)
+    ax.plot(e.time, e.deformation, lw=1.2, label=label)
+    for env, style in (("exponential", "--"), ("linear", ":")):
+        f = fit(a, env)
+        t = np.linspace(f["from"], f["to"], 800)
+        s = t - f["from"]
+        envelope = np.exp(-f["damping"] * s) if env == "exponential" else 1 - f["damping"] * s
+        ax.plot(t, f["offset"] + f["amplitude"] * envelope * np.cos(f["omega"] * s + f["phase"]),
+                "k" + style, lw=0.8)
+
+
+def table(headers, rows):
+    lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+# ---- studies -------------------------------------------------------------------------------
+
+def study_capillary(spec, runs, out, res, plt):
+    """Small-amplitude n = 2 oscillations against omega^2 = n (n^2 - 1) sigma / (rho R^3)."""
+    drop = res[spec["drop"]]
+    dim = drop["config"]["dimension"]
+    T_th, T_th_err = theory_period(dim, drop)
+    s, se = avg(drop, "sigma_virial")
+    rows, results = [], {}
+    fig, axes = plt.subplots(2, 1, figsize=(9, 7.5))
+    for name in spec["oscillations"]:
+        a = res[name]
+        ex, li = fit(a, "exponential"), fit(a, "linear")
+        ext = a["history"]["deformation"]["extrema"]
+        eta = a["config"]["fluid"]["shear_viscosity"]
+        rho, R = avg(drop, "rho_core")[0], avg(drop, "radius")[0]
+        g_visc = viscous_gamma(dim, eta / rho, R)
+        sigma_freq = ex["omega"] ** 2 * rho * R ** 3 / (6 if dim == 2 else 8)
+        ratio = T_th / ex["period"]
+        ratio_err = ratio * math.hypot(ex["period_error"] / ex["period"], T_th_err / T_th)
+        r = {"aspect_ratio_start": a["config"]["initial"]["aspect_ratio"],
+             "period": ex["period"], "period_error": ex["period_error"],
+             "gamma": ex["damping"], "gamma_error": ex["damping_error"],
+             "gamma_viscous_theory": g_visc,
+             "period_theory": T_th, "period_theory_error": T_th_err,
+             "omega_over_theory": ratio, "omega_over_theory_error": ratio_err,
+             "sigma_from_frequency": sigma_freq,
+             "rms_exponential": ex["rms_residual"], "rms_linear": li["rms_residual"],
+             "loss_per_half_period_linear": li["amplitude"] * li["damping"] * li["period"] / 2,
+             "first_extremum": ext[0] if ext else None,
+             "sigma_window_of_run": avg(a, "sigma_virial")}
+        results[name] = r
+        rows.append([r["aspect_ratio_start"], pm(ex["period"], ex["period_error"]),
+                     pm(T_th, T_th_err), pm(ratio, ratio_err),
+                     pm(ex["damping"], ex["damping_error"]), f"{g_visc:.2e}",
+                     f"{sigma_freq:.3f}", f"{ex['rms_residual']:.1e} / {li['rms_residual']:.1e}",
+                     f"{ext[0]['aspect_ratio']:.3f} / {ext[0].get('aspect_ratio_extent', float('nan')):.3f}"
+                     if ext else "-"])
+        plot_fits(axes[0], runs, name, a, f"a/b = {r['aspect_ratio_start']}")
+    axes[0].set_xlabel("t")
+    axes[0].set_ylabel("D = (I_yy - I_xx)/(I_yy + I_xx)")
+    axes[0].set_title("n = 2 oscillations with fits (dashed: exponential, dotted: linear envelope)")
+    axes[0].legend()
+    ser = drop["window"]["series"]
+    axes[1].plot(ser["time"], ser["sigma_virial"], ".", ms=3, label="virial")
+    axes[1].plot(ser["time"], ser["sigma_eos"], ".", ms=3, label="EOS")
+    axes[1].axhline(s, color="k", lw=0.8)
+    axes[1].axhspan(s - se, s + se, color="k", alpha=0.15)
+    axes[1].set_xlabel("t (equilibrated drop)")
+    axes[1].set_ylabel("sigma = R P_core")
+    axes[1].set_title(f"surface tension of the drop: {pm(s, se)} (window mean, blocking error)")
+    axes[1].legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "figure.png"), dpi=90)
+    md = table(["a/b start", "period (fit)", "period (theory)", "ω/ω_theory", "γ (fit)",
+                "γ viscous theory", "σ from ω", "rms exp / lin", "a/b 1st extremum (inertia / extent)"],
+               rows)
+    md += (f"\nσ (Laplace, pair virial) = {pm(s, se)} over t = {drop['window']['from']:.0f}–"
+           f"{drop['window']['to']:.0f} of `{spec['drop']}`; ρ = {avg(drop, 'rho_core')[0]:.4f}, "
+           f"R = {avg(drop, 'radius')[0]:.3f}.\n")
+    return {"sigma": [s, se], "runs": results}, md
+
+
+def study_damping(spec, runs, out, res, plt):
+    """gamma(eta) per kernel setting: slope against the viscous theory, intercept = floor."""
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    rows, results = [], {}
+    for label, group in spec["kernels"].items():
+        drop = res[group["drop"]]
+        dim = drop["config"]["dimension"]
+        rho, R = avg(drop, "rho_core")[0], avg(drop, "radius")[0]
+        etas, gammas, errs, periods = [], [], [], []
+        for name in group["runs"]:
+            a = res.get(name)
+            if a is None or not fit(a)["ok"]:
+                continue
+            etas.append(a["config"]["fluid"]["shear_viscosity"])
+            gammas.append(fit(a)["damping"])
+            errs.append(max(fit(a)["damping_error"], 1e-6))
+            periods.append(fit(a)["period"])
+        if len(etas) < 2:
+            continue
+        c0, c1, e0, e1, chi2 = weighted_line(etas, gammas, errs)
+        slope_th = viscous_gamma(dim, 1 / rho, R)
+        results[label] = {"eta": etas, "gamma": gammas, "gamma_error": errs, "period": periods,
+                          "intercept": c0, "intercept_error": e0, "slope": c1, "slope_error": e1,
+                          "chi2_per_dof": chi2, "slope_theory": slope_th, "rho": rho, "radius": R}
+        line = ax.errorbar(etas, gammas, yerr=errs, fmt="o", capsize=3, label=label)
+        xs = np.linspace(0, max(etas) * 1.05, 50)
+        ax.plot(xs, c0 + c1 * xs, "-", color=line[0].get_color(), lw=0.8)
+        rows.append([label, pm(c1, e1), f"{slope_th:.5f}", pm(c1 / slope_th, e1 / slope_th),
+                     pm(c0, e0), f"{chi2:.1f}",
+                     ", ".join(f"{g:.4f}" for g in gammas)])
+    if results:
+        any_r = next(iter(results.values()))
+        xs = np.linspace(0, max(any_r["eta"]) * 1.05, 50)
+        ax.plot(xs, any_r["slope_theory"] * xs, "k--", lw=1, label="viscous theory 4ν/R² (n = 2)")
+    ax.set_xlabel("shear viscosity η")
+    ax.set_ylabel("amplitude damping rate γ (exponential fit)")
+    ax.set_title("Damping of the n = 2 mode against viscosity")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "figure.png"), dpi=90)
+    md = table(["kernel", "slope dγ/dη", "theory 4/(ρR²)", "slope / theory",
+                "intercept (numerical floor)", "χ²/dof", "γ at each η"], rows)
+    return results, md
+
+
+def study_laplace(spec, runs, out, res, plt):
+    """P_core against 1/R for drops of several sizes: P R = sigma constant?"""
+    dim = None
+    Rs, Ps, Pe, Rerr, rows = [], [], [], [], []
+    for name in spec["drops"]:
+        a = res[name]
+        dim = a["config"]["dimension"]
+        P, Perr = avg(a, "pressure_virial")
+        R, Re = avg(a, "radius")
+        s, se = avg(a, "sigma_virial")
+        Rs.append(R), Ps.append(P), Pe.append(Perr), Rerr.append(Re)
+        rows.append([name, a["final_state"]["particles"] if "final_state" in a else "-",
+                     f"{R:.3f}", pm(P, Perr), pm(s / (1 if dim == 2 else 1), se),
+                     pm(*avg(a, "sigma_eos")), f"{a['wall_seconds']:.0f}"])
+    c0, c1, e0, e1, chi2 = weighted_line([1 / R for R in Rs], Ps, Pe)
+    sigma_inf = c1 / (dim - 1)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    axes[0].errorbar([1 / R for R in Rs], Ps, yerr=Pe, fmt="o", capsize=3)
+    xs = np.linspace(0, 1.1 / min(Rs), 50)
+    axes[0].plot(xs, c0 + c1 * xs, "k-", lw=0.8,
+                 label=f"P = {c0:.4f} + {c1:.3f}/R")
+    axes[0].set_xlabel("1/R")
+    axes[0].set_ylabel("P_core (pair virial)")
+    axes[0].legend()
+    axes[1].errorbar(Rs, [P * R / (dim - 1) for P, R in zip(Ps, Rs)],
+                     yerr=[e * R / (dim - 1) for e, R in zip(Pe, Rs)], fmt="o", capsize=3)
+    axes[1].set_xlabel("R")
+    axes[1].set_ylabel("σ = P R / (d − 1)")
+    fig.suptitle(f"Laplace law ({dim}-D)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "figure.png"), dpi=90)
+    md = table(["run", "N", "R", "P_core", "σ = P R/(d−1) (virial)", "σ (EOS)", "run s"], rows)
+    md += (f"\nLinear fit P = P₀ + (d−1)σ∞/R: P₀ = {pm(c0, e0)}, σ∞ = {pm(sigma_inf, e1 / (dim - 1))}, "
+           f"χ²/dof = {chi2:.1f}.\n")
+    return {"radius": Rs, "pressure": Ps, "pressure_error": Pe, "P0": [c0, e0],
+            "sigma_inf": [sigma_inf, e1 / (dim - 1)], "chi2_per_dof": chi2}, md
+
+
+def study_timestep(spec, runs, out, res, plt):
+    """Period and decay at dt, dt/2, dt/4: observed order of convergence."""
+    rows, data = [], []
+    fig, axes = plt.subplots(2, 1, figsize=(9, 7))
+    for name in spec["runs_by_dt"]:
+        a = res[name]
+        dt = a["config"]["time"]["dt"]
+        ex = fit(a)
+        data.append((dt, ex["period"], ex["damping"], name))
+        e = energy(runs, name)
+        axes[0].plot(e.time, e.deformation, lw=1, label=f"dt = {dt}")
+        rows.append([dt, pm(ex["period"], ex["period_error"]), pm(ex["damping"], ex["damping_error"]),
+                     f"{a['wall_seconds']:.0f}"])
+    data.sort(reverse=True)
+    result = {"dt": [d[0] for d in data], "period": [d[1] for d in data],
+              "gamma": [d[2] for d in data]}
+    if len(data) >= 3:
+        for key, idx in (("period", 1), ("gamma", 2)):
+            d1 = data[0][idx] - data[1][idx]
+            d2 = data[1][idx] - data[2][idx]
+            result[key + "_differences"] = [d1, d2]
+            result[key + "_observed_order"] = math.log2(abs(d1 / d2)) if d2 != 0 else None
+    # D(t) differences against the finest run, sampled on its times
+    fine = energy(runs, data[-1][3])
+    for dt, _, _, name in data[:-1]:
+        e = energy(runs, name)
+        axes[1].semilogy(fine.time, np.abs(np.interp(fine.time, e.time, e.deformation) - fine.deformation) + 1e-12,
+                         lw=0.8, label=f"|D(dt = {dt}) − D(dt = {data[-1][0]})|")
+    axes[0].legend()
+    axes[0].set_ylabel("D")
+    axes[1].legend()
+    axes[1].set_xlabel("t")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "figure.png"), dpi=90)
+    md = table(["dt", "period", "γ", "run s"], rows)
+    if "period_observed_order" in result:
+        md += (f"\nSuccessive differences: period {result['period_differences'][0]:.3g}, "
+               f"{result['period_differences'][1]:.3g} (observed order "
+               f"{result['period_observed_order']:.2f}); γ {result['gamma_differences'][0]:.3g}, "
+               f"{result['gamma_differences'][1]:.3g} (order {result['gamma_observed_order']:.2f}).\n")
+    return result, md
+
+
+def study_convergence(spec, runs, out, res, plt):
+    """sigma, R and period at fixed physics as the resolution increases."""
+    rows, pts = [], []
+    for level in spec["levels"]:
+        drop, osc = res.get(level["drop"]), res.get(level.get("oscillation"))
+        if drop is None:
+            continue
+        s, se = avg(drop, "sigma_virial")
+        R, Re = avg(drop, "radius")
+        period = fit(osc) if osc else None
+        pts.append({"spacing": level["spacing"], "sigma": [s, se], "radius": [R, Re],
+                    "period": [period["period"], period["period_error"]] if period else None})
+        rows.append([level["spacing"], drop["final_state"]["particles"], pm(s, se), f"{R:.3f}",
+                     pm(period["period"], period["period_error"]) if period else "-",
+                     f"{drop['wall_seconds']:.0f}"])
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    sp = [p["spacing"] for p in pts]
+    axes[0].errorbar(sp, [p["sigma"][0] for p in pts], yerr=[p["sigma"][1] for p in pts], fmt="o-")
+    axes[0].set_xlabel("spacing Δs")
+    axes[0].set_ylabel("σ (virial)")
+    if any(p["period"] for p in pts):
+        q = [p for p in pts if p["period"]]
+        axes[1].errorbar([p["spacing"] for p in q], [p["period"][0] for p in q],
+                         yerr=[p["period"][1] for p in q], fmt="o-")
+    axes[1].set_xlabel("spacing Δs")
+    axes[1].set_ylabel("n = 2 period")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "figure.png"), dpi=90)
+    md = table(["Δs", "N", "σ", "R", "period", "run s"], rows)
+    return {"levels": pts}, md
+
+
+def study_drop3d(spec, runs, out, res, plt):
+    """3-D: Laplace 2 sigma / R over sizes, and the n = 2 frequency against Rayleigh."""
+    lap, md = study_laplace({"drops": spec["drops"]}, runs, out, res, plt)
+    os.replace(os.path.join(out, "figure.png"), os.path.join(out, "figure-laplace.png"))
+    cap, md2 = study_capillary({"drop": spec["drop"], "oscillations": spec["oscillations"]},
+                               runs, out, res, plt)
+    return {"laplace": lap, "capillary": cap}, md + "\n" + md2
+
+
+def run_settings(a):
+    c = a["config"]
+    k = c["kernel"]
+    adke = k["adke"]
+    kernel = ("fixed h = %.3g" % (adke["k"] * k["dilation"] * c["initial"]["spacing"])
+              if adke["sensitivity"] == 0 else
+              f"ADKE {adke['k']}/{adke['sensitivity']} {adke.get('sign', 'literal')}")
+    f = c["fluid"]
+    return (f"η {f['shear_viscosity']:g}, ζ {f['bulk_viscosity']:g}, κ {f['conductivity']:g}; "
+            f"{kernel}; dt {c['time']['dt']:g}; {c.get('physics', {}).get('energy_form', '')}")
+
+
+def energy_budget(runs, name, t_at):
+    """Changes of the energies from t = 0 to t_at: the released cohesive (surface) energy and
+    where it went."""
+    e = energy(runs, name)
+    i = int(np.argmin(np.abs(e.time - t_at)))
+    d_co = e.e_cohesive[i] - e.e_cohesive[0]
+    return {"time": float(e.time[i]), "released_cohesive": float(-d_co),
+            "kinetic": float(e.e_kinetic[i] - e.e_kinetic[0]),
+            "thermal": float(e.e_thermal[i] - e.e_thermal[0]),
+            "total_drift": float(e.e_total[i] - e.e_total[0])}
+
+
+def study_survey(spec, runs, out, res, plt):
+    """A table of runs that decide a question: did each survive, its extrema, its energy."""
+    rows, results = [], {}
+    fig, ax = plt.subplots(figsize=(9, 5))
+    for name in spec["runs"]:
+        if name not in spec.get("survey", spec["runs"]):
+            continue
+        with open(os.path.join(runs, name, "run.json")) as f:
+            status = json.load(f)
+        a = res.get(name)
+        r = {"settings": run_settings(a) if a else "", "status": status.get("status")}
+        if status.get("status") != "successful":
+            r["failure"] = status.get("failure", status.get("summary", {}).get("message"))
+        t_end = a["history"]["final"]["time"] if a else 0
+        r["time_reached"] = t_end
+        d = a["history"]["deformation"] if a else {}
+        r["extrema"] = [{"time": x["time"], "aspect_ratio": x["aspect_ratio"],
+                         "aspect_ratio_extent": x.get("aspect_ratio_extent"),
+                         "deformation": x["deformation"]} for x in d.get("extrema", [])]
+        if r["extrema"]:
+            r["energy_at_first_extremum"] = energy_budget(runs, name, r["extrema"][0]["time"])
+            D0 = energy(runs, name).deformation[0]
+            amps = [abs(D0)] + [abs(x["deformation"]) for x in r["extrema"]]
+            r["amplitude_loss_per_half_period"] = [amps[i] - amps[i + 1] for i in range(len(amps) - 1)]
+        results[name] = r
+        ext = r["extrema"]
+        eb = r.get("energy_at_first_extremum")
+        rows.append([name, r["settings"], r["status"] + (f" (t = {t_end:.1f})" if r["status"] != "successful" else ""),
+                     ", ".join(f"{x['time']:.1f}: {x['aspect_ratio']:.3f}" for x in ext[:3]) or "-",
+                     ", ".join(f"{v:.3f}" for v in r.get("amplitude_loss_per_half_period", [])[:3]) or "-",
+                     f"{eb['thermal'] / eb['released_cohesive']:.2f}" if eb and eb["released_cohesive"] > 0 else "-"])
+        if a:
+            e = energy(runs, name)
+            ax.plot(e.time, e.deformation, lw=1, label=name)
+    ax.set_xlabel("t")
+    ax.set_ylabel("D")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "figure.png"), dpi=90)
+    md = table(["run", "settings", "status", "extrema (t: a/b inertia)", "|D| lost per half-period",
+                "ΔE_thermal / released E_cohesive at 1st extremum"], rows)
+    for name, r in results.items():
+        if r.get("failure"):
+            md += f"\n- `{name}`: {r['failure']}"
+    return results, md + "\n"
+
+
+STUDIES = {"capillary": study_capillary, "damping": study_damping, "laplace": study_laplace,
+           "timestep": study_timestep, "convergence": study_convergence, "drop3d": study_drop3d,
+           "survey": study_survey}
+
+
+def check_definition(runs_dir, name, run):
+    """A run name means one run: refuse a spec that reuses a name for another definition."""
+    path = os.path.join(runs_dir, name + ".run.json")
+    text = json.dumps({k: run.get(k) for k in ("config", "from", "set")}, sort_keys=True)
+    if os.path.exists(path):
+        with open(path) as f:
+            if f.read() != text:
+                sys.exit(f"study: run {name} exists in {runs_dir} with another definition "
+                         f"({path}); rename the run or remove it")
+    else:
+        with open(path, "w") as f:
+            f.write(text)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("specs", nargs="+", metavar="SPEC.json")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="simulations at a time")
+    ap.add_argument("--threads", type=int, default=1, help="OpenMP threads per simulation")
+    ap.add_argument("--bin", default=os.environ.get("SPHDROP", os.path.join(REPO, "build/app/sphdrop")))
+    ap.add_argument("--analysis-only", action="store_true", help="do not run missing simulations")
+    args = ap.parse_args()
+    if not os.access(args.bin, os.X_OK):
+        sys.exit(f"study: {args.bin} not found: build first (scripts/build.sh)")
+    runs_dir = os.path.join(args.out, "runs")
+    os.makedirs(runs_dir, exist_ok=True)
+    specs, all_runs = [], {}
+    for path in args.specs:
+        with open(path) as f:
+            spec = json.load(f)
+        if spec.get("study") not in STUDIES:
+            sys.exit(f"study: {path}: unknown study {spec.get('study')!r} (one of {', '.join(STUDIES)})")
+        for name, run in spec["runs"].items():
+            check_definition(runs_dir, name, run)
+            all_runs[name] = run
+        specs.append((path, spec))
+    t0 = time.time()
+    failed = set()
+    if not args.analysis_only:
+        failed = execute(args.bin, runs_dir, all_runs, args.jobs, args.threads)
+    t_runs = time.time() - t0
+    res = {}
+    for name, run in all_runs.items():  # failed runs too: how they failed is a result
+        try:
+            res[name] = analyze(args.bin, runs_dir, name, run)
+        except (subprocess.CalledProcessError, OSError, ValueError) as e:
+            print(f"study: {name}: not analysed: {e}")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    status = 0
+    for path, spec in specs:
+        study_dir = os.path.join(args.out, os.path.splitext(os.path.basename(path))[0])
+        os.makedirs(study_dir, exist_ok=True)
+        mine = {n: res.get(n) for n in spec["runs"] if res.get(n)}
+        results, md = STUDIES[spec["study"]](spec, runs_dir, study_dir, mine, plt)
+        plt.close("all")
+        cost = {n: a["wall_seconds"] for n, a in mine.items()}
+        lost = sorted(n for n in spec["runs"] if n in failed)
+        summary = {"study": spec["study"], "title": spec.get("title", ""), "spec": path,
+                   "results": results, "failed_runs": lost, "run_wall_seconds": cost,
+                   "run_wall_seconds_total": sum(v or 0 for v in cost.values()),
+                   "elapsed_seconds_of_invocation": time.time() - t0,
+                   "elapsed_running_seconds_of_invocation": t_runs,
+                   "note": "wall times on the machine the study ran on (a shared 2-core machine "
+                           "unless stated otherwise)"}
+        with open(os.path.join(study_dir, "results.json"), "w") as f:
+            json.dump(summary, f, indent=1)
+        header = f"# {spec.get('title', spec['study'])}\n\n{spec.get('description', '')}\n\n"
+        footer = (f"\nRun time: {summary['run_wall_seconds_total']:.0f} s of simulation "
+                  f"({len(cost)} runs: " + ", ".join(f"{n} {v:.0f} s" for n, v in cost.items() if v) + ").\n")
+        if lost:
+            footer += f"\nFailed runs: {', '.join(lost)} (see {runs_dir}/NAME.log).\n"
+            if spec["study"] != "survey":  # a survey's runs may fail: that is what it records
+                status = 1
+        with open(os.path.join(study_dir, "table.md"), "w") as f:
+            f.write(header + md + footer)
+        print(header + md + footer)
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

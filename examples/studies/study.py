@@ -108,12 +108,25 @@ def run_logged(cmd, log):
     return rc, lines[-1] if lines else ""
 
 
-def analyze(binary, out, name, run):
+def analyze(binary, out, name, run, again=False):
+    """sphdrop analyze on a run, unless its analysis.json is newer than the run and was made
+    with the same options (recorded in NAME.analyze.json)."""
     run_dir = os.path.join(out, name)
     if not completed(run_dir) and not os.path.exists(os.path.join(run_dir, "energy.csv")):
         return None
-    subprocess.check_call([binary, "analyze", run_dir, "--quiet"] + run.get("analyze", []))
-    with open(os.path.join(run_dir, "analysis.json")) as f:
+    options = run.get("analyze", [])
+    stamp = os.path.join(out, name + ".analyze.json")
+    result = os.path.join(run_dir, "analysis.json")
+    fresh = (not again and os.path.exists(stamp) and os.path.exists(result)
+             and os.path.getmtime(result) >= os.path.getmtime(os.path.join(run_dir, "run.json")))
+    if fresh:
+        with open(stamp) as f:
+            fresh = json.load(f) == options
+    if not fresh:
+        subprocess.check_call([binary, "analyze", run_dir, "--quiet"] + options)
+        with open(stamp, "w") as f:
+            json.dump(options, f)
+    with open(result) as f:
         a = json.load(f)
     with open(os.path.join(run_dir, "run.json")) as f:
         r = json.load(f)
@@ -180,7 +193,7 @@ def theory_period(dim, a_drop):
     return 2 * math.pi / w, 2 * math.pi / w * rel
 
 
-def plot_fits(ax, out, name, a, label):
+def plot_fits(ax, runs, name, a, label):
     e = energy(runs, name)
     ax.plot(e.time, e.deformation, lw=1.2, label=label)
     for env, style in (("exponential", "--"), ("linear", ":")):
@@ -366,12 +379,21 @@ def study_timestep(spec, runs, out, res, plt):
             d2 = data[1][idx] - data[2][idx]
             result[key + "_differences"] = [d1, d2]
             result[key + "_observed_order"] = math.log2(abs(d1 / d2)) if d2 != 0 else None
-    # D(t) differences against the finest run, sampled on its times
+    # D(t) differences against the finest run, sampled on its times; second order: 5 : 1
     fine = energy(runs, data[-1][3])
+    rms = []
     for dt, _, _, name in data[:-1]:
         e = energy(runs, name)
-        axes[1].semilogy(fine.time, np.abs(np.interp(fine.time, e.time, e.deformation) - fine.deformation) + 1e-12,
-                         lw=0.8, label=f"|D(dt = {dt}) − D(dt = {data[-1][0]})|")
+        diff = np.interp(fine.time, e.time, e.deformation) - fine.deformation
+        rms.append(float(np.sqrt(np.mean(diff ** 2))))
+        axes[1].semilogy(fine.time, np.abs(diff) + 1e-12, lw=0.8,
+                         label=f"|D(dt = {dt}) − D(dt = {data[-1][0]})|")
+    result["rms_difference_to_finest"] = rms
+    if len(rms) >= 2 and rms[1] > 0:
+        result["rms_difference_ratio"] = rms[0] / rms[1]
+        # e(dt) = C dt^p gives a ratio (4^p - 1)/(2^p - 1) = 2^p + 1
+        r = rms[0] / rms[1]
+        result["rms_difference_observed_order"] = math.log2(r - 1) if r > 1 else None
     axes[0].legend()
     axes[0].set_ylabel("D")
     axes[1].legend()
@@ -379,6 +401,9 @@ def study_timestep(spec, runs, out, res, plt):
     fig.tight_layout()
     fig.savefig(os.path.join(out, "figure.png"), dpi=90)
     md = table(["dt", "period", "γ", "run s"], rows)
+    if "rms_difference_ratio" in result:
+        md += (f"\nrms of D(dt) − D(dt/4) over the run: {rms[0]:.3g}; of D(dt/2) − D(dt/4): {rms[1]:.3g}; "
+               f"ratio {result['rms_difference_ratio']:.2f} (second order: 5, first order: 3).\n")
     if "period_observed_order" in result:
         md += (f"\nSuccessive differences: period {result['period_differences'][0]:.3g}, "
                f"{result['period_differences'][1]:.3g} (observed order "
@@ -526,6 +551,7 @@ def main():
     ap.add_argument("--threads", type=int, default=1, help="OpenMP threads per simulation")
     ap.add_argument("--bin", default=os.environ.get("SPHDROP", os.path.join(REPO, "build/app/sphdrop")))
     ap.add_argument("--analysis-only", action="store_true", help="do not run missing simulations")
+    ap.add_argument("--reanalyze", action="store_true", help="run sphdrop analyze on every run again")
     args = ap.parse_args()
     if not os.access(args.bin, os.X_OK):
         sys.exit(f"study: {args.bin} not found: build first (scripts/build.sh)")
@@ -549,7 +575,7 @@ def main():
     res = {}
     for name, run in all_runs.items():  # failed runs too: how they failed is a result
         try:
-            res[name] = analyze(args.bin, runs_dir, name, run)
+            res[name] = analyze(args.bin, runs_dir, name, run, args.reanalyze)
         except (subprocess.CalledProcessError, OSError, ValueError) as e:
             print(f"study: {name}: not analysed: {e}")
     import matplotlib

@@ -7,6 +7,10 @@ packages=(
   libeigen3-dev libosmesa6-dev libpng-dev nlohmann-json3-dev libcpp-httplib-dev
   catch2 libsqlite3-dev libfreetype-dev fonts-dejavu-core
 )
+# `install-deps.sh --studies` adds what examples/studies/study.py needs (not the product)
+if [ "${1:-}" = "--studies" ]; then
+  packages+=(python3-numpy python3-pandas python3-matplotlib)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

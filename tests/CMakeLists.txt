@@ -20,6 +20,7 @@ function(sphdrop_add_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(examples)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()

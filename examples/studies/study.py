@@ -15,17 +15,19 @@ usage: examples/studies/study.py SPEC.json [SPEC.json ...] --out OUT [--jobs N] 
                                  [--analysis-only]
 
 A SPEC.json names the study (`"study"`: capillary, damping, laplace, timestep, convergence,
-drop3d) and its runs, in order:
+drop3d, survey, structure), the runs it reads (keys named by each study function below) and its
+runs, in order:
 
     "runs": {"NAME": {"config": "examples/....json",      a run configuration (repo-relative)
                       "from": "OTHER",                    optional: start from OTHER's checkpoint
                       "set": {"key.path": value, ...},    --set overrides
-                      "analyze": ["--window", "400:"],    optional sphdrop analyze options
-                      "meta": {...}}}                     what the study reads (eta, size, ...)
+                      "threads": 2,                       optional: OpenMP threads of this run
+                      "analyze": ["--window", "400:"]}}   optional sphdrop analyze options
 
-Runs that already completed in OUT/runs are not repeated; a run whose command line differs
-from the one that made it is refused (rename it in the spec). Needs python3-numpy and
-python3-matplotlib (Debian), the system /usr/bin/python3.
+Runs that already finished in OUT/runs (successfully, or with a numerical failure, which a
+rerun repeats) are not run again; a run whose definition differs from the one that made it is
+refused (rename it in the spec). Needs python3-numpy, -pandas and -matplotlib (Debian:
+scripts/install-deps.sh --studies), the system /usr/bin/python3.
 """
 import argparse
 import concurrent.futures
@@ -44,6 +46,17 @@ REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 # ---- running ------------------------------------------------------------------------------
 
 def completed(run_dir):
+    """Finished for good: successful, or failed numerically (deterministic: a rerun fails alike)."""
+    try:
+        with open(os.path.join(run_dir, "run.json")) as f:
+            r = json.load(f)
+    except (OSError, ValueError):
+        return False
+    return r.get("status") == "successful" or (
+        r.get("status") == "failed" and r.get("failure", {}).get("kind") == "numerical")
+
+
+def successful(run_dir):
     try:
         with open(os.path.join(run_dir, "run.json")) as f:
             return json.load(f).get("status") == "successful"
@@ -53,7 +66,7 @@ def completed(run_dir):
 
 def run_command(binary, out, name, run, threads):
     cmd = [binary, "run", os.path.join(REPO, run["config"]), "--out", os.path.join(out, name),
-           "--threads", str(threads), "--quiet"]
+           "--threads", str(run.get("threads", threads)), "--quiet"]
     sets = dict(run.get("set", {}))
     if "from" in run:
         sets["initial.from_checkpoint"] = os.path.join(out, run["from"], "checkpoint.bin")
@@ -80,7 +93,7 @@ def execute(binary, out, runs, jobs, threads):
                     print(f"study: {name}: skipped, {dep} failed")
                     failed.add(name)
                     del pending[name]
-                elif dep is None or completed(os.path.join(out, dep)):
+                elif dep is None or successful(os.path.join(out, dep)):
                     cmd = run_command(binary, out, name, pending.pop(name), threads)
                     log = os.path.join(out, name + ".log")
                     print(f"study: {name}: started")
@@ -102,7 +115,11 @@ def execute(binary, out, runs, jobs, threads):
 
 def run_logged(cmd, log):
     with open(log, "w") as f:
-        rc = subprocess.call(cmd, stdout=f, stderr=subprocess.STDOUT)
+        try:
+            rc = subprocess.call(cmd, stdout=f, stderr=subprocess.STDOUT)
+        except OSError as e:  # e.g. the binary is being rebuilt: the run failed to start
+            f.write(f"study: cannot start {cmd[0]}: {e}\n")
+            rc = 127
     with open(log) as f:
         lines = [l.strip() for l in f if l.strip()]
     return rc, lines[-1] if lines else ""
@@ -133,7 +150,6 @@ def analyze(binary, out, name, run, again=False):
     a["run_status"] = r.get("status")
     a["wall_seconds"] = r.get("summary", {}).get("wall_seconds")
     a["config"] = r.get("config")
-    a["meta"] = run.get("meta", {})
     return a
 
 
@@ -477,6 +493,54 @@ def energy_budget(runs, name, t_at):
             "total_drift": float(e.e_total[i] - e.e_total[0])}
 
 
+def study_structure(spec, runs, out, res, plt):
+    """Final drops: rings against density-deficit layers (V14), surface/bulk kernels (V5), where
+    T is not uniform and whether it is a checkerboard (V11)."""
+    rows, rows_t, results = [], [], {}
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for name in spec["drops"]:
+        a = res[name]
+        f, w = a["final_state"], a["window"]
+        ser = w["series"]
+        tex = f["temperature_texture"]
+        r = {"settings": run_settings(a), "threads": spec["runs"][name].get("threads", 1),
+             "rings_final": f["rings"]["count"], "rings_window": avg(a, "rings"),
+             "rings_range": [min(ser["rings"]), max(ser["rings"])],
+             "layers_final": f["surface_layers"]["layers"], "layers_window": avg(a, "deficit_layers"),
+             "layers_range": [min(ser["deficit_layers"]), max(ser["deficit_layers"])],
+             "equivalent_layers_final": f["surface_layers"]["equivalent_layers"],
+             "h_outer_over_h_core_final": f["h_outer_over_h_core"],
+             "h_outer_over_h_core_window": float(np.mean(ser["h_outer_over_h_core"])),
+             "anisotropy_final": a["history"]["final"]["anisotropy"],
+             "T_uniformity_final": f["T_uniformity"], "temperature_texture": tex,
+             "paired_fraction": f["pairing"]["core_paired_fraction"],
+             "width_90_10": f["profile_coarse"]["width_90_10"]}
+        results[name] = r
+        rows.append([name, r["threads"], r["rings_final"], pm(*r["rings_window"], digits=2),
+                     "%d–%d" % tuple(r["rings_range"]), r["layers_final"],
+                     pm(*r["layers_window"], digits=2), "%d–%d" % tuple(r["layers_range"]),
+                     f"{r['equivalent_layers_final']:.2f}", f"{r['h_outer_over_h_core_final']:.3f}",
+                     f"{100 * r['paired_fraction']:.1f} %"])
+        rows_t.append([name, f"{r['T_uniformity_final']:.3f}"] +
+                      [f"{tex[k]['sd']:.4f} / {tex[k]['smoothed_sd']:.4f} / {tex[k]['neighbour_correlation']:+.2f} ({tex[k]['particles']})"
+                       for k in ("core", "sub_surface", "surface_layer")])
+        axes[0].plot(ser["time"], ser["rings"], "-", lw=0.8, label=name)
+        axes[1].plot(ser["time"], ser["deficit_layers"], "-", lw=0.8, label=name)
+    axes[0].set_title("concentric rings (whole drop)")
+    axes[1].set_title("layers with rho < 0.95 rho_bulk")
+    for ax in axes:
+        ax.set_xlabel("t")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "figure.png"), dpi=90)
+    md = table(["drop", "threads", "rings (final)", "rings (window)", "rings range",
+                "deficit layers (final)", "deficit layers (window)", "range",
+                "equivalent layers", "h_outer/h_core", "core paired"], rows)
+    md += "\nTemperature by region at the end (sd / smoothed sd / neighbour correlation (particles)):\n\n"
+    md += table(["drop", "(T_max − T_min)/T_mean", "core r < R/2", "sub-surface", "surface layer"], rows_t)
+    return results, md
+
+
 def study_survey(spec, runs, out, res, plt):
     """A table of runs that decide a question: did each survive, its extrema, its energy."""
     rows, results = [], {}
@@ -526,13 +590,13 @@ def study_survey(spec, runs, out, res, plt):
 
 STUDIES = {"capillary": study_capillary, "damping": study_damping, "laplace": study_laplace,
            "timestep": study_timestep, "convergence": study_convergence, "drop3d": study_drop3d,
-           "survey": study_survey}
+           "survey": study_survey, "structure": study_structure}
 
 
 def check_definition(runs_dir, name, run):
     """A run name means one run: refuse a spec that reuses a name for another definition."""
     path = os.path.join(runs_dir, name + ".run.json")
-    text = json.dumps({k: run.get(k) for k in ("config", "from", "set")}, sort_keys=True)
+    text = json.dumps({k: run.get(k) for k in ("config", "from", "set", "threads")}, sort_keys=True)
     if os.path.exists(path):
         with open(path) as f:
             if f.read() != text:

@@ -34,6 +34,7 @@ import concurrent.futures
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import time
@@ -129,8 +130,8 @@ def analyze(binary, out, name, run, again=False):
     """sphdrop analyze on a run, unless its analysis.json is newer than the run and was made
     with the same options (recorded in NAME.analyze.json)."""
     run_dir = os.path.join(out, name)
-    if not completed(run_dir) and not os.path.exists(os.path.join(run_dir, "energy.csv")):
-        return None
+    if not completed(run_dir) or not os.path.exists(os.path.join(run_dir, "energy.csv")):
+        return None  # not run (yet), or failed before its first row
     options = run.get("analyze", [])
     stamp = os.path.join(out, name + ".analyze.json")
     result = os.path.join(run_dir, "analysis.json")
@@ -551,9 +552,11 @@ def study_survey(spec, runs, out, res, plt):
         with open(os.path.join(runs, name, "run.json")) as f:
             status = json.load(f)
         a = res.get(name)
-        r = {"settings": run_settings(a) if a else "", "status": status.get("status")}
+        r = {"settings": run_settings(a or status), "status": status.get("status")}
         if status.get("status") != "successful":
-            r["failure"] = status.get("failure", status.get("summary", {}).get("message"))
+            r["failure"] = status.get("failure", {}).get("reason")
+            step = re.search(r"at step (\d+)", r["failure"] or "")
+            r["failed_at_step"] = int(step.group(1)) if step else None
         t_end = a["history"]["final"]["time"] if a else 0
         r["time_reached"] = t_end
         d = a["history"]["deformation"] if a else {}
@@ -568,7 +571,13 @@ def study_survey(spec, runs, out, res, plt):
         results[name] = r
         ext = r["extrema"]
         eb = r.get("energy_at_first_extremum")
-        rows.append([name, r["settings"], r["status"] + (f" (t = {t_end:.1f})" if r["status"] != "successful" else ""),
+        if r["status"] == "successful":
+            state = "completed"
+        elif a is None:
+            state = f"failed in the release (step {r.get('failed_at_step')})"
+        else:
+            state = f"failed at t = {t_end:.1f} (step {r.get('failed_at_step')})"
+        rows.append([name, r["settings"], state,
                      ", ".join(f"{x['time']:.1f}: {x['aspect_ratio']:.3f}" for x in ext[:3]) or "-",
                      ", ".join(f"{v:.3f}" for v in r.get("amplitude_loss_per_half_period", [])[:3]) or "-",
                      f"{eb['thermal'] / eb['released_cohesive']:.2f}" if eb and eb["released_cohesive"] > 0 else "-"])
@@ -584,7 +593,7 @@ def study_survey(spec, runs, out, res, plt):
                 "ΔE_thermal / released E_cohesive at 1st extremum"], rows)
     for name, r in results.items():
         if r.get("failure"):
-            md += f"\n- `{name}`: {r['failure']}"
+            md += f"\n- `{name}`: {r['failure']}\n"
     return results, md + "\n"
 
 
@@ -596,7 +605,8 @@ STUDIES = {"capillary": study_capillary, "damping": study_damping, "laplace": st
 def check_definition(runs_dir, name, run):
     """A run name means one run: refuse a spec that reuses a name for another definition."""
     path = os.path.join(runs_dir, name + ".run.json")
-    text = json.dumps({k: run.get(k) for k in ("config", "from", "set", "threads")}, sort_keys=True)
+    text = json.dumps({k: run.get(k) for k in ("config", "from", "set")} |
+                      ({"threads": run["threads"]} if "threads" in run else {}), sort_keys=True)
     if os.path.exists(path):
         with open(path) as f:
             if f.read() != text:

@@ -549,8 +549,13 @@ def study_survey(spec, runs, out, res, plt):
     for name in spec["runs"]:
         if name not in spec.get("survey", spec["runs"]):
             continue
-        with open(os.path.join(runs, name, "run.json")) as f:
-            status = json.load(f)
+        try:
+            with open(os.path.join(runs, name, "run.json")) as f:
+                status = json.load(f)
+        except OSError:
+            continue  # not run yet
+        if status.get("status") not in ("successful", "failed"):
+            continue  # still running
         a = res.get(name)
         r = {"settings": run_settings(a or status), "status": status.get("status")}
         if status.get("status") != "successful":

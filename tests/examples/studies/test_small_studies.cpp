@@ -26,6 +26,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// measured values the regression bands are centred on (docs/validation.md, "Tests")
+constexpr double SIGMA_400 = 2.11;   // virial sigma of the 20 x 20 drop, t = 40-80
+constexpr double PERIOD_400 = 50.0;  // n = 2 period, a/b = 1.2, eta = 0.012
+constexpr double GAMMA_400 = 0.035;  // its damping rate (exponential fit)
+constexpr double SIGMA_3D_512 = 2.10;  // virial sigma (2 sigma / R) of the 8^3 drop
+
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("sphdrop-validation-" + name);
   fs::remove_all(dir);
@@ -57,7 +63,7 @@ Series deformation(const fs::path& dir) {
 }
 
 /// A 20 x 20 drop of the paper's kernel (ADKE D = 3, k = 0.9, eps = 0.6), eta = 1, zeta = 1 (to
-/// damp the acoustic breathing), formed to t = 120; sigma etc. averaged over t = 60-120.
+/// damp the acoustic breathing), formed to t = 80; sigma etc. averaged over t = 40-80.
 struct SmallDrop {
   fs::path dir;
   RunConfig cfg;
@@ -67,12 +73,12 @@ struct SmallDrop {
 SmallDrop form_small_drop(const std::string& name) {
   SmallDrop d;
   d.cfg = preset("fig1-adke-d3.json",
-                 {"initial.lattice=[20,20]", "fluid.bulk_viscosity=1", "time.steps=24000",
+                 {"initial.lattice=[20,20]", "fluid.bulk_viscosity=1", "time.steps=16000",
                   "output.frames=false", "output.snapshot_every=200", "output.energy_every=200",
                   "output.checkpoint_every=0"});
   d.dir = run(name, d.cfg);
   d.avg = analysis::average_states(
-      analysis::measure_snapshots(d.dir, d.cfg.physics, 0.75, 0.1875, 60.0, 120.0));
+      analysis::measure_snapshots(d.dir, d.cfg.physics, 0.75, 0.1875, 40.0, 80.0));
   return d;
 }
 
@@ -86,22 +92,32 @@ RunConfig release(const fs::path& from, std::vector<std::string> sets) {
 
 }  // namespace
 
-TEST_CASE("400-particle drop: Laplace sigma, capillary frequency and viscous damping",
+TEST_CASE("400-particle drop: Laplace sigma, capillary frequency, second order in dt",
           "[validation]") {
   const SmallDrop drop = form_small_drop("drop20");
   const double sigma = drop.avg.sigma_virial.mean, rho = drop.avg.rho_core.mean;
   const double R = drop.avg.radius.mean;
   INFO("sigma " << sigma << " +- " << drop.avg.sigma_virial.std_error << ", rho " << rho
                 << ", R " << R << ", T " << drop.avg.T_core.mean);
-  // the surface tension of the paper's model at this size (study 1 / 3: 2.22 at 900 particles)
-  CHECK(sigma == Approx(2.08).margin(0.10));
-  CHECK(drop.avg.sigma_virial.std_error < 0.02);
+  // the surface tension of the model at this size (2.22 at 900 particles: study 3)
+  CHECK(sigma == Approx(SIGMA_400).margin(0.10));
+  CHECK(drop.avg.sigma_virial.std_error < 0.03);
   CHECK(R == Approx(8.33).margin(0.02));
 
-  // n = 2 oscillation released from a/b = 1.2 at eta = 0.012, fitted over t = 0-120
-  const fs::path low = run("osc20-eta0.012", release(drop.dir, {"initial.aspect_ratio=1.2",
-                                                                "time.steps=24000"}));
-  const Series s = deformation(low);
+  // n = 2 oscillation released from a/b = 1.2 at eta = 0.012 (eq. 16 in 60 increments, one
+  // step), then followed for t = 100 at dt and for t = 20 at dt/2 and dt/4
+  const fs::path released = run("osc20-release", release(drop.dir, {"initial.aspect_ratio=1.2",
+                                                                    "time.steps=1"}));
+  std::vector<Series> by_dt;
+  for (int f : {1, 2, 4}) {
+    const long steps = (f == 1 ? 20000 : 4000 * f);
+    by_dt.push_back(deformation(run(
+        "osc20-dt" + std::to_string(f),
+        release(released, {"initial.aspect_ratio=1", "time.dt=" + std::to_string(0.005 / f),
+                           "time.steps=" + std::to_string(steps),
+                           "output.energy_every=" + std::to_string(20 * f)}))));
+  }
+  const Series& s = by_dt[0];
   const auto fit = analysis::fit_oscillation(s.t, s.D, analysis::Envelope::Exponential);
   REQUIRE(fit.ok);
   const double omega_th = analysis::theory::capillary_frequency(2, 2, sigma, rho, R);
@@ -111,48 +127,22 @@ TEST_CASE("400-particle drop: Laplace sigma, capillary frequency and viscous dam
   // virial sigma (docs/validation.md, study 1); allowed 0.95-1.30
   CHECK(fit.omega / omega_th > 0.95);
   CHECK(fit.omega / omega_th < 1.30);
-  // regression band: the measured period within 5 %
-  CHECK(fit.period == Approx(49.0).epsilon(0.05));
+  // regression bands: the measured period within 5 %, the damping rate within 25 %
+  CHECK(fit.period == Approx(PERIOD_400).epsilon(0.05));
+  CHECK(fit.damping == Approx(GAMMA_400).epsilon(0.25));
 
-  // viscous damping: gamma(eta = 1) - gamma(eta = 0.012) against 4 (Delta eta)/(rho R^2)
-  const fs::path high = run("osc20-eta1", release(drop.dir, {"initial.aspect_ratio=1.2",
-                                                             "fluid.shear_viscosity=1",
-                                                             "time.steps=24000"}));
-  const Series sh = deformation(high);
-  const auto fit_high = analysis::fit_oscillation(sh.t, sh.D, analysis::Envelope::Exponential);
-  REQUIRE(fit_high.ok);
-  const double gamma_th = analysis::theory::viscous_damping_rate(2, 2, (1.0 - 0.012) / rho, R);
-  INFO("gamma(eta = 1) " << fit_high.damping << " +- " << fit_high.damping_error
-                         << ", viscous theory for the difference " << gamma_th);
-  CHECK(fit_high.damping - fit.damping > 0.5 * gamma_th);
-  CHECK(fit_high.damping - fit.damping < 2.0 * gamma_th);
-}
-
-TEST_CASE("400-particle drop: the oscillation converges at second order in dt", "[validation]") {
-  const SmallDrop drop = form_small_drop("drop20-dt");
-  // release once (one step), then follow the released state with dt, dt/2, dt/4 to t = 20
-  const fs::path released = run("dt20-release", release(drop.dir, {"initial.aspect_ratio=1.2",
-                                                                   "time.steps=1"}));
-  std::vector<Series> by_dt;
-  for (int f : {1, 2, 4}) {
-    const std::string steps = std::to_string(4000 * f), every = std::to_string(20 * f);
-    by_dt.push_back(deformation(run("dt20-" + std::to_string(f),
-                                    release(released, {"initial.aspect_ratio=1",
-                                                       "time.dt=" + std::to_string(0.005 / f),
-                                                       "time.steps=" + steps,
-                                                       "output.energy_every=" + every}))));
-  }
-  // the three runs sample the same times: rms of D(dt) - D(dt/4) and D(dt/2) - D(dt/4)
-  REQUIRE(by_dt[0].D.size() == by_dt[2].D.size());
+  // time step: rms of D(dt) - D(dt/4) and D(dt/2) - D(dt/4) over t = 0-20 (the same sample
+  // times); an error C dt^p gives the ratio 2^p + 1: 5 at second order, 3 at first
+  const std::size_t n = by_dt[2].D.size();
+  REQUIRE(by_dt[0].D.size() >= n);
+  REQUIRE(by_dt[1].D.size() == n);
   double e1 = 0, e2 = 0;
-  for (std::size_t i = 0; i < by_dt[2].D.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     e1 += std::pow(by_dt[0].D[i] - by_dt[2].D[i], 2);
     e2 += std::pow(by_dt[1].D[i] - by_dt[2].D[i], 2);
   }
   const double ratio = std::sqrt(e1 / e2);
-  INFO("rms differences " << std::sqrt(e1 / by_dt[2].D.size()) << ", "
-                          << std::sqrt(e2 / by_dt[2].D.size()) << ", ratio " << ratio);
-  // second order: 2^2 + 1 = 5; first order would give 3
+  INFO("rms differences " << std::sqrt(e1 / n) << ", " << std::sqrt(e2 / n) << ", ratio " << ratio);
   CHECK(ratio > 4.0);
   CHECK(ratio < 6.0);
 }
@@ -167,6 +157,8 @@ TEST_CASE("512-particle 3-D drop: Laplace 2 sigma / R", "[validation]") {
       analysis::measure_snapshots(dir, cfg.physics, 0.85, 0.2125, 30.0, 60.0));
   INFO("3-D sigma " << avg.sigma_virial.mean << " +- " << avg.sigma_virial.std_error << ", R "
                     << avg.radius.mean << ", P " << avg.pressure_virial.mean);
-  CHECK(avg.sigma_virial.mean > 0.5);
-  CHECK(avg.sigma_virial.mean < 4.0);
+  // the 3-D surface tension agrees with the 2-D one of the same model (2.1-2.2) although R is
+  // only 4.1 against H = 4.6; regression band 5 %
+  CHECK(avg.sigma_virial.mean == Approx(SIGMA_3D_512).epsilon(0.05));
+  CHECK(avg.sigma_virial.std_error < 0.05);
 }

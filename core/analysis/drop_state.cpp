@@ -65,7 +65,7 @@ DropState measure_drop(const Simulation<D>& sim, double spacing, double bin) {
     core[a] = 1;
     ++n_core;
     kinetic2 += p.m[a] * p.v[a].squaredNorm();
-    eos_p += p.p[a] + sim.eos().cohesive_pressure(p.rho_bar[a]);
+    eos_p += p.p[a] + van_der_waals(sim.params()).cohesive_pressure(p.rho_bar[a]);
     s.rho_core += p.rho[a];
     s.T_core += p.T[a];
     s.h_core += p.h[a];

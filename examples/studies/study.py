@@ -231,46 +231,65 @@ def table(headers, rows):
 # ---- studies -------------------------------------------------------------------------------
 
 def study_capillary(spec, runs, out, res, plt):
-    """Small-amplitude n = 2 oscillations against omega^2 = n (n^2 - 1) sigma / (rho R^3)."""
+    """Small-amplitude n = 2 oscillations against omega^2 = n (n^2 - 1) sigma / (rho R^3), and the
+    spread of the period over releases from different microstates of the same drop."""
     drop = res[spec["drop"]]
     dim = drop["config"]["dimension"]
     T_th, T_th_err = theory_period(dim, drop)
     s, se = avg(drop, "sigma_virial")
+    rho, R = avg(drop, "rho_core")[0], avg(drop, "radius")[0]
     rows, results = [], {}
     fig, axes = plt.subplots(2, 1, figsize=(9, 7.5))
-    for name in spec["oscillations"]:
-        a = res[name]
+    names = list(dict.fromkeys(spec["oscillations"] + spec.get("ensemble", [])))
+    for name in names:
+        a = res.get(name)
+        if a is None:
+            continue
         ex, li = fit(a, "exponential"), fit(a, "linear")
         ext = a["history"]["deformation"]["extrema"]
         eta = a["config"]["fluid"]["shear_viscosity"]
-        rho, R = avg(drop, "rho_core")[0], avg(drop, "radius")[0]
-        g_visc = viscous_gamma(dim, eta / rho, R)
-        sigma_freq = ex["omega"] ** 2 * rho * R ** 3 / (6 if dim == 2 else 8)
+        D0 = float(energy(runs, name).deformation[0])
         ratio = T_th / ex["period"]
-        ratio_err = ratio * math.hypot(ex["period_error"] / ex["period"], T_th_err / T_th)
         r = {"aspect_ratio_start": a["config"]["initial"]["aspect_ratio"],
              "period": ex["period"], "period_error": ex["period_error"],
-             "gamma": ex["damping"], "gamma_error": ex["damping_error"],
-             "gamma_viscous_theory": g_visc,
-             "period_theory": T_th, "period_theory_error": T_th_err,
-             "omega_over_theory": ratio, "omega_over_theory_error": ratio_err,
-             "sigma_from_frequency": sigma_freq,
+             "gamma": ex["damping"], "gamma_error": ex["damping_error"], "fit_ok": ex["ok"],
+             "gamma_viscous_theory": viscous_gamma(dim, eta / rho, R),
+             "omega_over_theory": ratio,
+             "omega_over_theory_error": ratio * math.hypot(ex["period_error"] / ex["period"], T_th_err / T_th),
+             "sigma_from_frequency": ex["omega"] ** 2 * rho * R ** 3 / (6 if dim == 2 else 8),
              "rms_exponential": ex["rms_residual"], "rms_linear": li["rms_residual"],
-             "loss_per_half_period_linear": li["amplitude"] * li["damping"] * li["period"] / 2,
              "first_extremum": ext[0] if ext else None,
-             "sigma_window_of_run": avg(a, "sigma_virial")}
+             "first_half_period_amplitude_ratio": abs(ext[0]["deformation"] / D0) if ext else None,
+             "period_from_extrema": 2 * (ext[1]["time"] - ext[0]["time"]) if len(ext) > 1 else None,
+             "sigma_window_of_run": avg(a, "sigma_virial") if "window" in a else None}
         results[name] = r
-        rows.append([r["aspect_ratio_start"], pm(ex["period"], ex["period_error"]),
-                     pm(T_th, T_th_err), pm(ratio, ratio_err),
-                     pm(ex["damping"], ex["damping_error"]), f"{g_visc:.2e}",
-                     f"{sigma_freq:.3f}", f"{ex['rms_residual']:.1e} / {li['rms_residual']:.1e}",
-                     f"{ext[0]['aspect_ratio']:.3f} / {ext[0].get('aspect_ratio_extent', float('nan')):.3f}"
-                     if ext else "-"])
-        plot_fits(axes[0], runs, name, a, f"a/b = {r['aspect_ratio_start']}")
+        rows.append([name, r["aspect_ratio_start"],
+                     f"{ext[0]['time']:.1f}: {ext[0]['aspect_ratio']:.3f} / {ext[0].get('aspect_ratio_extent', float('nan')):.3f}" if ext else "-",
+                     f"{r['first_half_period_amplitude_ratio']:.2f}" if ext else "-",
+                     pm(ex["period"], ex["period_error"]),
+                     f"{r['period_from_extrema']:.1f}" if r["period_from_extrema"] else "-",
+                     pm(ratio, r["omega_over_theory_error"]),
+                     pm(ex["damping"], ex["damping_error"]),
+                     f"{ex['rms_residual']:.1e} / {li['rms_residual']:.1e}"])
+        if name in spec["oscillations"]:
+            plot_fits(axes[0], runs, name, a, f"{name} (a/b = {r['aspect_ratio_start']})")
+        else:
+            e = energy(runs, name)
+            axes[0].plot(e.time, e.deformation, lw=0.7, alpha=0.7, label=name)
+    summary = {"sigma": [s, se], "rho": rho, "radius": R, "period_theory": [T_th, T_th_err]}
+    ens = [results[n] for n in spec.get("ensemble", []) if n in results]
+    if len(ens) >= 2:
+        P = np.array([e["period"] for e in ens])
+        G = np.array([e["gamma"] for e in ens])
+        summary["ensemble"] = {"runs": len(ens), "period_mean": float(P.mean()),
+                               "period_sd": float(P.std(ddof=1)),
+                               "period_error_of_mean": float(P.std(ddof=1) / math.sqrt(len(P))),
+                               "gamma_mean": float(G.mean()), "gamma_sd": float(G.std(ddof=1)),
+                               "omega_over_theory": T_th / float(P.mean())}
     axes[0].set_xlabel("t")
     axes[0].set_ylabel("D = (I_yy - I_xx)/(I_yy + I_xx)")
-    axes[0].set_title("n = 2 oscillations with fits (dashed: exponential, dotted: linear envelope)")
-    axes[0].legend()
+    axes[0].set_title("n = 2 oscillations (black: fits, dashed exponential, dotted linear envelope)")
+    axes[0].legend(fontsize=7)
     ser = drop["window"]["series"]
     axes[1].plot(ser["time"], ser["sigma_virial"], ".", ms=3, label="virial")
     axes[1].plot(ser["time"], ser["sigma_eos"], ".", ms=3, label="EOS")
@@ -282,13 +301,19 @@ def study_capillary(spec, runs, out, res, plt):
     axes[1].legend()
     fig.tight_layout()
     fig.savefig(os.path.join(out, "figure.png"), dpi=90)
-    md = table(["a/b start", "period (fit)", "period (theory)", "ω/ω_theory", "γ (fit)",
-                "γ viscous theory", "σ from ω", "rms exp / lin", "a/b 1st extremum (inertia / extent)"],
-               rows)
-    md += (f"\nσ (Laplace, pair virial) = {pm(s, se)} over t = {drop['window']['from']:.0f}–"
-           f"{drop['window']['to']:.0f} of `{spec['drop']}`; ρ = {avg(drop, 'rho_core')[0]:.4f}, "
-           f"R = {avg(drop, 'radius')[0]:.3f}.\n")
-    return {"sigma": [s, se], "runs": results}, md
+    md = table(["run", "a/b start", "1st extremum t: a/b (inertia / extent)", "|D₁/D₀|",
+                "period (fit)", "2 × (t₂ − t₁)", "ω/ω_theory", "γ (fit)", "rms exp / lin"], rows)
+    md += (f"\nTheory: period {pm(T_th, T_th_err)} from σ (Laplace, pair virial) = {pm(s, se)} over "
+           f"t = {drop['window']['from']:.0f}–{drop['window']['to']:.0f} of `{spec['drop']}`, "
+           f"ρ = {rho:.4f}, R = {R:.3f}; viscous damping 4ν/R² = "
+           f"{viscous_gamma(dim, 0.012 / rho, R):.1e} at η = 0.012.\n")
+    if "ensemble" in summary:
+        e = summary["ensemble"]
+        md += (f"\nEnsemble of {e['runs']} releases from a/b = 1.2 at different microstates: period "
+               f"{e['period_mean']:.1f}, sd {e['period_sd']:.1f} (mean ± {e['period_error_of_mean']:.1f}); "
+               f"ω/ω_theory = {e['omega_over_theory']:.3f}; γ {e['gamma_mean']:.4f}, sd {e['gamma_sd']:.4f}.\n")
+    summary["runs"] = results
+    return summary, md
 
 
 def study_damping(spec, runs, out, res, plt):

@@ -400,57 +400,63 @@ def study_laplace(spec, runs, out, res, plt):
 
 
 def study_timestep(spec, runs, out, res, plt):
-    """Period and decay at dt, dt/2, dt/4: observed order of convergence."""
+    """The same released state at dt, dt/2, dt/4: D(t) differences and the first extremum (half
+    the period, and the amplitude kept) converge at the integrator's order."""
     rows, data = [], []
     fig, axes = plt.subplots(2, 1, figsize=(9, 7))
     for name in spec["runs_by_dt"]:
         a = res[name]
         dt = a["config"]["time"]["dt"]
-        ex = fit(a)
-        data.append((dt, ex["period"], ex["damping"], name))
+        ext = a["history"]["deformation"]["extrema"]
         e = energy(runs, name)
+        D0 = float(e.deformation[0])
+        t1, D1 = (ext[0]["time"], ext[0]["deformation"]) if ext else (float("nan"), float("nan"))
+        data.append({"dt": dt, "t1": t1, "ratio1": D1 / D0, "name": name, "wall": a["wall_seconds"]})
         axes[0].plot(e.time, e.deformation, lw=1, label=f"dt = {dt}")
-        rows.append([dt, pm(ex["period"], ex["period_error"]), pm(ex["damping"], ex["damping_error"]),
-                     f"{a['wall_seconds']:.0f}"])
-    data.sort(reverse=True)
-    result = {"dt": [d[0] for d in data], "period": [d[1] for d in data],
-              "gamma": [d[2] for d in data]}
-    if len(data) >= 3:
-        for key, idx in (("period", 1), ("gamma", 2)):
-            d1 = data[0][idx] - data[1][idx]
-            d2 = data[1][idx] - data[2][idx]
+    data.sort(key=lambda d: -d["dt"])
+    result = {"dt": [d["dt"] for d in data], "first_extremum_time": [d["t1"] for d in data],
+              "first_extremum_amplitude_ratio": [d["ratio1"] for d in data]}
+    for key in ("t1", "ratio1"):
+        if len(data) >= 3:
+            d1, d2 = data[0][key] - data[1][key], data[1][key] - data[2][key]
             result[key + "_differences"] = [d1, d2]
-            result[key + "_observed_order"] = math.log2(abs(d1 / d2)) if d2 != 0 else None
-    # D(t) differences against the finest run, sampled on its times; second order: 5 : 1
-    fine = energy(runs, data[-1][3])
-    rms = []
-    for dt, _, _, name in data[:-1]:
-        e = energy(runs, name)
+            result[key + "_observed_order"] = math.log2(abs(d1 / d2)) if d1 and d2 else None
+    # D(t) differences against the finest run on its sample times; an error C dt^p gives
+    # (D_dt - D_dt/4) : (D_dt/2 - D_dt/4) = 2^p + 1
+    fine = energy(runs, data[-1]["name"])
+    diffs = []
+    for d in data[:-1]:
+        e = energy(runs, d["name"])
         diff = np.interp(fine.time, e.time, e.deformation) - fine.deformation
-        rms.append(float(np.sqrt(np.mean(diff ** 2))))
-        axes[1].semilogy(fine.time, np.abs(diff) + 1e-12, lw=0.8,
-                         label=f"|D(dt = {dt}) − D(dt = {data[-1][0]})|")
-    result["rms_difference_to_finest"] = rms
-    if len(rms) >= 2 and rms[1] > 0:
-        result["rms_difference_ratio"] = rms[0] / rms[1]
-        # e(dt) = C dt^p gives a ratio (4^p - 1)/(2^p - 1) = 2^p + 1
-        r = rms[0] / rms[1]
-        result["rms_difference_observed_order"] = math.log2(r - 1) if r > 1 else None
+        diffs.append(diff)
+        axes[1].semilogy(fine.time, np.abs(diff) + 1e-14, lw=0.8,
+                         label=f"|D(dt = {d['dt']}) − D(dt = {data[-1]['dt']})|")
+    windows = {}
+    if len(diffs) >= 2:
+        for t_end in spec.get("windows", [20, 40, 60]):
+            m = fine.time <= t_end + 1e-9
+            r = float(np.sqrt(np.mean(diffs[0][m] ** 2) / np.mean(diffs[1][m] ** 2)))
+            windows[str(t_end)] = {"ratio": r, "observed_order": math.log2(r - 1) if r > 1 else None}
+    result["rms_difference_ratio_by_window"] = windows
+    for d in data:
+        rows.append([d["dt"], f"{d['t1']:.4f}", f"{d['ratio1']:.5f}", f"{d['wall']:.0f}"])
     axes[0].legend()
     axes[0].set_ylabel("D")
     axes[1].legend()
     axes[1].set_xlabel("t")
+    axes[1].set_ylabel("difference to the finest dt")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "figure.png"), dpi=90)
-    md = table(["dt", "period", "γ", "run s"], rows)
-    if "rms_difference_ratio" in result:
-        md += (f"\nrms of D(dt) − D(dt/4) over the run: {rms[0]:.3g}; of D(dt/2) − D(dt/4): {rms[1]:.3g}; "
-               f"ratio {result['rms_difference_ratio']:.2f} (second order: 5, first order: 3).\n")
-    if "period_observed_order" in result:
-        md += (f"\nSuccessive differences: period {result['period_differences'][0]:.3g}, "
-               f"{result['period_differences'][1]:.3g} (observed order "
-               f"{result['period_observed_order']:.2f}); γ {result['gamma_differences'][0]:.3g}, "
-               f"{result['gamma_differences'][1]:.3g} (order {result['gamma_observed_order']:.2f}).\n")
+    md = table(["dt", "first extremum t₁ (half-period)", "D₁/D₀", "run s"], rows)
+    if "t1_differences" in result:
+        order = lambda v: f"{v:.2f}" if v is not None else "-"
+        md += (f"\nSuccessive differences: t₁ {result['t1_differences'][0]:.3g}, "
+               f"{result['t1_differences'][1]:.3g} (observed order {order(result['t1_observed_order'])}); "
+               f"D₁/D₀ {result['ratio1_differences'][0]:.3g}, {result['ratio1_differences'][1]:.3g} "
+               f"(order {order(result['ratio1_observed_order'])}).\n")
+    for t_end, w in windows.items():
+        md += (f"\nrms (D_dt − D_dt/4) : (D_dt/2 − D_dt/4) over t = 0–{t_end}: {w['ratio']:.2f} "
+               f"(order {w['observed_order']:.2f}; second order gives 5, first 3).\n")
     return result, md
 
 

@@ -9,7 +9,6 @@
 // (a regression band, much tighter, that a change of the physics must move out of).
 #include "core/analysis/capillary_theory.h"
 #include "core/analysis/drop_state.h"
-#include "core/analysis/oscillation_fit.h"
 #include "core/config/run_config.h"
 #include "core/config/schema.h"
 #include "core/run/run_driver.h"
@@ -28,11 +27,13 @@ namespace {
 
 // measured values the regression bands are centred on (docs/validation.md, "Tests")
 constexpr double SIGMA_400 = 2.13;   // virial sigma of the 20 x 20 drop, t = 40-80
-// n = 2 period and damping rate (a/b = 1.2, eta = 0.012). Releases of the same drop from other
-// microstates (other preparations) gave 50.1 and 58.2, gamma 0.035 and 0.042: the bands are
-// that wide (study 1 measures the spread at 900 particles)
-constexpr double PERIOD_400 = 54.0;
-constexpr double GAMMA_400 = 0.039;
+// n = 2 release from a/b = 1.2 at eta = 0.012: the first extremum of D (half a period) and the
+// amplitude kept there. Both are the same within 1 % for releases of this drop from different
+// preparations (t = 18.3-18.5, D1/D0 = -0.81), while a fit of the whole D(t) scatters by 15 %
+// between them (50 and 58): the drop's later motion depends on its particle arrangement
+// (docs/validation.md, study 1)
+constexpr double T1_400 = 18.4;
+constexpr double D1_OVER_D0_400 = -0.81;
 constexpr double SIGMA_3D_512 = 2.10;  // virial sigma (2 sigma / R) of the 8^3 drop
 
 fs::path fresh_dir(const std::string& name) {
@@ -108,12 +109,12 @@ TEST_CASE("400-particle drop: Laplace sigma, capillary frequency, second order i
   CHECK(R == Approx(8.33).margin(0.02));
 
   // n = 2 oscillation released from a/b = 1.2 at eta = 0.012 (eq. 16 in 60 increments, one
-  // step), then followed for t = 100 at dt and for t = 20 at dt/2 and dt/4
+  // step), then followed to t = 25 at dt, dt/2 and dt/4
   const fs::path released = run("osc20-release", release(drop.dir, {"initial.aspect_ratio=1.2",
                                                                     "time.steps=1"}));
   std::vector<Series> by_dt;
   for (int f : {1, 2, 4}) {
-    const long steps = (f == 1 ? 20000 : 4000 * f);
+    const long steps = 5000 * f;
     by_dt.push_back(deformation(run(
         "osc20-dt" + std::to_string(f),
         release(released, {"initial.aspect_ratio=1", "time.dt=" + std::to_string(0.005 / f),
@@ -121,23 +122,24 @@ TEST_CASE("400-particle drop: Laplace sigma, capillary frequency, second order i
                            "output.energy_every=" + std::to_string(20 * f)}))));
   }
   const Series& s = by_dt[0];
-  const auto fit = analysis::fit_oscillation(s.t, s.D, analysis::Envelope::Exponential);
-  REQUIRE(fit.ok);
-  const double omega_th = analysis::theory::capillary_frequency(2, 2, sigma, rho, R);
-  INFO("period " << fit.period << " +- " << fit.period_error << ", theory " << 2 * M_PI / omega_th
-                 << ", gamma " << fit.damping << " +- " << fit.damping_error);
-  // against theory, omega^2 = 6 sigma/(rho R^3) with the drop's own virial sigma: 0.98 and
-  // 1.15 measured from two preparations; allowed 0.85-1.30
-  CHECK(fit.omega / omega_th > 0.85);
-  CHECK(fit.omega / omega_th < 1.30);
-  // regression bands (the spread over preparations): period 15 %, damping rate 30 %
-  CHECK(fit.period == Approx(PERIOD_400).epsilon(0.15));
-  CHECK(fit.damping == Approx(GAMMA_400).epsilon(0.30));
+  const auto osc = analysis::oscillation(s.t, s.D);
+  REQUIRE(!osc.extrema.empty());
+  const double t1 = osc.extrema[0][0], ratio1 = osc.extrema[0][1] / s.D.front();
+  const double half_period_th = M_PI / analysis::theory::capillary_frequency(2, 2, sigma, rho, R);
+  INFO("first extremum t = " << t1 << ", D1/D0 = " << ratio1 << "; capillary half-period "
+                             << half_period_th);
+  // against theory: the first half-period is 0.64 of the capillary one, pi sqrt(rho R^3 /
+  // (6 sigma)) with the drop's virial sigma (0.83 at 900 particles); allowed 0.5-0.8
+  CHECK(t1 / half_period_th > 0.5);
+  CHECK(t1 / half_period_th < 0.8);
+  // regression bands: t1 within 5 %, D1/D0 within 0.05
+  CHECK(t1 == Approx(T1_400).epsilon(0.05));
+  CHECK(ratio1 == Approx(D1_OVER_D0_400).margin(0.05));
 
-  // time step: rms of D(dt) - D(dt/4) and D(dt/2) - D(dt/4) over t = 0-20 (the same sample
+  // time step: rms of D(dt) - D(dt/4) and D(dt/2) - D(dt/4) over t = 0-25 (the same sample
   // times); an error C dt^p gives the ratio 2^p + 1: 5 at second order, 3 at first
   const std::size_t n = by_dt[2].D.size();
-  REQUIRE(by_dt[0].D.size() >= n);
+  REQUIRE(by_dt[0].D.size() == n);
   REQUIRE(by_dt[1].D.size() == n);
   double e1 = 0, e2 = 0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -316,48 +316,93 @@ def study_capillary(spec, runs, out, res, plt):
     return summary, md
 
 
+def first_extremum(runs, name, a):
+    """(t1, D1/D0, gamma1 = -ln|D1/D0| / t1) of a release, or None."""
+    ext = a["history"]["deformation"]["extrema"]
+    if not ext:
+        return None
+    D0 = float(energy(runs, name).deformation[0])
+    r = ext[0]["deformation"] / D0
+    return ext[0]["time"], r, -math.log(abs(r)) / ext[0]["time"]
+
+
 def study_damping(spec, runs, out, res, plt):
-    """gamma(eta) per kernel setting: slope against the viscous theory, intercept = floor."""
-    fig, ax = plt.subplots(figsize=(8, 5.5))
+    """gamma(eta) per kernel setting: slope against the viscous theory, intercept = floor.
+    Two measures of the damping: the exponential fit of D(t) over the run, and the amplitude
+    kept at the first extremum, gamma_1 = -ln|D1/D0| / t1 (half a period)."""
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
     rows, results = [], {}
+    slope_th = None
     for label, group in spec["kernels"].items():
-        drop = res[group["drop"]]
+        drop = res.get(group["drop"])
+        if drop is None:
+            continue
         dim = drop["config"]["dimension"]
         rho, R = avg(drop, "rho_core")[0], avg(drop, "radius")[0]
-        etas, gammas, errs, periods = [], [], [], []
+        slope_th = viscous_gamma(dim, 1 / rho, R)
+        pts = []
         for name in group["runs"]:
             a = res.get(name)
-            if a is None or not fit(a)["ok"]:
+            if a is None:
                 continue
-            etas.append(a["config"]["fluid"]["shear_viscosity"])
-            gammas.append(fit(a)["damping"])
-            errs.append(max(fit(a)["damping_error"], 1e-6))
-            periods.append(fit(a)["period"])
-        if len(etas) < 2:
+            f1 = first_extremum(runs, name, a)
+            f = fit(a) if "fit" in a["history"]["deformation"] else None
+            pts.append({"run": name, "eta": a["config"]["fluid"]["shear_viscosity"],
+                        "gamma_fit": f["damping"] if f and f["ok"] else None,
+                        "gamma_fit_error": max(f["damping_error"], 1e-6) if f and f["ok"] else None,
+                        "period_fit": f["period"] if f and f["ok"] else None,
+                        "t1": f1[0] if f1 else None, "D1_over_D0": f1[1] if f1 else None,
+                        "gamma1": f1[2] if f1 else None,
+                        "gamma_over_omega": (f["damping"] / f["omega"]) if f and f["ok"] else None})
+        if not pts:
             continue
-        c0, c1, e0, e1, chi2 = weighted_line(etas, gammas, errs)
-        slope_th = viscous_gamma(dim, 1 / rho, R)
-        results[label] = {"eta": etas, "gamma": gammas, "gamma_error": errs, "period": periods,
-                          "intercept": c0, "intercept_error": e0, "slope": c1, "slope_error": e1,
-                          "chi2_per_dof": chi2, "slope_theory": slope_th, "rho": rho, "radius": R}
-        line = ax.errorbar(etas, gammas, yerr=errs, fmt="o", capsize=3, label=label)
-        xs = np.linspace(0, max(etas) * 1.05, 50)
-        ax.plot(xs, c0 + c1 * xs, "-", color=line[0].get_color(), lw=0.8)
-        rows.append([label, pm(c1, e1), f"{slope_th:.5f}", pm(c1 / slope_th, e1 / slope_th),
-                     pm(c0, e0), f"{chi2:.1f}",
-                     ", ".join(f"{g:.4f}" for g in gammas)])
-    if results:
-        any_r = next(iter(results.values()))
-        xs = np.linspace(0, max(any_r["eta"]) * 1.05, 50)
-        ax.plot(xs, any_r["slope_theory"] * xs, "k--", lw=1, label="viscous theory 4ν/R² (n = 2)")
-    ax.set_xlabel("shear viscosity η")
-    ax.set_ylabel("amplitude damping rate γ (exponential fit)")
-    ax.set_title("Damping of the n = 2 mode against viscosity")
-    ax.legend()
+        r = {"points": pts, "rho": rho, "radius": R, "slope_theory": slope_th}
+        color = None
+        ok = [p for p in pts if p["gamma_fit"] is not None]
+        if len(ok) >= 2:
+            c0, c1, e0, e1, chi2 = weighted_line([p["eta"] for p in ok], [p["gamma_fit"] for p in ok],
+                                                 [p["gamma_fit_error"] for p in ok])
+            r["fit_line"] = {"intercept": c0, "intercept_error": e0, "slope": c1, "slope_error": e1,
+                             "chi2_per_dof": chi2}
+            line = axes[0].errorbar([p["eta"] for p in ok], [p["gamma_fit"] for p in ok],
+                                    yerr=[p["gamma_fit_error"] for p in ok], fmt="o", capsize=3, label=label)
+            color = line[0].get_color()
+            xs = np.linspace(0, max(p["eta"] for p in ok) * 1.05, 50)
+            axes[0].plot(xs, c0 + c1 * xs, "-", color=color, lw=0.8)
+        h1 = [p for p in pts if p["gamma1"] is not None]
+        if len(h1) >= 2:
+            c1_, s1_ = np.polyfit([p["eta"] for p in h1], [p["gamma1"] for p in h1], 1, cov=True) if len(h1) > 2 else (np.polyfit([p["eta"] for p in h1], [p["gamma1"] for p in h1], 1), np.zeros((2, 2)))
+            r["half_period_line"] = {"slope": float(c1_[0]), "slope_error": float(math.sqrt(max(s1_[0, 0], 0))),
+                                     "intercept": float(c1_[1]), "intercept_error": float(math.sqrt(max(s1_[1, 1], 0)))}
+            axes[1].plot([p["eta"] for p in h1], [p["gamma1"] for p in h1], "o-", color=color, label=label)
+        results[label] = r
+        fl, hl = r.get("fit_line"), r.get("half_period_line")
+        rows.append([label,
+                     pm(fl["slope"], fl["slope_error"]) if fl else "-",
+                     pm(fl["slope"] / slope_th, fl["slope_error"] / slope_th) if fl else "-",
+                     pm(fl["intercept"], fl["intercept_error"]) if fl else "-",
+                     f"{fl['chi2_per_dof']:.1f}" if fl else "-",
+                     pm(hl["slope"], hl["slope_error"]) if hl else "-",
+                     pm(hl["intercept"], hl["intercept_error"]) if hl else "-",
+                     ", ".join(f"{p['gamma_fit']:.4f}" if p["gamma_fit"] is not None else "-" for p in pts),
+                     ", ".join(f"{p['t1']:.1f}" if p["t1"] else "-" for p in pts)])
+    if slope_th:
+        for ax in axes:
+            xs = np.linspace(0, 4.2, 50)
+            ax.plot(xs, slope_th * xs, "k--", lw=1, label="viscous theory 4ν/R² (n = 2)")
+    axes[0].set_title("exponential fit of D(t), t = 0–150")
+    axes[1].set_title("first half-period: γ₁ = −ln|D₁/D₀| / t₁")
+    for ax in axes:
+        ax.set_xlabel("shear viscosity η")
+        ax.set_ylabel("amplitude damping rate")
+        ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "figure.png"), dpi=90)
-    md = table(["kernel", "slope dγ/dη", "theory 4/(ρR²)", "slope / theory",
-                "intercept (numerical floor)", "χ²/dof", "γ at each η"], rows)
+    md = table(["kernel", "slope dγ/dη (fit)", "slope / theory 4/(ρR²)", "intercept (floor)", "χ²/dof",
+                "slope dγ₁/dη", "intercept γ₁", "γ (fit) at η = 0.25, 0.5, 1, 2, 4",
+                "t₁ at each η"], rows)
+    if slope_th:
+        md += f"\nTheory: dγ/dη = 4/(ρR²) = {slope_th:.5f} (weak damping, 2-D, n = 2).\n"
     return results, md
 
 

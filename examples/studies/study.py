@@ -664,9 +664,14 @@ def study_survey(spec, runs, out, res, plt):
                      f"{eb['thermal'] / eb['released_cohesive']:.2f}" if eb and eb["released_cohesive"] > 0 else "-"])
         if a:
             e = energy(runs, name)
-            ax.plot(e.time, e.deformation, lw=1, label=name)
+            line = ax.plot(e.time, e.deformation, lw=1, label=name)
+            if r["status"] != "successful":  # where it stopped
+                ax.plot(e.time.iloc[-1], e.deformation.iloc[-1], "x", ms=9, mew=2,
+                        color=line[0].get_color())
     ax.set_xlabel("t")
-    ax.set_ylabel("D")
+    ax.set_ylabel("D = (I_yy - I_xx)/(I_yy + I_xx)")
+    ax.set_title(spec.get("title", "") + " (x: numerical failure; runs that failed in the release are not drawn)",
+                 fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "figure.png"), dpi=90)

@@ -506,7 +506,7 @@ def study_timestep(spec, runs, out, res, plt):
 
 
 def study_convergence(spec, runs, out, res, plt):
-    """sigma, R and period at fixed physics as the resolution increases."""
+    """sigma, R and the first half-period at fixed physics as the resolution increases."""
     rows, pts = [], []
     for level in spec["levels"]:
         drop, osc = res.get(level["drop"]), res.get(level.get("oscillation"))
@@ -514,27 +514,64 @@ def study_convergence(spec, runs, out, res, plt):
             continue
         s, se = avg(drop, "sigma_virial")
         R, Re = avg(drop, "radius")
-        period = fit(osc) if osc else None
-        pts.append({"spacing": level["spacing"], "sigma": [s, se], "radius": [R, Re],
-                    "period": [period["period"], period["period_error"]] if period else None})
-        rows.append([level["spacing"], drop["final_state"]["particles"], pm(s, se), f"{R:.3f}",
-                     pm(period["period"], period["period_error"]) if period else "-",
-                     f"{drop['wall_seconds']:.0f}"])
+        rho = avg(drop, "rho_core")[0]
+        f1 = first_extremum(runs, level["oscillation"], osc) if osc else None
+        half_th = math.pi / capillary_omega(2, s, rho, R)
+        p = {"spacing": level["spacing"], "particles": drop["final_state"]["particles"],
+             "sigma": [s, se], "sigma_eos": list(avg(drop, "sigma_eos")), "radius": [R, Re],
+             "rho": rho, "T": avg(drop, "T_core")[0], "half_period_theory": half_th,
+             "t1": f1[0] if f1 else None, "D1_over_D0": f1[1] if f1 else None,
+             "wall_seconds": [drop["wall_seconds"], osc["wall_seconds"] if osc else None]}
+        pts.append(p)
+        rows.append([level["spacing"], p["particles"], pm(s, se), pm(*p["sigma_eos"]), f"{R:.3f}",
+                     f"{rho:.4f}", f"{p['T']:.4f}",
+                     f"{p['t1']:.2f}" if p["t1"] else "-", f"{half_th:.2f}",
+                     f"{p['D1_over_D0']:.3f}" if p["t1"] else "-",
+                     " + ".join(f"{w:.0f}" for w in p["wall_seconds"] if w)])
+    result = {"levels": pts}
+    if len(pts) >= 3:  # observed order from three levels (spacing ratios need not be 2)
+        for key in ("sigma", "t1"):
+            v = [p[key][0] if isinstance(p[key], list) else p[key] for p in pts]
+            if None in v:
+                continue
+            h = [p["spacing"] for p in pts]
+            # fit v = v_inf + C h^q through the three points (solve for q by bisection)
+            def g(q):
+                return (v[0] - v[1]) / (v[1] - v[2]) - (h[0] ** q - h[1] ** q) / (h[1] ** q - h[2] ** q)
+            lo, hi = 0.05, 8.0
+            if (v[1] - v[2]) != 0 and g(lo) * g(hi) < 0:
+                for _ in range(100):
+                    mid = 0.5 * (lo + hi)
+                    lo, hi = (mid, hi) if g(lo) * g(mid) > 0 else (lo, mid)
+                q = 0.5 * (lo + hi)
+                C = (v[1] - v[2]) / (h[1] ** q - h[2] ** q)
+                result[key + "_order"] = q
+                result[key + "_extrapolated"] = v[2] - C * h[2] ** q
+            else:
+                result[key + "_order"] = None
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
     sp = [p["spacing"] for p in pts]
-    axes[0].errorbar(sp, [p["sigma"][0] for p in pts], yerr=[p["sigma"][1] for p in pts], fmt="o-")
+    axes[0].errorbar(sp, [p["sigma"][0] for p in pts], yerr=[p["sigma"][1] for p in pts], fmt="o-", label="virial")
+    axes[0].plot(sp, [p["sigma_eos"][0] for p in pts], "s--", label="EOS")
     axes[0].set_xlabel("spacing Δs")
-    axes[0].set_ylabel("σ (virial)")
-    if any(p["period"] for p in pts):
-        q = [p for p in pts if p["period"]]
-        axes[1].errorbar([p["spacing"] for p in q], [p["period"][0] for p in q],
-                         yerr=[p["period"][1] for p in q], fmt="o-")
+    axes[0].set_ylabel("σ")
+    axes[0].legend()
+    q = [p for p in pts if p["t1"]]
+    axes[1].plot([p["spacing"] for p in q], [p["t1"] for p in q], "o-", label="first extremum t₁")
+    axes[1].plot(sp, [p["half_period_theory"] for p in pts], "k--", label="capillary half-period (own σ)")
     axes[1].set_xlabel("spacing Δs")
-    axes[1].set_ylabel("n = 2 period")
+    axes[1].set_ylabel("t")
+    axes[1].legend()
+    fig.suptitle("Convergence at fixed H = 4.5 (cohesion_length)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "figure.png"), dpi=90)
-    md = table(["Δs", "N", "σ", "R", "period", "run s"], rows)
-    return {"levels": pts}, md
+    md = table(["Δs", "N", "σ (virial)", "σ (EOS)", "R", "ρ", "T", "t₁", "capillary half-period",
+                "D₁/D₀", "run s (drop + release)"], rows)
+    for key in ("sigma", "t1"):
+        if result.get(key + "_order") is not None:
+            md += (f"\n{key}: observed order {result[key + '_order']:.2f}, extrapolated to Δs → 0: "
+                   f"{result[key + '_extrapolated']:.4g}.\n")
+    return result, md
 
 
 def study_drop3d(spec, runs, out, res, plt):

@@ -1,11 +1,13 @@
 // Measurements of a drop state re-evaluated by the engine: the pair-virial pressure against
 // the equation of state where the fluid is homogeneous, and the snapshot round trip.
 #include "core/analysis/drop_state.h"
+#include "core/run/run_driver.h"
 #include "core/scenarios.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 using namespace sphdrop;
 
@@ -71,4 +73,30 @@ TEST_CASE("a snapshot re-evaluates to the state it was taken from", "[analysis][
   snap.arrays = {v, m, id};
   CHECK_THROWS_WITH(analysis::measure_snapshot<2>(snap, params, 0.75, 0.1875),
                     Catch::Contains("internal_energy"));
+}
+
+TEST_CASE("the snapshots of a run in a time window, and their averages", "[analysis][drop_state]") {
+  config::json doc = {{"initial", {{"lattice", {10, 10}}}},
+                      {"kernel", {{"adke", {{"k", 0.9}, {"sensitivity", 0.6}}}}},
+                      {"time", {{"steps", 100}}},
+                      {"output",
+                       {{"energy_every", 10}, {"snapshot_every", 20}, {"frame_every", 0},
+                        {"checkpoint_every", 0}, {"frames", false}}}};
+  const RunConfig cfg = RunConfig::from_json(doc);
+  const auto dir = std::filesystem::temp_directory_path() / "sphdrop-test-drop-window";
+  std::filesystem::remove_all(dir);
+  REQUIRE(run_simulation(cfg, dir, {}).status == RunStatus::Completed);
+  // snapshots at t = 0, 0.1, ..., 0.5; the window [0.15, 0.45] holds 0.2, 0.3, 0.4
+  const auto states = analysis::measure_snapshots(dir, cfg.physics, 0.75, 0.1875, 0.15, 0.45);
+  REQUIRE(states.size() == 3);
+  CHECK(states[0].time == Approx(0.2));
+  CHECK(states[2].time == Approx(0.4));
+  CHECK(analysis::measure_snapshots(dir, cfg.physics, 0.75, 0.1875, 0, -1).size() == 6);
+  const auto avg = analysis::average_states(states);
+  CHECK(avg.states == 3);
+  CHECK(avg.from == Approx(0.2));
+  double mean = 0;
+  for (const auto& s : states) mean += s.sigma_virial / 3;
+  CHECK(avg.sigma_virial.mean == Approx(mean));
+  CHECK(avg.radius.mean > 0);
 }

@@ -613,7 +613,9 @@ def study_structure(spec, runs, out, res, plt):
     rows, rows_t, results = [], [], {}
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
     for name in spec["drops"]:
-        a = res[name]
+        a = res.get(name)
+        if a is None:
+            continue  # not run yet
         f, w = a["final_state"], a["window"]
         ser = w["series"]
         tex = f["temperature_texture"]

@@ -640,12 +640,14 @@ def study_structure(spec, runs, out, res, plt):
         rows_t.append([name, f"{r['T_uniformity_final']:.3f}"] +
                       [f"{tex[k]['sd']:.4f} / {tex[k]['smoothed_sd']:.4f} / {tex[k]['neighbour_correlation']:+.2f} ({tex[k]['particles']})"
                        for k in ("core", "sub_surface", "surface_layer")])
-        axes[0].plot(ser["time"], ser["rings"], "-", lw=0.8, label=name)
-        axes[1].plot(ser["time"], ser["deficit_layers"], "-", lw=0.8, label=name)
+        axes[0].step(ser["time"], ser["rings"], where="mid", lw=0.9, label=name)
+        axes[1].step(ser["time"], np.array(ser["deficit_layers"]) + 0.04 * len(rows_t), where="mid",
+                     lw=0.9, label=name)  # offset so that equal lines stay visible
     axes[0].set_title("concentric rings (whole drop)")
-    axes[1].set_title("layers with rho < 0.95 rho_bulk")
+    axes[1].set_title("layers with ρ < 0.95 ρ_bulk (lines offset by 0.04 each)")
     for ax in axes:
         ax.set_xlabel("t")
+        ax.set_ylim(0, 12)
         ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "figure.png"), dpi=90)

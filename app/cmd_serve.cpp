@@ -1,11 +1,15 @@
-// `sphdrop serve --port 8080 --data DIR [--workers N] [--token-file F] ...`: the HTTP job
-// service. SIGTERM/SIGINT drain it: stop accepting, stop the running jobs at a checkpoint and
-// give them back to the queue (they resume at the next start), exit 0.
+// `sphdrop serve --port 8080 --data DIR [--workers N] [--store URL] [--token-file F] ...`: the
+// HTTP job service. SIGTERM/SIGINT drain it: stop accepting, stop the running jobs at a
+// checkpoint and give them back to the queue (they resume at the next start), exit 0.
+// With --store postgresql://... it is one node of several (--workers 0: API only).
 #include "app/commands.h"
+#include "app/node_roles.h"
 #include "jobs/artifacts.h"
+#include "jobs/disk_reserve.h"
 #include "jobs/job_service.h"
 #include "jobs/log.h"
-#include "jobs/sqlite_job_store.h"
+#include "jobs/lease_reaper.h"
+#include "jobs/retention.h"
 #include "jobs/worker_pool.h"
 #include "render/frame_sink.h"
 #include "server/http_server.h"
@@ -20,6 +24,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -36,31 +41,62 @@ const char* kServeHelp =
     "Starts the HTTP job service (OGC API - Processes - Part 1: Core): POST a run\n"
     "configuration to /processes/sph-drop/execution, poll /jobs/{id}, download from\n"
     "/jobs/{id}/outputs/{name}. Jobs are stored in DIR/jobs.db (SQLite) and run in\n"
-    "DIR/jobs/<jobID>/; accepted and running jobs survive a restart, even after kill -9.\n\n"
-    "  --data DIR               data directory (created); one server per directory\n"
+    "DIR/jobs/<jobID>/; accepted and running jobs survive a restart, even after kill -9.\n"
+    "With --store postgresql://... several nodes share one queue: API nodes (--workers 0)\n"
+    "and `sphdrop worker` nodes, DIR being a volume that every node mounts.\n\n"
+    "  --data DIR               data directory (created); one server per directory unless\n"
+    "                           --store is PostgreSQL (then a shared volume)\n"
+    "  --store SPEC             job store: sqlite:PATH (default DIR/jobs.db) or\n"
+    "                           postgresql://user@host:port/db (or $SPHDROP_STORE; passwords\n"
+    "                           from ~/.pgpass or $PGPASSWORD, never on the command line)\n"
+    "  --store-wait S           wait up to S s for PostgreSQL at start (default 60)\n"
+    "  --lease-seconds S        a worker silent this long loses its job to another (default\n"
+    "                           60; 30 with PostgreSQL)\n"
     "  --port N                 TCP port (default 8080; 0 picks a free one)\n"
     "  --host H                 address to listen on (default 127.0.0.1)\n"
     "  --port-file F            write the bound port to F once listening\n"
     "  --base-url URL           public URL for links (default: from the Host header)\n"
-    "  --workers N              simulations at once (default 1)\n"
+    "  --workers N              simulations at once (default 1; 0: API only, a shared store)\n"
     "  --threads-per-job N      OpenMP threads per simulation (default cores / workers)\n"
     "  --http-threads N         HTTP connections served at once (default 32)\n"
-    "  --token-file F           require Authorization: Bearer <token>; F holds one token\n"
-    "                           per line ('#' comments). /health stays open\n"
+    "  --token-file F           require Authorization: Bearer <token>; F holds one token per\n"
+    "                           line: TOKEN [name=NAME] [admin] ('#' comments). Each principal\n"
+    "                           (NAME, else token-<line>) sees only its own jobs; admin sees\n"
+    "                           all. /health stays open\n"
+    "  --retention-days X       remove finished jobs (records and files) X days after they\n"
+    "                           finished; they answer 410 for X days more (default: keep)\n"
     "limits (listed at /service-info):\n"
     "  --max-body-bytes N       request body limit (default 262144)\n"
     "  --max-particles N        particles per job (default 20000)\n"
     "  --max-particle-steps X   particles x steps per job (default 2e9)\n"
     "  --max-queued N           accepted jobs waiting; more get 503 + Retry-After (default 100)\n"
-    "  --max-wall-seconds S     wall time per job; then failed, kind timeout (default 21600)\n";
+    "  --max-wall-seconds S     wall time per job; then failed, kind timeout (default 21600)\n"
+    "  --max-job-bytes N        estimated outputs per job at submission, and its disk quota\n"
+    "                           while it runs; then failed, kind resource (default 2147483648)\n"
+    "  --max-frame-pixels N     width x height of a frame (default 8294400, 3840 x 2160)\n"
+    "  --max-frame-paint X      pixels painted per frame, canvas plus discs (default 2.5e8)\n"
+    "  --max-render-pixels X    pixels painted over all frames of a job (default 1e11)\n"
+    "  --min-free-bytes N       submissions get 507 while the data directory has less free\n"
+    "                           (default 67108864)\n"
+    "  --disk-reserve-bytes N   space kept in DIR/.disk-reserve so that a job's end is recorded\n"
+    "                           on a full disk (default 8388608; 0 = none)\n"
+    "quotas per principal (429 + Retry-After; default: none):\n"
+    "  --quota-queued N         accepted jobs\n"
+    "  --quota-active N         accepted and running jobs\n"
+    "  --quota-bytes N          disk taken by its jobs' folders plus the new job's estimate\n";
 
 struct Args {
   fs::path data;
+  std::string store;
+  double store_wait = 60;
+  double lease_seconds = 0;  // 0: the role's default
   server::ServerOptions server;
   jobs::Limits limits;
   int workers = 1;
   int threads_per_job = 0;
   std::string token_file, port_file;
+  std::uintmax_t disk_reserve_bytes = 8ull << 20;
+  double retention_days = 0;  // 0: keep
 };
 
 long long to_integer(const std::string& name, const std::string& v, long long lo, long long hi) {
@@ -102,7 +138,15 @@ bool parse(int argc, char** argv, Args& a) {
       a.server.base_url = value();
       while (!a.server.base_url.empty() && a.server.base_url.back() == '/') a.server.base_url.pop_back();
     } else if (arg == "--workers") {
-      a.workers = static_cast<int>(to_integer(arg, value(), 1, 256));
+      a.workers = static_cast<int>(to_integer(arg, value(), 0, 256));
+    } else if (arg == "--store") {
+      a.store = value();
+    } else if (arg == "--store-wait") {
+      a.store_wait = to_number(arg, value());
+    } else if (arg == "--lease-seconds") {
+      a.lease_seconds = to_number(arg, value());
+      if (a.lease_seconds < 2 || a.lease_seconds > 3600)
+        throw std::runtime_error("--lease-seconds must be in [2, 3600]");
     } else if (arg == "--threads-per-job") {
       a.threads_per_job = static_cast<int>(to_integer(arg, value(), 1, 1024));
     } else if (arg == "--http-threads") {
@@ -119,6 +163,26 @@ bool parse(int argc, char** argv, Args& a) {
       a.limits.max_queued = static_cast<long>(to_integer(arg, value(), 1, 1'000'000));
     } else if (arg == "--max-wall-seconds") {
       a.limits.max_wall_seconds = to_number(arg, value());
+    } else if (arg == "--max-job-bytes") {
+      a.limits.max_job_bytes = static_cast<double>(to_integer(arg, value(), 1 << 16, 1LL << 50));
+    } else if (arg == "--max-frame-pixels") {
+      a.limits.max_frame_pixels = static_cast<double>(to_integer(arg, value(), 256, 8192LL * 8192));
+    } else if (arg == "--max-frame-paint") {
+      a.limits.max_frame_paint = to_number(arg, value());
+    } else if (arg == "--max-render-pixels") {
+      a.limits.max_render_pixels = to_number(arg, value());
+    } else if (arg == "--min-free-bytes") {
+      a.limits.min_free_bytes = static_cast<std::uintmax_t>(to_integer(arg, value(), 0, 1LL << 50));
+    } else if (arg == "--retention-days") {
+      a.retention_days = to_number(arg, value());
+    } else if (arg == "--quota-queued") {
+      a.limits.owner_max_queued = static_cast<long>(to_integer(arg, value(), 1, 1'000'000));
+    } else if (arg == "--quota-active") {
+      a.limits.owner_max_active = static_cast<long>(to_integer(arg, value(), 1, 1'000'000));
+    } else if (arg == "--quota-bytes") {
+      a.limits.owner_max_bytes = static_cast<double>(to_integer(arg, value(), 1 << 16, 1LL << 50));
+    } else if (arg == "--disk-reserve-bytes") {
+      a.disk_reserve_bytes = static_cast<std::uintmax_t>(to_integer(arg, value(), 0, 1LL << 40));
     } else {
       throw std::runtime_error("unknown option " + arg + " (see sphdrop serve --help)");
     }
@@ -141,12 +205,6 @@ int lock_data_dir(const fs::path& dir) {
   return fd;
 }
 
-std::string node_name() {
-  char host[256] = "localhost";
-  ::gethostname(host, sizeof host - 1);
-  return std::string(host) + ":" + std::to_string(::getpid()) + ":" +
-         std::to_string(jobs::now_ms() % 100000000);
-}
 
 }  // namespace
 
@@ -178,40 +236,67 @@ int cmd_serve(int argc, char** argv) {
 
   try {
     fs::create_directories(a.data / "jobs");
-    const int lock_fd = lock_data_dir(a.data);
     const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    const int threads = a.threads_per_job > 0 ? a.threads_per_job : std::max(1, hw / a.workers);
+    const int threads =
+        a.threads_per_job > 0 ? a.threads_per_job : std::max(1, hw / std::max(1, a.workers));
 
-    jobs::SqliteJobStore store(a.data / "jobs.db");
+    // Taken before the store opens, so that the store can always record how a job ended.
+    jobs::DiskReserve reserve(a.data / ".disk-reserve", a.disk_reserve_bytes);
+    if (a.disk_reserve_bytes > 0 && !reserve.held())
+      jobs::log_line("serve", "warning: no room for the disk reserve of " +
+                                  std::to_string(a.disk_reserve_bytes) + " bytes in " + a.data.string());
+    OpenedStore opened = open_store(a.store, a.data, 8 + a.workers, a.store_wait);
+    jobs::JobStore& store = *opened.store;
+    // An embedded store belongs to this process alone: lock the directory, and whatever was
+    // running belonged to a dead predecessor. A shared store has live workers elsewhere.
+    const int lock_fd = opened.shared ? -1 : lock_data_dir(a.data);
+    if (!opened.shared)
+      if (int n = store.requeue_all_running("re-queued at start-up; resumes from its last checkpoint"))
+        jobs::log_line("serve", std::to_string(n) + " job(s) left running by the previous process re-queued");
     jobs::ArtifactStore artifacts(a.data / "jobs");
-    if (int n = store.requeue_all_running("re-queued at start-up; resumes from its last checkpoint"))
-      jobs::log_line("serve", std::to_string(n) + " job(s) left running by the previous process re-queued");
 
     jobs::WorkerOptions wo;
     wo.workers = a.workers;
     wo.threads_per_job = threads;
     wo.max_wall_seconds = a.limits.max_wall_seconds;
+    wo.max_job_bytes = static_cast<std::uintmax_t>(a.limits.max_job_bytes);
+    wo.reserve = &reserve;
     wo.node = node_name();
-    jobs::WorkerPool pool(store, artifacts, jobs::default_runner(),
-                          // FRAME SINK: the render module's sink (a no-op until it lands on main)
-                          [](const RunConfig& c) { return sphdrop::render::make_frame_sink(c); },
-                          wo);
+    if (a.lease_seconds > 0) wo.lease_ms = static_cast<jobs::Millis>(a.lease_seconds * 1000);
+    else if (opened.shared) wo.lease_ms = 30'000;
+    if (opened.shared) wo.reap_every_ms = std::min<jobs::Millis>(5000, wo.lease_ms / 4);
+    std::unique_ptr<jobs::WorkerPool> pool;
+    std::unique_ptr<jobs::LeaseReaper> reaper;  // an API-only node reaps too
+    if (a.workers > 0)
+      pool = std::make_unique<jobs::WorkerPool>(
+          store, artifacts, jobs::default_runner(),
+          // FRAME SINK: the render module's sink (a no-op until it lands on main)
+          [](const RunConfig& c) { return sphdrop::render::make_frame_sink(c); }, wo);
+    else if (opened.shared)
+      reaper = std::make_unique<jobs::LeaseReaper>(store, wo.reap_every_ms);
     jobs::JobService service(store, artifacts, a.limits);
-    service.set_on_submitted([&pool] { pool.wake(); });
-    service.set_on_cancel([&pool](const std::string& id) { pool.cancel(id); });
+    if (pool) {
+      // submissions on any node (PostgreSQL: NOTIFY) wake the idle workers of this one
+      store.set_submit_listener([p = pool.get()] { p->wake(); });
+      service.set_on_submitted([p = pool.get()] { p->wake(); });
+      service.set_on_cancel([p = pool.get()](const std::string& id) { p->cancel(id); });
+    }
+    std::optional<jobs::Retention> retention;
+    if (a.retention_days > 0) retention.emplace(service, a.retention_days);
 
     server::WorkerFacts facts;
     facts.configured = a.workers;
     facts.threads_per_job = threads;
-    facts.alive = [&pool] { return pool.alive(); };
-    facts.busy = [&pool] { return pool.busy(); };
+    facts.alive = [p = pool.get()] { return p ? p->alive() : 0; };
+    facts.busy = [p = pool.get()] { return p ? p->busy() : 0; };
     server::HttpServer http(service, a.server, facts);
     const int port = http.bind();
-    pool.start();
+    if (pool) pool->start();
 
     std::thread listener([&http] { http.listen(); });
     jobs::log_line("serve", "listening on http://" + a.server.host + ":" + std::to_string(port) +
-                                " data=" + a.data.string() + " workers=" + std::to_string(a.workers) +
+                                " data=" + a.data.string() + " store=" + store.describe() +
+                                " workers=" + std::to_string(a.workers) +
                                 " threads/job=" + std::to_string(threads) +
                                 (a.server.tokens.enabled() ? " auth=bearer" : " auth=none"));
     if (!a.port_file.empty()) {
@@ -227,9 +312,10 @@ int cmd_serve(int argc, char** argv) {
                                 "back to the queue)");
     http.stop();
     listener.join();
-    pool.shutdown();
+    if (pool) pool->shutdown();
+    reaper.reset();
     jobs::log_line("serve", "stopped");
-    ::close(lock_fd);
+    if (lock_fd >= 0) ::close(lock_fd);
     return 0;
   } catch (const std::exception& e) {
     jobs::log_line("serve", std::string("fatal: ") + e.what());

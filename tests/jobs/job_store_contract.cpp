@@ -2,6 +2,7 @@
 // in store_factories.h: atomic submit, idempotency, limits and quotas, claim exactly once under
 // concurrency, leases and their expiry, fencing by attempt, cancel, owners and viewers,
 // tombstones, retention, counts and queue positions, sweeps, claim history.
+#include "eventually.h"
 #include "store_factories.h"
 
 #include <catch2/catch.hpp>
@@ -18,9 +19,7 @@
 using namespace sphdrop::jobs;
 using namespace sphdrop::testing;
 
-#ifndef SPHDROP_STORE_FACTORIES
-#define SPHDROP_STORE_FACTORIES SqliteStore
-#endif
+#define SPHDROP_STORE_FACTORIES SqliteStore, PgStore
 
 namespace {
 
@@ -63,16 +62,6 @@ std::vector<std::string> ids_of(const ListPage& page) {
   std::vector<std::string> out;
   for (const auto& j : page.jobs) out.push_back(j.id);
   return out;
-}
-
-template <class Pred>
-bool eventually(Pred pred, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return pred();
 }
 
 void pause_ms(int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }
@@ -471,6 +460,7 @@ TEMPLATE_TEST_CASE("concurrent workers in two processes never claim the same job
   for (int i = 0; i < n; ++i) REQUIRE(first->submit(make_job(hex_id(i + 1)), kNoLimits).job);
   std::mutex m;
   std::vector<std::string> claimed;
+  std::atomic<int> lost_finishes{0};  // checked after the join (Catch2 asserts on one thread)
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
     threads.emplace_back([&, t] {
@@ -481,7 +471,7 @@ TEMPLATE_TEST_CASE("concurrent workers in two processes never claim the same job
           std::lock_guard<std::mutex> lock(m);
           claimed.push_back(j->id);
         }
-        REQUIRE(store.finish(lease_of(*j), ending(JobStatus::Successful)));
+        if (!store.finish(lease_of(*j), ending(JobStatus::Successful))) ++lost_finishes;
       }
     });
   // readers poll at the same time
@@ -492,6 +482,7 @@ TEMPLATE_TEST_CASE("concurrent workers in two processes never claim the same job
   for (auto& t : threads) t.join();
   stop = true;
   reader.join();
+  CHECK(lost_finishes == 0);
   REQUIRE(claimed.size() == static_cast<size_t>(n));
   CHECK(std::set<std::string>(claimed.begin(), claimed.end()).size() == static_cast<size_t>(n));
   CHECK(first->count(CountQuery{}).successful == n);

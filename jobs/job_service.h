@@ -103,6 +103,8 @@ class JobService {
   /// Drops the tombstones of jobs removed before `removed_before` (then: 404, not 410).
   int forget_tombstones(Millis removed_before) { return store_.forget_tombstones(removed_before); }
   QueueCounts counts() { return store_.counts(); }
+  /// Jobs by status (every status; for /metrics).
+  JobCounts count(const CountQuery& query) { return store_.count(query); }
 
   const Limits& limits() const { return limits_; }
   const ArtifactStore& artifacts() const { return artifacts_; }

@@ -67,7 +67,8 @@ Series deformation(const fs::path& dir) {
 }
 
 /// A 20 x 20 drop of the paper's kernel (ADKE D = 3, k = 0.9, eps = 0.6), eta = 1, zeta = 1 (to
-/// damp the acoustic breathing), formed to t = 80; sigma etc. averaged over t = 40-80.
+/// damp the acoustic breathing), formed to t = 80; sigma etc. averaged over t = 40-80. The energy
+/// form is pinned (the bands were measured with it), so a change of the default does not move them.
 struct SmallDrop {
   fs::path dir;
   RunConfig cfg;
@@ -78,6 +79,7 @@ SmallDrop form_small_drop(const std::string& name) {
   SmallDrop d;
   d.cfg = preset("fig1-adke-d3.json",
                  {"initial.lattice=[20,20]", "fluid.bulk_viscosity=1", "time.steps=16000",
+                  "physics.energy_form=\"symmetric\"",
                   "output.frames=false", "output.snapshot_every=200", "output.energy_every=200",
                   "output.checkpoint_every=0"});
   d.dir = run(name, d.cfg);
@@ -154,6 +156,7 @@ TEST_CASE("400-particle drop: Laplace sigma, capillary frequency, second order i
 
 TEST_CASE("512-particle 3-D drop: Laplace 2 sigma / R", "[validation]") {
   const RunConfig cfg = preset("drop3d.json", {"initial.lattice=[8,8,8]", "fluid.bulk_viscosity=1",
+                                               "physics.energy_form=\"symmetric\"",
                                                "time.steps=12000", "output.frames=false",
                                                "output.snapshot_every=200",
                                                "output.checkpoint_every=0"});

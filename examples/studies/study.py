@@ -305,8 +305,10 @@ def study_capillary(spec, runs, out, res, plt):
                 "period (fit)", "2 × (t₂ − t₁)", "ω/ω_theory", "γ (fit)", "rms exp / lin"], rows)
     md += (f"\nTheory: period {pm(T_th, T_th_err)} from σ (Laplace, pair virial) = {pm(s, se)} over "
            f"t = {drop['window']['from']:.0f}–{drop['window']['to']:.0f} of `{spec['drop']}`, "
-           f"ρ = {rho:.4f}, R = {R:.3f}; viscous damping 4ν/R² = "
-           f"{viscous_gamma(dim, 0.012 / rho, R):.1e} at η = 0.012.\n")
+           f"ρ = {rho:.4f}, R = {R:.3f}; viscous damping " +
+           ", ".join(f"{viscous_gamma(dim, eta / rho, R):.1e} at η = {eta:g}" for eta in sorted(
+               {res[n]["config"]["fluid"]["shear_viscosity"] for n in names if n in res})) +
+           f" ({'4ν/R²' if dim == 2 else '5ν/R²'}).\n")
     if "ensemble" in summary:
         e = summary["ensemble"]
         md += (f"\nEnsemble of {e['runs']} releases from a/b = 1.2 at different microstates: period "

@@ -39,6 +39,8 @@ add_library(sphdrop_render
   run_directory.cpp
   sheet.cpp
   rerender.cpp
+  child_process.cpp
+  movie.cpp
 )
 find_package(Threads REQUIRED)
 target_link_libraries(sphdrop_render PUBLIC sphdrop_core Threads::Threads

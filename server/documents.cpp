@@ -3,6 +3,7 @@
 #include "core/config/schema.h"
 #include "server/input_schema.h"
 #include "server/openapi.h"
+#include "server/sweep_documents.h"
 
 #include <cctype>
 #include <cstdio>
@@ -52,6 +53,8 @@ const std::vector<DeclaredOutput>& declared_outputs() {
       {"run", "run.json: normalised configuration, units, versions", "application/json", "run.json"},
       {"checkpoint", "Final state (checkpoint.bin); continue with initial.from_job",
        "application/octet-stream", "checkpoint.bin"},
+      {"movie", "The frames as an H.264 movie (movie.mp4)", "video/mp4", "movie.mp4"},
+      {"archive", "Every output file in one ZIP archive (outputs.zip)", "application/zip", nullptr},
   };
   return list;
 }
@@ -123,7 +126,7 @@ json process_summary(const std::string& base) {
 }
 
 json process_list(const std::string& base) {
-  return {{"processes", json::array({process_summary(base)})},
+  return {{"processes", json::array({process_summary(base), sweep_process_summary(base)})},
           {"links", json::array({link(base + "/processes", "self", kJson)})}};
 }
 
@@ -222,6 +225,7 @@ json results_document(const JobRecord& j, const std::vector<jobs::OutputEntry>& 
   }
   if (last_snapshot) found["final_snapshot"] = file_link(*last_snapshot);
   if (found.count("snapshots")) found["snapshots"]["count"] = snapshots;
+  found["archive"] = {{"href", job_href + "/outputs.zip"}};
   found["frames"] = {{"href", job_href + "/outputs?kind=frame"}, {"type", kJson}, {"count", frames}};
   json r = json::object();
   for (const auto& o : declared_outputs()) {  // only declared outputs, with the declared type

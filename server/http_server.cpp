@@ -144,18 +144,25 @@ bool is_loopback(const std::string& host) {
 
 struct HttpServer::Impl {
   ApiContext ctx;
+  CallbackNotifier callbacks;
   GuardedServer http;
   std::thread thread;
   std::atomic<bool> listening{false};
   std::atomic<bool> listen_returned{false};
 
   Impl(jobs::JobService& s, ServerOptions o, WorkerFacts w)
-      : ctx(s, std::move(o), std::move(w)), http(connection_options(ctx.opt)) {
+      : ctx(s, std::move(o), std::move(w)),
+        callbacks(ctx.opt.callbacks, [this](const std::string& id) { return callback_status(id); }),
+        http(connection_options(ctx.opt)) {
     ctx.connections = &http.counters();
+    ctx.callbacks = &callbacks;
+    follow_subscribed_jobs();
     add_process_routes(ctx);
     add_job_routes(ctx);
     add_download_routes(ctx);
+    add_archive_routes(ctx);
     add_service_routes(ctx);
+    add_page_routes(ctx);
     configure();
     ctx.routes.install(http);
   }
@@ -173,6 +180,30 @@ struct HttpServer::Impl {
     ctx.metrics.observe(route ? RouteTable::document_path(route->path) : "unmatched",
                         method_label(req.method), res.status, std::max(0.0, seconds));
     RouteTable::clear_current();
+  }
+
+  /// The status document a callback carries (links from --base-url, else the bound address).
+  std::optional<json> callback_status(const std::string& id) {
+    const auto job = ctx.svc.get(id, jobs::Viewer::all());  // the subscriber's own job
+    if (!job) return std::nullopt;
+    const std::string base = !ctx.opt.base_url.empty() ? ctx.opt.base_url
+                                                       : "http://" + ctx.opt.host + ":" + std::to_string(ctx.port);
+    return ctx.status_of(*job, base);
+  }
+
+  /// After a restart: the unfinished jobs whose request names a subscriber.
+  void follow_subscribed_jobs() {
+    jobs::ListQuery q(jobs::Viewer::all());
+    q.statuses = {jobs::JobStatus::Accepted, jobs::JobStatus::Running};
+    q.limit = 1000;
+    for (;;) {
+      const auto page = ctx.svc.list(q);
+      for (const auto& j : page.jobs)
+        if (j.request.is_object() && j.request.contains("subscriber")) callbacks.track(j.id, j.request["subscriber"]);
+      if (!page.next_before) break;
+      q.before_seq = page.next_before;
+    }
+    callbacks.start();
   }
 
   void configure() {
@@ -239,6 +270,7 @@ int HttpServer::start() {
 
 void HttpServer::stop() {
   auto& i = *impl_;
+  i.callbacks.stop();
   if (i.listening) {
     // stop() only takes once listen_after_bind() has set is_running; repeat until it returned.
     while (!i.listen_returned) {

@@ -105,6 +105,25 @@ thread_local const Route* t_current = nullptr;
 const Route* RouteTable::current() { return t_current; }
 void RouteTable::clear_current() { t_current = nullptr; }
 
+bool wants_html(const httplib::Request& req) {
+  if (req.has_param("f")) return req.get_param_value("f") == "html";
+  const std::string accept = req.get_header_value("Accept");
+  const auto html = accept.find("text/html");
+  if (html == std::string::npos) return false;
+  const auto json_at = std::min(accept.find("application/json"), accept.find("+json"));
+  return html < json_at;
+}
+
+void RouteTable::attach_html(const std::string& operation_id, RouteHandler page) {
+  for (auto& r : routes_)
+    if (r.operation_id == operation_id) {
+      if (r.method != "GET") throw std::logic_error("route " + operation_id + ": HTML pages are for GET");
+      r.html = std::move(page);
+      return;
+    }
+  throw std::logic_error("attach_html: no route " + operation_id);
+}
+
 void RouteTable::install(httplib::Server& server) const {
   installed_ = true;
   for (const auto& r : routes_) {
@@ -112,7 +131,8 @@ void RouteTable::install(httplib::Server& server) const {
     const Route* route = &r;
     auto call = [route](const httplib::Request& req, httplib::Response& res) {
       t_current = route;
-      route->handler(req, res);
+      if (route->html && wants_html(req)) route->html(req, res);
+      else route->handler(req, res);
     };
     if (r.method == "GET") server.Get(pattern, call);
     else if (r.method == "POST") server.Post(pattern, call);
@@ -143,6 +163,8 @@ json RouteTable::openapi_paths() const {
     if (!r.request_body.is_null()) op["requestBody"] = r.request_body;
     if (r.open) op["security"] = json::array();
     op["responses"] = r.responses;
+    if (r.html && op["responses"].contains("200"))  // the page is the same resource's other form
+      op["responses"]["200"]["content"]["text/html"] = {{"schema", {{"type", "string"}}}};
     paths[document_path(r.path)][lower_method(r.method)] = op;
   }
   return paths;

@@ -3,6 +3,7 @@
 #include "server/api_context.h"
 #include "server/http_util.h"
 #include "server/openapi.h"
+#include "server/sweep_documents.h"
 
 #include "jobs/job_log.h"
 
@@ -133,7 +134,7 @@ void list_jobs(ApiContext& ctx, const Request& req, Response& res) {
   jobs::ListPage page;
   if (!empty_result) page = ctx.svc.list(q);
   json list = json::array();
-  for (const auto& j : page.jobs) list.push_back(status_info(j, b));
+  for (const auto& j : page.jobs) list.push_back(ctx.status_of(j, b));
   const std::string self = b + "/jobs?limit=" + std::to_string(q.limit) + filters;
   json links = json::array({{{"href", self}, {"rel", "self"}, {"type", kJson}}});
   if (page.next_before)
@@ -147,7 +148,7 @@ void job_status(ApiContext& ctx, const Request& req, Response& res) {
   const auto job = ctx.find_job(req, res);
   if (!job) return;
   if (!jobs::is_final(job->status)) res.set_header("Retry-After", "2");  // polling hint
-  json s = status_info(*job, ctx.base(req));
+  json s = ctx.status_of(*job, ctx.base(req));
   if (job->status == JobStatus::Accepted)
     if (const auto position = ctx.svc.queue_position(job->id, ctx.viewer(req)))
       s["queue_position"] = *position;
@@ -161,9 +162,9 @@ void dismiss(ApiContext& ctx, const Request& req, Response& res) {
   const jobs::DismissResult r = ctx.svc.dismiss(id, ctx.viewer(req));
   switch (r.outcome) {
     case jobs::DismissResult::Outcome::Cancelled:
-      return send_json(res, 200, status_info(*r.job, ctx.base(req)));
+      return send_json(res, 200, ctx.status_of(*r.job, ctx.base(req)));
     case jobs::DismissResult::Outcome::Removed: {
-      json s = status_info(*r.job, ctx.base(req));
+      json s = ctx.status_of(*r.job, ctx.base(req));
       s["status"] = "dismissed";
       s["message"] = "removed with its outputs; /jobs/" + r.job->id + " answers 410 Gone from now on";
       s["links"] = json::array();
@@ -219,6 +220,9 @@ void results(ApiContext& ctx, const Request& req, Response& res) {
                                         {"reason", job->failure_reason.value_or(job->message)}}}});
     }
     case JobStatus::Successful:
+      if (job->process_id == jobs::JobService::kSweepProcessId)
+        return send_json(res, 200, sweep_results_document(*job, ctx.svc.artifacts().list(job->id),
+                                                          ctx.svc.sweep_children(*job), ctx.base(req)));
       return send_json(res, 200,
                        results_document(*job, ctx.svc.artifacts().list(job->id), ctx.base(req)));
   }

@@ -4,14 +4,13 @@
 #include "core/analysis/analysis.h"
 #include "core/analysis/capillary_theory.h"
 #include "core/analysis/drop_state.h"
+#include "core/analysis/final_state.h"
 #include "core/analysis/oscillation_fit.h"
 #include "core/analysis/statistics.h"
 #include "core/config/run_config.h"
 #include "core/diagnostics.h"
-#include "core/eos/van_der_waals.h"
-#include "core/io/checkpoint.h"
+#include "core/io/energy_table.h"
 #include "core/io/vtp.h"
-#include "core/simulation.h"
 
 #include <cmath>
 #include <cstdio>
@@ -57,7 +56,7 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& f, d
   return f.empty() ? 0 : f.back();
 }
 
-json history(const analysis::Table& energy) {
+json history(const io::EnergyTable& energy) {
   const auto& t = energy.column("time");
   json j;
   const auto diss = analysis::dissipation(t, energy.column("e_kinetic"), 0.05);
@@ -103,125 +102,6 @@ json history(const analysis::Table& energy) {
   o["period"] = osc.period;
   o["decay_rate"] = osc.decay_rate;
   j["deformation"] = o;
-  return j;
-}
-
-json final_state(const RunConfig& cfg, const fs::path& dir, double bin) {
-  const Checkpoint<2> ck = read_checkpoint<2>(dir / "checkpoint.bin");
-  Simulation<2> sim(cfg.physics, ck.particles, ck.time, ck.step);
-  sim.refresh();
-  const auto& p = sim.particles();
-  const std::size_t n = p.size();
-  std::vector<double> x(n), y(n);
-  for (std::size_t a = 0; a < n; ++a) {
-    x[a] = p.x[a][0];
-    y[a] = p.x[a][1];
-  }
-  const auto profile = analysis::radial_profile(x, y, p.m, bin);
-  const auto rings = analysis::ring_structure(x, y, bin, cfg.initial.spacing);
-  const auto coarse = analysis::radial_profile(x, y, p.m, cfg.initial.spacing);
-  const auto sh = analysis::shape(x, y, p.m);
-  const Diagnostics d = measure(sim);
-  // core region r < R/2 (R: equivalent radius), and the outer ring r > R - spacing
-  const double R = sh.radius, spacing = cfg.initial.spacing;
-  std::vector<unsigned char> core(n, 0);
-  double area = 3.14159265358979323846 * 0.25 * R * R, kinetic = 0, eos_p = 0, rho_core = 0;
-  double h_core = 0, h_outer = 0, T_core = 0;
-  int n_core = 0, n_outer = 0;
-  for (std::size_t a = 0; a < n; ++a) {
-    const double r = std::hypot(x[a] - sh.cx, y[a] - sh.cy);
-    if (r < 0.5 * R) {
-      core[a] = 1;
-      ++n_core;
-      kinetic += p.m[a] * p.v[a].squaredNorm();
-      eos_p += p.p[a] + van_der_waals(sim.params()).cohesive_pressure(p.rho_bar[a]);
-      rho_core += p.rho[a];
-      h_core += p.h[a];
-      T_core += p.T[a];
-    }
-    if (r > rings.outer_radius - 0.5 * spacing) {
-      h_outer += p.h[a];
-      ++n_outer;
-    }
-  }
-  const double virial = sim.pair_virial(core);
-  const double spacing_core = 1.0 / std::sqrt(profile.core_density / (p.m[0] > 0 ? p.m[0] : 1.0));
-  const auto pairs = analysis::pairing(x, y, core, spacing_core, 0.5);
-  const double p_virial = (kinetic + 0.5 * virial) / (2.0 * area);
-  eos_p /= std::max(n_core, 1);
-  rho_core /= std::max(n_core, 1);
-  T_core /= std::max(n_core, 1);
-  json j;
-  j["step"] = ck.step;
-  j["time"] = ck.time;
-  j["particles"] = n;
-  j["radius_equivalent"] = R;
-  j["radius_outer_ring"] = rings.outer_radius;
-  j["aspect_ratio"] = sh.aspect_ratio;
-  j["profile"] = {{"bin", bin},
-                  {"r", profile.r},
-                  {"number_density", profile.density},
-                  {"core_density", profile.core_density},
-                  {"r90", profile.r90},
-                  {"r10", profile.r10},
-                  {"width_90_10", profile.width()}};
-  j["rings"] = {{"count", rings.rings}, {"radii", rings.radii}, {"thickness", rings.thickness}};
-  const auto layers = analysis::surface_layers(x, y, p.rho, bin);
-  j["surface_layers"] = {{"criterion", "rho < 0.95 rho_bulk"},
-                         {"layers", layers.layers},
-                         {"equivalent_layers", layers.equivalent_layers},
-                         {"particles", layers.deficit_particles},
-                         {"bulk_density", layers.bulk_density},
-                         {"r_inner", layers.r_inner},
-                         {"r_mean", layers.r_mean},
-                         {"r_outer", layers.r_outer}};
-  {  // V11: where the temperature is not uniform, and whether it is a checkerboard
-    std::vector<unsigned char> sub(n, 0), surface(n, 0);
-    for (std::size_t a = 0; a < n; ++a) {
-      surface[a] = p.rho[a] < 0.95 * layers.bulk_density;
-      sub[a] = !core[a] && !surface[a];
-    }
-    const double shell = 1.25 * spacing_core;  // the first neighbour shell of a hexagonal bulk
-    json tex;
-    for (const auto& [name, mask] : {std::pair<const char*, const std::vector<unsigned char>*>{"core", &core},
-                                     {"sub_surface", &sub}, {"surface_layer", &surface}}) {
-      const auto t = analysis::field_texture(x, y, p.T, *mask, shell);
-      tex[name] = {{"particles", t.particles}, {"mean", t.mean}, {"sd", t.sd}, {"min", t.min},
-                   {"max", t.max}, {"neighbour_correlation", t.neighbour_correlation},
-                   {"smoothed_sd", t.smoothed_sd}};
-    }
-    tex["shell_radius"] = shell;
-    tex["regions"] = "core r < R/2; surface layer rho < 0.95 rho_bulk; sub-surface the rest";
-    j["temperature_texture"] = tex;
-  }
-  const auto extents = analysis::extent_shape(x, y);
-  j["extents"] = {{"semi_major", extents.semi_major},
-                  {"semi_minor", extents.semi_minor},
-                  {"aspect_ratio", extents.aspect_ratio}};
-  j["profile_coarse"] = {{"bin", cfg.initial.spacing},
-                         {"r90", coarse.r90},
-                         {"r10", coarse.r10},
-                         {"width_90_10", coarse.width()}};
-  j["core"] = {{"particles", n_core},
-               {"rho_mean", rho_core},
-               {"T_mean", T_core},
-               {"pressure_virial", p_virial},
-               {"pressure_eos", eos_p},
-               {"h_mean", h_core / std::max(n_core, 1)}};
-  j["pairing"] = {{"core_median_nearest", pairs.median_nearest},
-                  {"core_mean_spacing", spacing_core},
-                  {"core_paired_fraction", pairs.paired_fraction},
-                  {"threshold", "nearest neighbour closer than 0.5 x the mean spacing"}};
-  j["surface_tension"] = {{"laplace_virial", R * p_virial}, {"laplace_eos", R * eos_p}};
-  j["h_outer_over_h_core"] = (h_outer / std::max(n_outer, 1)) / (h_core / std::max(n_core, 1));
-  try {
-    const auto coex = coexistence(van_der_waals(sim.params()), T_core);
-    j["coexistence"] = {{"T", T_core},
-                        {"rho_liquid", coex.rho_liquid},
-                        {"bulk_over_rho_liquid", rho_core / coex.rho_liquid}};
-  } catch (const std::exception&) {
-  }
-  j["T_uniformity"] = (d.t_max - d.t_min) / d.t_mean;
   return j;
 }
 
@@ -277,7 +157,7 @@ json to_json(const analysis::OscillationFit& f) {
 }
 
 /// D(t) fitted with both envelopes on [from, to] (to <= from: to the end).
-json deformation_fits(const analysis::Table& energy, double from, double to) {
+json deformation_fits(const io::EnergyTable& energy, double from, double to) {
   const auto& t = energy.column("time");
   const auto& D = energy.column("deformation");
   const auto ex = analysis::fit_oscillation(t, D, analysis::Envelope::Exponential, from, to);
@@ -433,7 +313,7 @@ int cmd_analyze(int argc, char** argv) {
     json out;
     out["run"] = dir.string();
     out["kernel"] = cfg.normalised["kernel"];
-    const analysis::Table energy = analysis::read_csv((dir / "energy.csv").string());
+    const io::EnergyTable energy = io::EnergyTable::read(dir / "energy.csv");
     out["history"] = history(energy);
     const auto& times = energy.column("time");
     const bool oscillates = out["history"]["deformation"].contains("zero_crossings");
@@ -482,7 +362,7 @@ int cmd_analyze(int argc, char** argv) {
       out["history"]["surface_migration"] =
           surface_migration(dir, zeros["zero_crossings"][0].get<double>());
     if (cfg.physics.dimension == 2 && fs::exists(dir / "checkpoint.bin"))
-      out["final_state"] = final_state(cfg, dir, bin);
+      out["final_state"] = analysis::final_state(cfg, dir / "checkpoint.bin", bin);
     std::ofstream(dir / "analysis.json") << out.dump(2) << "\n";
     if (!quiet) {
       const auto& h = out["history"];

@@ -132,7 +132,7 @@ void bench_case(const char* title, int side, int repeats, double target_ms, Osme
     std::snprintf(label, sizeof label, "%s: PNG encoding (zlib level 3)", style);
     report(label, median_ms(repeats, [&] { encode_png(image, {}); }), 0);
     const auto dir = scratch(style);
-    FrameOptions options;
+    FrameOptions options = RunConfig::defaults().output.frame;
     options.style = style;
     options.particle_radius = spec.radius;
     options.limits = spec.limits;
@@ -182,7 +182,7 @@ void bench_3d(int side, int repeats, double target_ms, OsmesaRenderer& renderer,
 /// a run of the paper, without the simulation).
 int write_frames(int count) {
   const auto dir = scratch("frames");
-  FrameOptions options;
+  FrameOptions options = RunConfig::defaults().output.frame;
   options.particle_radius = 0.3;
   FrameWriter writer(options, dir, FrameWriter::Reuse::Never);
   writer.set_caption("D = 3, k = 0.9, \u03B5 = 0.6");

@@ -15,6 +15,13 @@ namespace sphdrop::jobs {
 
 namespace {
 
+/// Tags are echoed into logs, pages and PostgreSQL's jsonb (which refuses U+0000).
+bool has_control_character(const std::string& text) {
+  for (unsigned char c : text)
+    if (c < 0x20 || c == 0x7f) return true;
+  return false;
+}
+
 const json* find_path(const json& doc, std::initializer_list<const char*> path) {
   const json* node = &doc;
   for (const char* key : path) {
@@ -117,8 +124,12 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
         const std::string ptr = "/tags/" + escape_pointer_token(it.key());
         if (it.key().empty() || it.key().size() > 64)
           problems.push_back({ptr, "tag names must have 1 to 64 characters"});
+        else if (has_control_character(it.key()))
+          problems.push_back({ptr, "tag names must not hold control characters"});
         else if (!it->is_string() || it->get<std::string>().size() > 256)
           problems.push_back({ptr, "must be a string of at most 256 characters"});
+        else if (has_control_character(it->get<std::string>()))
+          problems.push_back({ptr, "must not hold control characters (U+0000 to U+001F, U+007F)"});
       }
       if (problems.empty()) tags = req.tags;
     }
@@ -129,8 +140,8 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
                                                         : "must be an object: the run configuration"});
     return out;
   }
-  auto schema_problems = config::validate(req.inputs, "/inputs");
-  problems.insert(problems.end(), schema_problems.begin(), schema_problems.end());
+  config::Checked checked = config::check(req.inputs, "/inputs");  // the one validation
+  problems.insert(problems.end(), checked.problems.begin(), checked.problems.end());
 
   // The service never reads server-side paths named by clients: runs chain by job ID.
   if (const json* cp = find_path(req.inputs, {"initial", "from_checkpoint"}); cp && !cp->is_null())
@@ -177,8 +188,8 @@ SubmitResponse JobService::submit(const SubmitRequest& req) {
 
   // Valid: normalise and keep the request canonical. A chained job keeps from_job (a job ID);
   // the worker finds the other job's checkpoint, so no server path is ever in its documents.
-  json normalised = config::normalise(req.inputs);
-  const RunConfig run = RunConfig::from_json(normalised);  // the exact document the worker runs
+  json normalised = std::move(checked.normalised);  // validated once, by check() above
+  const RunConfig run = RunConfig::from_normalised(normalised);  // the document the worker runs
   if (parent) {
     const json parent_dimension = parent->config.value("dimension", json(2));
     if (parent_dimension != normalised["dimension"])

@@ -138,7 +138,7 @@ SheetPlan plan_fig1(const SheetRequest& request) {
   SheetPlan plan;
   std::optional<ViewBox> view;
   std::optional<std::array<double, 2>> limits;
-  FrameOptions options;
+  FrameOptions options = RunConfig::defaults().output.frame;
   int panels_per_run = 1;
   for (const auto& dir : request.runs) {
     const RunDirectory run = RunDirectory::open(dir);

@@ -2,6 +2,7 @@
 
 #include "core/deformation.h"
 #include "core/diagnostics.h"
+#include "core/io/atomic_file.h"
 #include "core/io/checkpoint.h"
 #include "core/io/energy_log.h"
 #include "core/io/fields.h"
@@ -135,14 +136,7 @@ FrameData make_frame(const Simulation<D>& sim) {
 }
 
 void write_text_atomic(const fs::path& path, const std::string& text) {
-  auto tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("write failed");
-  }
-  fs::rename(tmp, path);
+  io::write_file_atomically(path, text);  // errors become Resource failures in writing()
 }
 
 template <int D>

@@ -5,8 +5,8 @@ sphdrop_add_test(test_core_physics SOURCES physics/test_lattice_state.cpp physic
   physics/test_conservation.cpp physics/test_force_consistency.cpp
   physics/test_second_derivatives.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_config SOURCES config/test_schema.cpp LIBS sphdrop_core LABELS core)
-sphdrop_add_test(test_core_analysis SOURCES analysis/test_analysis.cpp
+sphdrop_add_test(test_core_analysis SOURCES analysis/test_analysis.cpp analysis/test_final_state.cpp
   analysis/test_statistics.cpp analysis/test_oscillation_fit.cpp analysis/test_capillary_theory.cpp
   analysis/test_drop_state.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_run SOURCES run/test_run_driver.cpp run/test_work_estimate.cpp io/test_checkpoint.cpp
-  io/test_fields.cpp LIBS sphdrop_core LABELS core)
+  io/test_fields.cpp io/test_energy_table.cpp LIBS sphdrop_core LABELS core)

@@ -87,7 +87,10 @@ TEST_CASE("a full disk fails the job as resource (recorded) and submissions get 
     CAPTURE(reason);
     CHECK(reason.find("the disk is full") != std::string::npos);
     CHECK(reason.find(data.string()) == std::string::npos);
-    CHECK(slurp(log).find("released the disk reserve") != std::string::npos);
+    // The end is recorded either way: the failed write removes its partial file (core/io/
+    // atomic_file), which can free enough for the store; otherwise the worker releases the reserve.
+    if (slurp(log).find("released the disk reserve") == std::string::npos)
+      CHECK(slurp(log).find("failed kind=resource") != std::string::npos);
 
     auto r = c.Post("/processes/sph-drop/execution", submit_body({{"time", {{"steps", 10}}}}), "application/json");
     REQUIRE(r);

@@ -9,6 +9,7 @@
 // (a regression band, much tighter, that a change of the physics must move out of).
 #include "core/analysis/capillary_theory.h"
 #include "core/analysis/drop_state.h"
+#include "core/io/energy_table.h"
 #include "core/config/run_config.h"
 #include "core/config/schema.h"
 #include "core/run/run_driver.h"
@@ -62,7 +63,7 @@ struct Series {
 };
 
 Series deformation(const fs::path& dir) {
-  const auto table = analysis::read_csv((dir / "energy.csv").string());
+  const auto table = io::EnergyTable::read(dir / "energy.csv");
   return {table.column("time"), table.column("deformation")};
 }
 

@@ -1,6 +1,7 @@
 // Measurements of a drop state re-evaluated by the engine: the pair-virial pressure against
 // the equation of state where the fluid is homogeneous, and the snapshot round trip.
 #include "core/analysis/drop_state.h"
+#include "core/config/run_config.h"
 #include "core/run/run_driver.h"
 #include "core/scenarios.h"
 
@@ -14,14 +15,14 @@ using namespace sphdrop;
 namespace {
 
 PhysicsParams fixed_kernel() {
-  PhysicsParams p;
+  PhysicsParams p = RunConfig::defaults().physics;
   p.h0 = 2.25;  // D = 3, spacing 0.75, k = 1, eps = 0
   p.neighbor_skin = 0.2;
   return p;
 }
 
 Simulation<2> lattice(int side, const PhysicsParams& params) {
-  InitialOptions in;
+  InitialOptions in = RunConfig::defaults().initial;
   in.lattice = {side, side};
   Simulation<2> sim(params, make_lattice<2>(in));
   sim.set_uniform_temperature(0.2);

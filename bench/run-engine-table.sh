@@ -59,6 +59,9 @@ rate() {  # N STEPS THREADS ARGS... -> particle-steps/s from runs of STEPS and 2
 
 echo "binary: $bin ($("$bin" --version 2>/dev/null || echo '?')), $(date -u +%FT%TZ), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
+# frames on, as in the paper's run; a movie.mp4 (newer binaries) is left out: it is not the engine
+no_movie=()
+"$bin" schema --markdown 2>/dev/null | grep -q 'output.movie' && no_movie=(--set output.movie=false)
 if [ "$full" = 1 ]; then
   steps=130000; [ "$quick" = 1 ] && steps=6500
   echo "| paper's full run (fig1-adke-d3, $steps steps, frames on) | threads | wall (s) | energy error / KE_max |"
@@ -66,7 +69,7 @@ if [ "$full" = 1 ]; then
   for t in 1 2; do
     s0=$(date +%s.%N)
     "$bin" run "$root/examples/fig1-adke-d3.json" --out "$work/full" --quiet --threads "$t" \
-      --set time.steps=$steps "${form[@]}" >"$work/log" 2>&1 || true
+      --set time.steps=$steps "${form[@]}" "${no_movie[@]}" >"$work/log" 2>&1 || true
     s1=$(date +%s.%N)
     err=$(python3 - "$work/full/energy.csv" <<'PY'
 import csv, sys

@@ -17,6 +17,10 @@ packages=(
   ffmpeg python3-venv python3-pandas python3-matplotlib
   chromium chromium-driver python3-selenium
 )
+# `install-deps.sh --studies` adds what examples/studies/study.py needs (not the product)
+if [ "${1:-}" = "--studies" ]; then
+  packages+=(python3-numpy python3-pandas python3-matplotlib)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -12,6 +12,36 @@ namespace sphdrop::analysis {
 
 using nlohmann::json;
 
+namespace {
+
+/// V11: where the temperature is not uniform, and whether it is a checkerboard: T by region
+/// (core r < R/2; surface layer rho < 0.95 rho_bulk; sub-surface the rest).
+json temperature_texture(const std::vector<double>& x, const std::vector<double>& y,
+                         const std::vector<double>& T, const std::vector<double>& rho,
+                         const std::vector<unsigned char>& core, double bulk_density,
+                         double spacing_core) {
+  const std::size_t n = x.size();
+  std::vector<unsigned char> sub(n, 0), surface(n, 0);
+  for (std::size_t a = 0; a < n; ++a) {
+    surface[a] = rho[a] < 0.95 * bulk_density;
+    sub[a] = !core[a] && !surface[a];
+  }
+  const double shell = 1.25 * spacing_core;  // the first neighbour shell of a hexagonal bulk
+  json tex;
+  for (const auto& [name, mask] : {std::pair<const char*, const std::vector<unsigned char>*>{"core", &core},
+                                   {"sub_surface", &sub}, {"surface_layer", &surface}}) {
+    const auto t = field_texture(x, y, T, *mask, shell);
+    tex[name] = {{"particles", t.particles}, {"mean", t.mean}, {"sd", t.sd}, {"min", t.min},
+                 {"max", t.max}, {"neighbour_correlation", t.neighbour_correlation},
+                 {"smoothed_sd", t.smoothed_sd}};
+  }
+  tex["shell_radius"] = shell;
+  tex["regions"] = "core r < R/2; surface layer rho < 0.95 rho_bulk; sub-surface the rest";
+  return tex;
+}
+
+}  // namespace
+
 json final_state(const RunConfig& cfg, const std::filesystem::path& checkpoint, double bin) {
   const Checkpoint<2> ck = read_checkpoint<2>(checkpoint);
   Simulation<2> sim(cfg.physics, ck.particles, ck.time, ck.step);
@@ -74,6 +104,20 @@ json final_state(const RunConfig& cfg, const std::filesystem::path& checkpoint, 
                   {"r10", profile.r10},
                   {"width_90_10", profile.width()}};
   j["rings"] = {{"count", rings.rings}, {"radii", rings.radii}, {"thickness", rings.thickness}};
+  const auto layers = surface_layers(x, y, p.rho, bin);
+  j["surface_layers"] = {{"criterion", "rho < 0.95 rho_bulk"},
+                         {"layers", layers.layers},
+                         {"equivalent_layers", layers.equivalent_layers},
+                         {"particles", layers.deficit_particles},
+                         {"bulk_density", layers.bulk_density},
+                         {"r_inner", layers.r_inner},
+                         {"r_mean", layers.r_mean},
+                         {"r_outer", layers.r_outer}};
+  j["temperature_texture"] = temperature_texture(x, y, p.T, p.rho, core, layers.bulk_density, spacing_core);
+  const auto extents = extent_shape(x, y);
+  j["extents"] = {{"semi_major", extents.semi_major},
+                  {"semi_minor", extents.semi_minor},
+                  {"aspect_ratio", extents.aspect_ratio}};
   j["profile_coarse"] = {{"bin", cfg.initial.spacing},
                          {"r90", coarse.r90},
                          {"r10", coarse.r10},

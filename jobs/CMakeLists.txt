@@ -19,6 +19,7 @@ add_library(sphdrop_jobs
   retention.cpp
   worker_pool.cpp
   lease_reaper.cpp
+  periodic_task.cpp
   job_service.cpp
   real_runner.cpp
   sweep_submission.cpp

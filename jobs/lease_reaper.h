@@ -5,28 +5,16 @@
 #pragma once
 
 #include "jobs/job_store.h"
-
-#include <condition_variable>
-#include <mutex>
-#include <thread>
+#include "jobs/periodic_task.h"
 
 namespace sphdrop::jobs {
 
 class LeaseReaper {
  public:
   LeaseReaper(JobStore& store, Millis every_ms);
-  ~LeaseReaper();  // stops and joins
-  LeaseReaper(const LeaseReaper&) = delete;
-  LeaseReaper& operator=(const LeaseReaper&) = delete;
 
  private:
-  void loop();
-  JobStore& store_;
-  Millis every_ms_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool stopping_ = false;
-  std::thread thread_;
+  PeriodicTask task_;
 };
 
 }  // namespace sphdrop::jobs

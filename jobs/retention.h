@@ -4,33 +4,21 @@
 #pragma once
 
 #include "jobs/job_service.h"
-
-#include <condition_variable>
-#include <mutex>
-#include <thread>
+#include "jobs/periodic_task.h"
 
 namespace sphdrop::jobs {
 
 class Retention {
  public:
   Retention(JobService& service, double days, Millis every_ms = 3'600'000);
-  ~Retention();
-  Retention(const Retention&) = delete;
-  Retention& operator=(const Retention&) = delete;
 
   /// One pass: purges what finished before now - days; returns how many jobs it removed.
   int run_once();
 
  private:
-  void loop();
-
   JobService& service_;
   Millis keep_ms_;
-  Millis every_ms_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool stopping_ = false;
-  std::thread thread_;
+  PeriodicTask task_;  // last: its first pass runs at once and uses the members above
 };
 
 }  // namespace sphdrop::jobs

@@ -217,6 +217,7 @@
     function refreshFiles(final) {
       getJSON(jobPath(id, "/outputs")).then((listing) => {
         const names = showOutputs(id, listing);
+        if (final && !names.has("movie.mp4")) setText("movie-note", "no movie: the job ended without one (see its log)");
         if (names.has("energy.csv") && (final || polls % 3 === 1)) getText(jobPath(id, "/outputs/energy.csv")).then((t) => t && drawPlots(t));
       }).catch(() => {});
       getText(jobPath(id, "/log")).then((t) => setText("log", t === null ? "(no log for this job)" : t));

@@ -118,15 +118,6 @@ struct Args {
   double retention_days = 0;  // 0: keep
 };
 
-long long to_integer(const std::string& name, const std::string& v, long long lo, long long hi) {
-  char* end = nullptr;
-  const long long n = std::strtoll(v.c_str(), &end, 10);
-  if (v.empty() || *end || n < lo || n > hi)
-    throw std::runtime_error(name + " must be an integer in [" + std::to_string(lo) + ", " +
-                             std::to_string(hi) + "]");
-  return n;
-}
-
 double to_number(const std::string& name, const std::string& v) {
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);

@@ -75,15 +75,6 @@ double to_seconds(const std::string& name, const std::string& v, double lo, doub
   return x;
 }
 
-long to_count(const std::string& name, const std::string& v, long lo, long hi) {
-  char* end = nullptr;
-  const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end || n < lo || n > hi)
-    throw std::runtime_error(name + " must be an integer in [" + std::to_string(lo) + ", " +
-                             std::to_string(hi) + "]");
-  return n;
-}
-
 bool parse(int argc, char** argv, Args& a) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -99,11 +90,11 @@ bool parse(int argc, char** argv, Args& a) {
     } else if (arg == "--data") {
       a.data = value();
     } else if (arg == "--threads") {
-      a.threads = static_cast<int>(to_count(arg, value(), 1, 1024));
+      a.threads = static_cast<int>(to_integer(arg, value(), 1, 1024));
     } else if (arg == "--workers") {
-      a.workers = static_cast<int>(to_count(arg, value(), 1, 256));
+      a.workers = static_cast<int>(to_integer(arg, value(), 1, 256));
     } else if (arg == "--max-jobs") {
-      a.max_jobs = to_count(arg, value(), 1, 1'000'000'000);
+      a.max_jobs = to_integer(arg, value(), 1, 1'000'000'000);
     } else if (arg == "--idle-exit-seconds") {
       a.idle_exit = to_seconds(arg, value(), 1, 1e9);
     } else if (arg == "--lease-seconds") {

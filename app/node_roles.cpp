@@ -54,6 +54,15 @@ OpenedStore open_store(std::string spec, const std::filesystem::path& data, int 
   }
 }
 
+long long to_integer(const std::string& option, const std::string& value, long long lo, long long hi) {
+  char* end = nullptr;
+  const long long n = std::strtoll(value.c_str(), &end, 10);
+  if (value.empty() || *end || n < lo || n > hi)
+    throw std::runtime_error(option + " must be an integer in [" + std::to_string(lo) + ", " +
+                             std::to_string(hi) + "]");
+  return n;
+}
+
 std::string node_name() {
   char host[256] = "localhost";
   ::gethostname(host, sizeof host - 1);

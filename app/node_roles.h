@@ -24,6 +24,10 @@ struct OpenedStore {
 OpenedStore open_store(std::string spec, const std::filesystem::path& data, int pool_size,
                        double wait_seconds);
 
+/// The value of a node option that takes a whole number in [lo, hi]; throws
+/// std::runtime_error naming the option ("--workers must be an integer in [0, 256]").
+long long to_integer(const std::string& option, const std::string& value, long long lo, long long hi);
+
 /// host:pid:boot-time, unique per process; prefixes worker names.
 std::string node_name();
 

@@ -28,6 +28,9 @@ find_package(PkgConfig REQUIRED)
 add_library(sphdrop_options INTERFACE)
 target_compile_options(sphdrop_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   $<$<BOOL:${SPHDROP_WERROR}>:-Werror>)
+# -fno-math-errno: sqrt of a pair distance is then one instruction, which lets the kernel loops
+# of core/pair_loop.h vectorise (errno is never read; results are the same IEEE values).
+target_compile_options(sphdrop_options INTERFACE -fno-math-errno)
 # -O3 for the Release engine; -march=SPHDROP_ARCH by default, native on request.
 if(SPHDROP_NATIVE)
   target_compile_options(sphdrop_options INTERFACE $<$<CONFIG:Release>:-O3 -march=native>)

@@ -37,8 +37,37 @@ namespace sphdrop {
 template <class... Outs>
 struct PassOutputs : Outs... {};
 
+/// Per-thread scratch of a neighbour pass: columns of per-pair reals (capacity() each), two
+/// flag and two index columns for the pairs of one first particle. Grows once, to the longest
+/// neighbour list.
+class PairBlock {
+ public:
+  void fit(std::size_t count, int dimension) {
+    if (count <= cap_ && dimension == dimension_) return;
+    cap_ = std::max(count, cap_);
+    dimension_ = dimension;
+    reals_.resize(cap_ * (dimension + 7));
+    flags_.resize(cap_ * 2);
+    indices_.resize(cap_ * 2);
+  }
+  std::size_t capacity() const { return cap_; }
+  double* column(int i) { return reals_.data() + i * cap_; }
+  std::int64_t* flags(int i) { return flags_.data() + i * cap_; }
+  std::uint32_t* indices(int i) { return indices_.data() + i * cap_; }
+
+ private:
+  std::size_t cap_ = 0;
+  int dimension_ = 0;
+  std::vector<double> reals_;
+  std::vector<std::int64_t> flags_;  // as wide as a double: the kernel loop's vector length stays 4
+  std::vector<std::uint32_t> indices_;
+};
+
 class PairAccumulator {
  public:
+  /// Thread t's scratch for neighbour passes (valid for max_threads() threads).
+  PairBlock& block(int t) { return blocks_[t].value; }
+
   /// In one parallel region: calls body(t, nt, out) on every thread, where out is that
   /// thread's array of n zeroed Out (particle a's at out[a]); then, after a barrier,
   /// finish(a, sum) for every particle with its Out summed over threads in thread order.
@@ -50,6 +79,7 @@ class PairAccumulator {
     constexpr std::size_t width = sizeof(Out) / sizeof(double);
     const int max_threads = omp_get_max_threads();
     if (static_cast<int>(scratch_.size()) < max_threads) scratch_.resize(max_threads);
+    if (static_cast<int>(blocks_.size()) < max_threads) blocks_.resize(max_threads);
     const std::size_t len = n * width;
 #pragma omp parallel num_threads(max_threads)
     {
@@ -76,6 +106,7 @@ class PairAccumulator {
 
  private:
   std::vector<PerThread<std::vector<double>>> scratch_;
+  std::vector<PerThread<PairBlock>> blocks_;
 };
 
 /// The kernel range a pair term is evaluated at: the pilot kernel h0, the cohesive kernel
@@ -99,8 +130,8 @@ struct ListedPair {
   std::uint32_t a, b;
   double factor;
 };
-using PairLists = std::vector<PerThread<std::vector<ListedPair>>>;
-using ScalarLists = std::vector<PerThread<std::vector<double>>>;
+using PairLists = std::vector<PerThread<WriteBuffer<ListedPair>>>;
+using ScalarLists = std::vector<PerThread<WriteBuffer<double>>>;
 
 /// Where a neighbour pass records its pairs within h0 (pilot pass) or h_ab (otherwise): the
 /// pairs with F, and, when `h_derivatives` is given, dW/dh of each in the same order.
@@ -137,6 +168,23 @@ inline void apply_terms(const PairSample<D>& s, Out& oa, Out& ob, const Terms&..
           terms(s, static_cast<typename Terms::Out&>(oa), static_cast<typename Terms::Out&>(ob));
       }(),
       ...);
+}
+
+/// dst += src, field by field (a pass output is a struct of doubles).
+template <class Out>
+inline void add_into(Out& dst, const Out& src) {
+  constexpr std::size_t width = sizeof(Out) / sizeof(double);
+  double* d = reinterpret_cast<double*>(&dst);
+  const double* s = reinterpret_cast<const double*>(&src);
+  for (std::size_t w = 0; w < width; ++w) d[w] += s[w];
+}
+
+/// Appends n elements for the caller to write to v and returns where they start.
+template <class T>
+inline T* extend(WriteBuffer<T>& v, std::size_t n) {
+  const std::size_t old = v.size();
+  v.resize(old + n);
+  return v.data() + old;
 }
 
 template <class Lists>
@@ -187,98 +235,205 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
   acc.accumulate<Out>(
       n,
       [&](int t, int nt, Out* out) {
-        std::vector<ListedPair>* shorts = record.pairs ? &(*record.pairs)[t].value : nullptr;
-        std::vector<double>* dwdh =
+        WriteBuffer<ListedPair>* shorts = record.pairs ? &(*record.pairs)[t].value : nullptr;
+        WriteBuffer<double>* dwdh =
             record.h_derivatives ? &(*record.h_derivatives)[t].value : nullptr;
         std::size_t mine = 0;
         const ThreadRange range = list.balanced_range(t, nt);
         PairSample<D> s;
         s.F = s.dWdh = 0.0;
+        static_assert(sizeof(typename PairSample<D>::Vec) == D * sizeof(double),
+                      "positions are D contiguous doubles");
+        const double* xs = x.data()->data();
+        PairBlock& block = acc.block(t);
         if constexpr (pilot) {
+          // as below: the kernel of every listed pair in a vectorised loop, then the terms
           const double h0_sq = geo.h0 * geo.h0, inv_h0 = 1.0 / geo.h0;
           // recording or not is decided once per pass, so that the pair loop has no branch
           auto visit_pilot = [&](auto recording) {
             constexpr bool rec = decltype(recording)::value;
             constexpr bool gradient = gradient_in_range<PairRange::Pilot, Terms...> || rec;
-            const bool h_derivative = h_derivative_in_range<PairRange::Pilot, Terms...> || dwdh;
-            for (std::size_t a = range.lo; a < range.hi; ++a)
-              for (const std::uint32_t* it = list.begin(a); it != list.end(a); ++it) {
-                const std::uint32_t b = *it;
-                s.dx = x[a] - x[b];
-                const double r2 = s.dx.squaredNorm();
-                if (r2 >= h0_sq) continue;
-                ++mine;
-                s.a = static_cast<std::uint32_t>(a);
-                s.b = b;
-                s.r = std::sqrt(r2);
-                if constexpr (gradient) {
-                  const auto k = Kernel::value_and_factor_inv(s.r, inv_h0);
-                  s.w = k.value;
-                  s.F = k.factor;
-                } else {
-                  s.w = Kernel::value_inv(s.r, inv_h0);
+            constexpr bool h_derivative = h_derivative_in_range<PairRange::Pilot, Terms...>;
+            const bool rec_dWdh = rec && dwdh;
+            // the near sub-list holds every pair within h0 when it was built for h0 or more
+            const bool near = list.near_reach() >= geo.h0;
+            for (std::size_t a = range.lo; a < range.hi; ++a) {
+              const std::uint32_t* nb = near ? list.near_begin(a) : list.begin(a);
+              const std::size_t count =
+                  static_cast<std::size_t>((near ? list.near_end(a) : list.end(a)) - nb);
+              block.fit(count, D);
+              double* __restrict dx = block.column(0);
+              double* __restrict rs = block.column(D);
+              double* __restrict ws = block.column(D + 1);
+              double* __restrict Fs = block.column(D + 2);
+              double* __restrict dWs = block.column(D + 3);
+              std::int64_t* __restrict within = block.flags(0);
+              const std::size_t cap = block.capacity();
+              double xa[D];
+              for (int d = 0; d < D; ++d) xa[d] = xs[a * D + d];
+#pragma omp simd
+              for (std::size_t k = 0; k < count; ++k) {
+                const std::size_t b = nb[k];
+                double r2 = 0.0;
+                for (int d = 0; d < D; ++d) {
+                  const double dd = xa[d] - xs[b * D + d];
+                  dx[d * cap + k] = dd;
+                  r2 = d == 0 ? dd * dd : r2 + dd * dd;
                 }
-                if (rec || h_derivative_in_range<PairRange::Pilot, Terms...>)
-                  if (h_derivative) s.dWdh = Kernel::h_derivative_inv(s.r, inv_h0);
-                detail::apply_terms<PairRange::Pilot>(s, out[a], out[b], terms...);
+                within[k] = r2 < h0_sq;
+                const double r = std::sqrt(r2);
+                rs[k] = r;
+                const auto kv = Kernel::value_and_factor_inv(r, inv_h0);  // used within h0
+                ws[k] = kv.value;
+                if constexpr (gradient) Fs[k] = kv.factor;
+                if constexpr (h_derivative || rec) dWs[k] = Kernel::h_derivative_inv(r, inv_h0);
+              }
+              std::uint32_t* __restrict ks = block.indices(0);
+              std::size_t n_in = 0;
+              for (std::size_t k = 0; k < count; ++k) {
+                ks[n_in] = static_cast<std::uint32_t>(k);
+                n_in += within[k];
+              }
+              mine += n_in;
+              ListedPair* recorded = rec && shorts ? detail::extend(*shorts, n_in) : nullptr;
+              double* recorded_dWdh = rec_dWdh ? detail::extend(*dwdh, n_in) : nullptr;
+              s.a = static_cast<std::uint32_t>(a);
+              Out out_a{};  // a's own pairs' sum, in registers (out[b] cannot alias it)
+              for (std::size_t j = 0; j < n_in; ++j) {
+                const std::size_t k = ks[j];
+                s.b = nb[k];
+                for (int d = 0; d < D; ++d) s.dx[d] = dx[d * cap + k];
+                s.r = rs[k];
+                s.w = ws[k];
+                if constexpr (gradient) s.F = Fs[k];
+                if (h_derivative || rec_dWdh) s.dWdh = dWs[k];
+                detail::apply_terms<PairRange::Pilot>(s, out_a, out[s.b], terms...);
                 if constexpr (rec) {
-                  if (shorts) shorts->push_back({s.a, b, s.F});
-                  if (dwdh) dwdh->push_back(s.dWdh);
+                  if (recorded) recorded[j] = {s.a, s.b, s.F};
+                  if (recorded_dWdh) recorded_dWdh[j] = s.dWdh;
                 }
               }
+              detail::add_into(out[a], out_a);
+            }
           };
           if (shorts || dwdh)
             visit_pilot(std::true_type{});
           else
             visit_pilot(std::false_type{});
         } else {
-          // Cohesive terms see the pairs within H_ab, Smoothing terms those within h_ab. With
-          // H_ab = c h_ab (c >= 1) the second set is inside the first: one test, and
-          // 1/h_ab = c/H_ab; with a fixed H either may be the longer.
+          // Cohesive terms see the pairs within H_ab, Smoothing terms those within h_ab (with
+          // H_ab = c h_ab, c >= 1, the second set is inside the first; with a fixed H either
+          // may be the longer). Each first particle's listed pairs go through three loops:
+          // the kernels of all of them, without a branch, so that the compiler vectorises it
+          // (gathering x_b and h_b); the Cohesive terms over those within H_ab; the Smoothing
+          // terms over those within h_ab. Each sum still runs in list order.
           const CohesiveRange& range_H = geo.cohesive;
           constexpr bool cohesive_dWdh = h_derivative_in_range<PairRange::Cohesive, Terms...>;
+          const double* hs = h.data();
           auto visit = [&](auto fixed_H, auto recording_dWdh) {
             constexpr bool fixed = decltype(fixed_H)::value;
             constexpr bool rec_dWdh = decltype(recording_dWdh)::value;  // decided once per pass
             constexpr bool smoothing_dWdh =
                 h_derivative_in_range<PairRange::Smoothing, Terms...> || rec_dWdh;
+            const bool short_pairs = smoothing || shorts;
             const double c = cohesive ? range_H.c : 1.0;
+            const double L = fixed ? range_H.length : 0.0;
             const double inv_L = fixed ? 1.0 / range_H.length : 0.0;
-            for (std::size_t a = range.lo; a < range.hi; ++a)
-              for (const std::uint32_t* it = list.begin(a); it != list.end(a); ++it) {
-                const std::uint32_t b = *it;
-                const double hab = 0.5 * (h[a] + h[b]);
-                const double Hab = fixed ? range_H.length : c * hab;
+            for (std::size_t a = range.lo; a < range.hi; ++a) {
+              const std::uint32_t* nb = list.begin(a);
+              const std::size_t count = static_cast<std::size_t>(list.end(a) - nb);
+              block.fit(count, D);
+              double* __restrict dx = block.column(0);  // D columns: dx[d * cap + k]
+              double* __restrict rs = block.column(D);
+              double* __restrict wH = block.column(D + 1);
+              double* __restrict FH = block.column(D + 2);
+              double* __restrict dWH = block.column(D + 3);
+              double* __restrict wh = block.column(D + 4);
+              double* __restrict Fh = block.column(D + 5);
+              double* __restrict dWh = block.column(D + 6);
+              std::int64_t* __restrict within_H = block.flags(0);
+              std::int64_t* __restrict within_h = block.flags(1);
+              const std::size_t cap = block.capacity();
+              const double ha = hs[a];
+              double xa[D];
+              for (int d = 0; d < D; ++d) xa[d] = xs[a * D + d];
+              std::size_t in = 0;
+#pragma omp simd reduction(+ : in)
+              for (std::size_t k = 0; k < count; ++k) {
+                const std::size_t b = nb[k];
+                double r2 = 0.0;
+                for (int d = 0; d < D; ++d) {
+                  const double dd = xa[d] - xs[b * D + d];
+                  dx[d * cap + k] = dd;
+                  r2 = d == 0 ? dd * dd : r2 + dd * dd;
+                }
+                const double hab = 0.5 * (ha + hs[b]);
+                const double Hab = fixed ? L : c * hab;
                 const double outer = fixed ? std::max(Hab, hab) : Hab;
-                s.dx = x[a] - x[b];
-                const double r2 = s.dx.squaredNorm();
-                if (r2 >= outer * outer) continue;
-                ++mine;
-                s.a = static_cast<std::uint32_t>(a);
-                s.b = b;
-                s.r = std::sqrt(r2);
+                const bool in_outer = r2 < outer * outer;
+                in += in_outer;
+                const double r = std::sqrt(r2);
+                rs[k] = r;
                 const double inv_H = fixed ? inv_L : 1.0 / Hab;
                 if constexpr (cohesive) {
-                  if (!fixed || s.r < Hab) {
-                    const auto k = Kernel::value_and_factor_inv(s.r, inv_H);
-                    s.w = k.value;
-                    s.F = k.factor;
-                    if constexpr (cohesive_dWdh) s.dWdh = Kernel::h_derivative_inv(s.r, inv_H);
-                    detail::apply_terms<PairRange::Cohesive>(s, out[a], out[b], terms...);
-                  }
+                  const bool inside = in_outer & (!fixed | (r < Hab));
+                  within_H[k] = inside;
+                  const auto kH = Kernel::value_and_factor_inv(r, inv_H);
+                  wH[k] = kH.value;
+                  FH[k] = kH.factor;
+                  if constexpr (cohesive_dWdh) dWH[k] = Kernel::h_derivative_inv(r, inv_H);
                 }
-                if ((cohesive || fixed) && s.r >= hab) continue;
-                if (smoothing || shorts) {
-                  const double inv_h = fixed ? 1.0 / hab : c * inv_H;  // 1/h_ab = c/H_ab
-                  const auto k = Kernel::value_and_factor_inv(s.r, inv_h);
-                  s.w = k.value;
-                  s.F = k.factor;
-                  if constexpr (smoothing_dWdh) s.dWdh = Kernel::h_derivative_inv(s.r, inv_h);
-                  detail::apply_terms<PairRange::Smoothing>(s, out[a], out[b], terms...);
-                  if (shorts) shorts->push_back({s.a, b, s.F});
-                  if constexpr (rec_dWdh) dwdh->push_back(s.dWdh);
+                within_h[k] = in_outer & (!(cohesive || fixed) | (r < hab));
+                const double inv_h = fixed ? 1.0 / hab : c * inv_H;  // 1/h_ab = c/H_ab
+                const auto kh = Kernel::value_and_factor_inv(r, inv_h);
+                wh[k] = kh.value;
+                Fh[k] = kh.factor;
+                if constexpr (smoothing_dWdh) dWh[k] = Kernel::h_derivative_inv(r, inv_h);
+              }
+              mine += in;
+              // the pairs within each range, in list order (no branch)
+              std::uint32_t* __restrict ks_H = block.indices(0);
+              std::uint32_t* __restrict ks_h = block.indices(1);
+              std::size_t n_H = 0, n_h = 0;
+              for (std::size_t k = 0; k < count; ++k) {
+                ks_H[n_H] = static_cast<std::uint32_t>(k);
+                n_H += cohesive && within_H[k];
+                ks_h[n_h] = static_cast<std::uint32_t>(k);
+                n_h += within_h[k];
+              }
+              s.a = static_cast<std::uint32_t>(a);
+              // a's own pairs' sum, in registers (out[b] cannot alias it)
+              Out out_a{};
+              auto sample = [&](std::size_t k) {
+                s.b = nb[k];
+                for (int d = 0; d < D; ++d) s.dx[d] = dx[d * cap + k];
+                s.r = rs[k];
+              };
+              if constexpr (cohesive)
+                for (std::size_t j = 0; j < n_H; ++j) {
+                  const std::size_t k = ks_H[j];
+                  sample(k);
+                  s.w = wH[k];
+                  s.F = FH[k];
+                  if constexpr (cohesive_dWdh) s.dWdh = dWH[k];
+                  detail::apply_terms<PairRange::Cohesive>(s, out_a, out[s.b], terms...);
+                }
+              if (short_pairs) {
+                ListedPair* recorded = shorts ? detail::extend(*shorts, n_h) : nullptr;
+                double* recorded_dWdh = rec_dWdh ? detail::extend(*dwdh, n_h) : nullptr;
+                for (std::size_t j = 0; j < n_h; ++j) {
+                  const std::size_t k = ks_h[j];
+                  sample(k);
+                  s.w = wh[k];
+                  s.F = Fh[k];
+                  if constexpr (smoothing_dWdh) s.dWdh = dWh[k];
+                  detail::apply_terms<PairRange::Smoothing>(s, out_a, out[s.b], terms...);
+                  if (recorded) recorded[j] = {s.a, s.b, s.F};
+                  if constexpr (rec_dWdh) recorded_dWdh[j] = s.dWdh;
                 }
               }
+              detail::add_into(out[a], out_a);
+            }
           };
           if (range_H.fixed())
             dwdh ? visit(std::true_type{}, std::true_type{}) : visit(std::true_type{}, std::false_type{});
@@ -316,18 +471,28 @@ void listed_pair_pass(PairAccumulator& acc, ListedPairs listed,
       [&](int t, int, Out* out) {
         PairSample<D> s;
         s.r = s.w = s.dWdh = 0.0;
-        const std::vector<ListedPair>& pairs = listed.pairs[t].value;
+        const WriteBuffer<ListedPair>& pairs = listed.pairs[t].value;
         const double* dwdh =
             listed.h_derivatives ? (*listed.h_derivatives)[t].value.data() : nullptr;
+        // the pairs come grouped by first particle: its sum stays in registers until the
+        // first particle changes (out[b] cannot alias it)
+        Out out_a{};
+        std::uint32_t current = pairs.empty() ? 0 : pairs[0].a;
         for (std::size_t k = 0; k < pairs.size(); ++k) {
           const ListedPair& lp = pairs[k];
+          if (lp.a != current) {
+            detail::add_into(out[current], out_a);
+            out_a = Out{};
+            current = lp.a;
+          }
           s.a = lp.a;
           s.b = lp.b;
           s.dx = x[lp.a] - x[lp.b];
           s.F = lp.factor;
           if (dwdh) s.dWdh = dwdh[k];
-          detail::apply_terms<R>(s, out[lp.a], out[lp.b], terms...);
+          detail::apply_terms<R>(s, out_a, out[lp.b], terms...);
         }
+        if (!pairs.empty()) detail::add_into(out[current], out_a);
       },
       finish);
 }

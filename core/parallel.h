@@ -3,6 +3,9 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
+#include <new>
+#include <utility>
 #include <vector>
 
 namespace sphdrop {
@@ -21,12 +24,37 @@ struct alignas(64) PerThread {
   T value;
 };
 
+/// An allocator whose resize() leaves new trivial elements uninitialised (default-initialised),
+/// for buffers that are written right after they grow.
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  DefaultInitAllocator() = default;
+  template <class U>
+  DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+/// A reused buffer that grows without zero-filling.
+template <class T>
+using WriteBuffer = std::vector<T, DefaultInitAllocator<T>>;
+
 /// Keeps a reused buffer's capacity near its need: after growth by doubling (or a spike) it is
 /// cut back to 1.15 x its size, so later small growth does not reallocate.
-template <class T>
-void trim_capacity(std::vector<T>& v) {
+template <class T, class Alloc>
+void trim_capacity(std::vector<T, Alloc>& v) {
   if (v.capacity() <= v.size() + v.size() / 2 + 1024) return;
-  std::vector<T> trimmed;
+  std::vector<T, Alloc> trimmed;
   trimmed.reserve(v.size() + v.size() / 8 + 64);
   trimmed.assign(v.begin(), v.end());
   v.swap(trimmed);

@@ -115,7 +115,7 @@ class PairPhysics final : public RightHandSide<D> {
     const double c = range_H.fixed() ? 1.0 : range_H.c;
     auto& list = this->list_;
     if (list.empty() || !list.still_valid(p.x, nullptr))
-      list.build(p.x, p.h, min_reach, c, skin);
+      list.build(p.x, p.h, min_reach, c, skin, h0);
     const double self_w = Kernel::value_inv(0.0, 1.0 / h0);
     const PilotDensity<D> pilot{p.m.data()};
     const PairGeometry<D> geometry{p.x, p.h, h0, range_H};
@@ -154,7 +154,7 @@ class PairPhysics final : public RightHandSide<D> {
       for (std::size_t a = 0; a < n; ++a)
         h_dot_[a] = s * p.h[a] * (rho_hat_dot_[a] / p.rho_pilot[a] - mean);
     }
-    if (!list.still_valid(p.x, &p.h)) list.build(p.x, p.h, min_reach, c, skin);
+    if (!list.still_valid(p.x, &p.h)) list.build(p.x, p.h, min_reach, c, skin, h0);
   }
 
   template <bool kSensitivity>

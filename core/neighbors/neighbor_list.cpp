@@ -26,10 +26,11 @@ double pair_reach(double ha, double hb, double h0, double c) {
 
 template <int D>
 void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>& h, double h0,
-                            double c, double skin) {
+                            double c, double skin, double near) {
   const std::size_t n = x.size();
   c_ = c;
   skin_ = skin;
+  near_ = near;
   ++builds_;
   x_build_ = x;
   h_build_ = h;
@@ -59,8 +60,12 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
 
   const int max_threads = omp_get_max_threads();
   thread_indices_.resize(max_threads);
+  thread_near_.resize(max_threads);
   begin_.resize(n);
   count_.resize(n);
+  near_begin_.resize(n);
+  near_count_.resize(n);
+  const double near_reach_sq = near > 0.0 ? (near + skin) * (near + skin) : 0.0;
   int threads = 1;
   constexpr int stencil = D == 2 ? 9 : 27;
 #pragma omp parallel num_threads(max_threads)
@@ -110,10 +115,24 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
     }
     out.resize(total);
     std::uint32_t* next = out.data();
+    std::size_t near_total = 0;
     for (std::size_t a = lo; a < hi; ++a) {
       begin_[a] = next;
       for_candidates(a, [&](std::uint32_t b) { *next++ = b; });
       std::sort(next - count_[a], next);
+      std::uint32_t near_count = 0;
+      for (const std::uint32_t* it = begin_[a]; it != next; ++it)
+        near_count += (x[a] - x[*it]).squaredNorm() < near_reach_sq;
+      near_count_[a] = near_count;
+      near_total += near_count;
+    }
+    auto& near_out = thread_near_[t].value;
+    near_out.resize(near_total);
+    std::uint32_t* near_next = near_out.data();
+    for (std::size_t a = lo; a < hi; ++a) {
+      near_begin_[a] = near_next;
+      for (const std::uint32_t* it = begin_[a]; it != begin_[a] + count_[a]; ++it)
+        if ((x[a] - x[*it]).squaredNorm() < near_reach_sq) *near_next++ = *it;
     }
   }
   pairs_ = 0;

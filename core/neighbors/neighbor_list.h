@@ -8,6 +8,11 @@
 // r_now < R_now implies r_build < R_build + skin. Each particle's neighbours are sorted by index,
 // so every pair sum runs in the same order whenever the list was built: results do not depend
 // on the rebuild schedule (checkpoint/resume is bit-identical) nor on the thread count.
+//
+// Beside it the list keeps a near sub-list: the listed b with r_ab < near + skin at build time
+// (near: the pilot kernel's h0), in the same order. It stays complete for the pairs within
+// `near` while the displacement part of the condition above holds, and lets the pilot pass
+// visit its ~h0^d share of the pairs instead of all of them (a quarter in 2-D with H = 2h).
 #pragma once
 
 #include "core/parallel.h"
@@ -24,9 +29,10 @@ class NeighborList {
  public:
   using Vec = Eigen::Matrix<double, D, 1>;
 
-  /// Builds the list for positions x and smoothing lengths h.
+  /// Builds the list for positions x and smoothing lengths h, with the near sub-list of reach
+  /// `near` (<= h0); near = 0 leaves the sub-list empty.
   void build(const std::vector<Vec>& x, const std::vector<double>& h, double h0, double c,
-             double skin);
+             double skin, double near = 0.0);
 
   /// True when the list built earlier still contains every pair within range (see above);
   /// pass h = nullptr to check the displacement alone (valid for the pilot kernel h0).
@@ -35,6 +41,10 @@ class NeighborList {
   const std::uint32_t* begin(std::size_t a) const { return begin_[a]; }
   const std::uint32_t* end(std::size_t a) const { return begin_[a] + count_[a]; }
   std::size_t pair_count() const { return pairs_; }
+  /// The near sub-list of a (see above), sorted by index.
+  const std::uint32_t* near_begin(std::size_t a) const { return near_begin_[a]; }
+  const std::uint32_t* near_end(std::size_t a) const { return near_begin_[a] + near_count_[a]; }
+  double near_reach() const { return near_; }
   /// The share [lo, hi) of first particles for thread t of nt with about equal numbers of
   /// listed pairs (half lists give the low indices more pairs than the high ones).
   ThreadRange balanced_range(int t, int nt) const;
@@ -43,14 +53,14 @@ class NeighborList {
 
  private:
   // each thread's particles' lists live in that thread's buffer (no copy into one array)
-  std::vector<PerThread<std::vector<std::uint32_t>>> thread_indices_;
-  std::vector<const std::uint32_t*> begin_;
-  std::vector<std::uint32_t> count_;
+  std::vector<PerThread<std::vector<std::uint32_t>>> thread_indices_, thread_near_;
+  std::vector<const std::uint32_t*> begin_, near_begin_;
+  std::vector<std::uint32_t> count_, near_count_;
   std::vector<std::uint64_t> cumulative_;  // pairs listed before particle a
   std::size_t pairs_ = 0;
   std::vector<Vec> x_build_;
   std::vector<double> h_build_;
-  double c_ = 2.0, skin_ = 0.0;
+  double c_ = 2.0, skin_ = 0.0, near_ = 0.0;
   long builds_ = 0;
   // scratch for the hashed grid (kept to avoid reallocation)
   std::vector<std::uint32_t> bucket_of_, bucket_start_, sorted_;

@@ -240,6 +240,19 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
             record.h_derivatives ? &(*record.h_derivatives)[t].value : nullptr;
         std::size_t mine = 0;
         const ThreadRange range = list.balanced_range(t, nt);
+        // the first pass sizes the record from the list (pairs within h_ab are about 1/c^d of
+        // those listed), so that it does not grow by doubling and then get trimmed: the two
+        // copies side by side were the peak of a 3-D run's memory
+        if constexpr (!pilot) {
+          const double c = geo.cohesive.fixed() ? 1.0 : geo.cohesive.c;
+          if (shorts && shorts->capacity() == 0 && c > 1.0) {
+            const double share = 1.25 / std::pow(c, D);
+            const std::size_t estimate =
+                static_cast<std::size_t>(share * static_cast<double>(list.pairs_in(range.lo, range.hi))) + 64;
+            shorts->reserve(estimate);
+            if (dwdh) dwdh->reserve(estimate);
+          }
+        }
         PairSample<D> s;
         s.F = s.dWdh = 0.0;
         static_assert(sizeof(typename PairSample<D>::Vec) == D * sizeof(double),

@@ -6,8 +6,10 @@
 // The list holds every b with r_ab < R_ab + skin at build time. It stays complete while every
 // particle satisfies |x_a - x_a^build| + (c/2) max(0, h_a - h_a^build) < skin/2, since then
 // r_now < R_now implies r_build < R_build + skin. Each particle's neighbours are sorted by index,
-// so every pair sum runs in the same order whenever the list was built: results do not depend
-// on the rebuild schedule (checkpoint/resume is bit-identical) nor on the thread count.
+// so every pair sum runs in the same order whenever the list was built: on one thread results do
+// not depend on the rebuild schedule (checkpoint/resume is bit-identical). On several threads the
+// shares are balanced by listed pair counts (balanced_range), which change at rebuilds, so the
+// per-thread partial sums, and the round-off, do.
 //
 // Beside it the list keeps a near sub-list: the listed b with r_ab < near + skin at build time
 // (near: the pilot kernel's h0), in the same order. It stays complete for the pairs within
@@ -48,6 +50,10 @@ class NeighborList {
   /// The share [lo, hi) of first particles for thread t of nt with about equal numbers of
   /// listed pairs (half lists give the low indices more pairs than the high ones).
   ThreadRange balanced_range(int t, int nt) const;
+  /// The number of listed pairs of the first particles [lo, hi).
+  std::size_t pairs_in(std::size_t lo, std::size_t hi) const {
+    return static_cast<std::size_t>(cumulative_[hi] - cumulative_[lo]);
+  }
   long builds() const { return builds_; }
   bool empty() const { return begin_.empty(); }
 

@@ -12,7 +12,13 @@
 //
 // Threads work on contiguous ranges of first particles and add into their own scratch arrays;
 // the sums are then reduced per particle in thread order. The result is deterministic for a
-// given thread count and does not depend on when the neighbour list was rebuilt.
+// given thread count; on one thread it does not depend on when the neighbour list was rebuilt
+// (on several, the ranges are balanced by listed pairs, which a rebuild changes).
+//
+// A neighbour pass takes one first particle a at a time: the kernels of all its listed pairs in
+// one branch-free loop that the compiler vectorises (columns in a per-thread PairBlock), the
+// indices of the pairs within each range, then the terms over those pairs in index order, with
+// a's own sums in registers.
 #pragma once
 
 #include "core/neighbors/neighbor_list.h"
@@ -170,6 +176,20 @@ inline void apply_terms(const PairSample<D>& s, Out& oa, Out& ob, const Terms&..
       ...);
 }
 
+/// x_a - x_b into column entries dx[d * cap] (d < D) and |x_a - x_b|^2, for the vectorised
+/// kernel loops.
+template <int D>
+inline double offset_and_distance2(const double* xa, const double* xb, double* dx,
+                                   std::size_t cap) {
+  double r2 = 0.0;
+  for (int d = 0; d < D; ++d) {
+    const double dd = xa[d] - xb[d];
+    dx[d * cap] = dd;
+    r2 = d == 0 ? dd * dd : r2 + dd * dd;
+  }
+  return r2;
+}
+
 /// dst += src, field by field (a pass output is a struct of doubles).
 template <class Out>
 inline void add_into(Out& dst, const Out& src) {
@@ -257,7 +277,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
         s.F = s.dWdh = 0.0;
         static_assert(sizeof(typename PairSample<D>::Vec) == D * sizeof(double),
                       "positions are D contiguous doubles");
-        const double* xs = x.data()->data();
+        const double* xs = reinterpret_cast<const double*>(x.data());
         PairBlock& block = acc.block(t);
         if constexpr (pilot) {
           // as below: the kernel of every listed pair in a vectorised loop, then the terms
@@ -287,12 +307,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
 #pragma omp simd
               for (std::size_t k = 0; k < count; ++k) {
                 const std::size_t b = nb[k];
-                double r2 = 0.0;
-                for (int d = 0; d < D; ++d) {
-                  const double dd = xa[d] - xs[b * D + d];
-                  dx[d * cap + k] = dd;
-                  r2 = d == 0 ? dd * dd : r2 + dd * dd;
-                }
+                const double r2 = detail::offset_and_distance2<D>(xa, xs + b * D, dx + k, cap);
                 within[k] = r2 < h0_sq;
                 const double r = std::sqrt(r2);
                 rs[k] = r;
@@ -339,7 +354,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
           // may be the longer). Each first particle's listed pairs go through three loops:
           // the kernels of all of them, without a branch, so that the compiler vectorises it
           // (gathering x_b and h_b); the Cohesive terms over those within H_ab; the Smoothing
-          // terms over those within h_ab. Each sum still runs in list order.
+          // terms over those within h_ab, each in index order.
           const CohesiveRange& range_H = geo.cohesive;
           constexpr bool cohesive_dWdh = h_derivative_in_range<PairRange::Cohesive, Terms...>;
           const double* hs = h.data();
@@ -374,12 +389,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
 #pragma omp simd reduction(+ : in)
               for (std::size_t k = 0; k < count; ++k) {
                 const std::size_t b = nb[k];
-                double r2 = 0.0;
-                for (int d = 0; d < D; ++d) {
-                  const double dd = xa[d] - xs[b * D + d];
-                  dx[d * cap + k] = dd;
-                  r2 = d == 0 ? dd * dd : r2 + dd * dd;
-                }
+                const double r2 = detail::offset_and_distance2<D>(xa, xs + b * D, dx + k, cap);
                 const double hab = 0.5 * (ha + hs[b]);
                 const double Hab = fixed ? L : c * hab;
                 const double outer = fixed ? std::max(Hab, hab) : Hab;

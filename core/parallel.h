@@ -2,10 +2,9 @@
 // lines, reused buffers.
 #pragma once
 
+#include "core/uninitialised_allocator.h"
+
 #include <cstddef>
-#include <memory>
-#include <new>
-#include <utility>
 #include <vector>
 
 namespace sphdrop {
@@ -24,30 +23,9 @@ struct alignas(64) PerThread {
   T value;
 };
 
-/// An allocator whose resize() leaves new trivial elements uninitialised (default-initialised),
-/// for buffers that are written right after they grow.
-template <class T>
-struct DefaultInitAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = DefaultInitAllocator<U>;
-  };
-  DefaultInitAllocator() = default;
-  template <class U>
-  DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
-
 /// A reused buffer that grows without zero-filling.
 template <class T>
-using WriteBuffer = std::vector<T, DefaultInitAllocator<T>>;
+using WriteBuffer = UninitialisedVector<T>;
 
 /// Keeps a reused buffer's capacity near its need: after growth by doubling (or a spike) it is
 /// cut back to 1.15 x its size, so later small growth does not reallocate.

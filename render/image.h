@@ -2,6 +2,8 @@
 // render module: the GPU renderer returns one, text, axes and plots draw onto one, PNG stores it.
 #pragma once
 
+#include "core/uninitialised_allocator.h"
+
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -14,27 +16,8 @@ struct Rgb {
   friend bool operator!=(Rgb a, Rgb b) { return !(a == b); }
 };
 
-/// An allocator whose resize() leaves new bytes uninitialised (a frame-sized buffer that is
-/// overwritten at once need not be zeroed first).
-template <class T>
-struct UninitialisedAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = UninitialisedAllocator<U>;
-  };
-  UninitialisedAllocator() = default;
-  template <class U>
-  UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
-using ByteBuffer = std::vector<std::uint8_t, UninitialisedAllocator<std::uint8_t>>;
+/// A frame-sized buffer that is overwritten at once need not be zeroed first.
+using ByteBuffer = UninitialisedVector<std::uint8_t>;
 
 inline constexpr Rgb kWhite{255, 255, 255};
 inline constexpr Rgb kBlack{0, 0, 0};

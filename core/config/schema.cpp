@@ -158,7 +158,9 @@ std::vector<Param> build_table() {
              "alternation); `one_pass` as pair terms (Espanol & Revenga 2003 viscosity with "
              "shear and bulk parts, Cleary & Monaghan 1999 conduction), exactly "
              "energy-conserving per pair; needs bulk_viscosity <= (1 + 2/dimension) "
-             "shear_viscosity."),
+             "shear_viscosity. Its pair viscosity dissipates eta |grad v|^2, not 2 eta e:e: "
+             "a free drop's capillary mode (irrotational strain) is damped at 0.4 of the "
+             "Newtonian rate (docs/validation.md, study 2)."),
       // time
       number("time.dt", 0.005, 0.0, 10.0, "Fixed time step (paper: 0.005).", true),
       integer("time.steps", 130000, 0, 100000000, "Number of time steps (paper: 130000)."),

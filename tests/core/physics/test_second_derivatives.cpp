@@ -155,6 +155,33 @@ TEST_CASE("one-pass viscosity heats a uniform shear at eta gamma^2 / rho, and no
   }
 }
 
+TEST_CASE("one-pass viscosity heats a pure strain at eta |grad v|^2 / rho: half the Newtonian "
+          "2 eta e:e (why it under-damps a drop's capillary mode)", "[viscosity]") {
+  // v = eps (x, -y): irrotational, divergence-free, the flow of a 2-D drop's n = 2 mode. The
+  // Newtonian dissipation is 2 eta e:e = 4 eta eps^2; the pair force dissipates
+  // eta d_i v_j d_i v_j = 2 eta eps^2 (docs/validation.md, study 2). Two passes heat by the
+  // per-particle stress, S : grad v = 2 eta e:e.
+  const double eps = 0.01, eta = 1.0;
+  for (SecondDerivatives form : {SecondDerivatives::OnePass, SecondDerivatives::TwoPass}) {
+    auto heated = [&](double eta_) {
+      Simulation<2> sim(transport_only(form, eta_, 0.0, 0), make_lattice<2>(lattice_options(30, 30)));
+      for (std::size_t a = 0; a < sim.particles().size(); ++a) {
+        const auto& x = sim.particles().x[a];
+        sim.mutable_particles().v[a] = Eigen::Vector2d(eps * x[0], -eps * x[1]);
+      }
+      sim.set_uniform_temperature(0.5);
+      return sim.particles();
+    };
+    const Particles<2> with = heated(eta), without = heated(0.0);
+    const auto inside = interior_of(with, 30, 30);
+    const double expected = (form == SecondDerivatives::OnePass ? 2.0 : 4.0) * eta * eps * eps;
+    CAPTURE(form == SecondDerivatives::OnePass);
+    for (std::size_t a = 0; a < with.size(); ++a)
+      if (inside(a))
+        CHECK((with.dUdt[a] - without.dUdt[a]) * with.rho[a] == Approx(expected).epsilon(0.04));
+  }
+}
+
 TEST_CASE("one-pass viscosity damps a velocity checkerboard that two passes do not see",
           "[viscosity]") {
   const int n = 30;

@@ -136,8 +136,8 @@ struct ListedPair {
   std::uint32_t a, b;
   double factor;
 };
-using PairLists = std::vector<PerThread<WriteBuffer<ListedPair>>>;
-using ScalarLists = std::vector<PerThread<WriteBuffer<double>>>;
+using PairLists = std::vector<PerThread<UninitialisedVector<ListedPair>>>;
+using ScalarLists = std::vector<PerThread<UninitialisedVector<double>>>;
 
 /// Where a neighbour pass records its pairs within h0 (pilot pass) or h_ab (otherwise): the
 /// pairs with F, and, when `h_derivatives` is given, dW/dh of each in the same order.
@@ -201,7 +201,7 @@ inline void add_into(Out& dst, const Out& src) {
 
 /// Appends n elements for the caller to write to v and returns where they start.
 template <class T>
-inline T* extend(WriteBuffer<T>& v, std::size_t n) {
+inline T* extend(UninitialisedVector<T>& v, std::size_t n) {
   const std::size_t old = v.size();
   v.resize(old + n);
   return v.data() + old;
@@ -255,8 +255,8 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
   acc.accumulate<Out>(
       n,
       [&](int t, int nt, Out* out) {
-        WriteBuffer<ListedPair>* shorts = record.pairs ? &(*record.pairs)[t].value : nullptr;
-        WriteBuffer<double>* dwdh =
+        UninitialisedVector<ListedPair>* shorts = record.pairs ? &(*record.pairs)[t].value : nullptr;
+        UninitialisedVector<double>* dwdh =
             record.h_derivatives ? &(*record.h_derivatives)[t].value : nullptr;
         std::size_t mine = 0;
         const ThreadRange range = list.balanced_range(t, nt);
@@ -494,7 +494,7 @@ void listed_pair_pass(PairAccumulator& acc, ListedPairs listed,
       [&](int t, int, Out* out) {
         PairSample<D> s;
         s.r = s.w = s.dWdh = 0.0;
-        const WriteBuffer<ListedPair>& pairs = listed.pairs[t].value;
+        const UninitialisedVector<ListedPair>& pairs = listed.pairs[t].value;
         const double* dwdh =
             listed.h_derivatives ? (*listed.h_derivatives)[t].value.data() : nullptr;
         // the pairs come grouped by first particle: its sum stays in registers until the

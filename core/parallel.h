@@ -23,10 +23,6 @@ struct alignas(64) PerThread {
   T value;
 };
 
-/// A reused buffer that grows without zero-filling.
-template <class T>
-using WriteBuffer = UninitialisedVector<T>;
-
 /// Keeps a reused buffer's capacity near its need: after growth by doubling (or a spike) it is
 /// cut back to 1.15 x its size, so later small growth does not reallocate.
 template <class T, class Alloc>

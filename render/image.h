@@ -5,7 +5,6 @@
 #include "core/uninitialised_allocator.h"
 
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 namespace sphdrop::render {

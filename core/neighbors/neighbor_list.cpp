@@ -115,24 +115,26 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
     }
     out.resize(total);
     std::uint32_t* next = out.data();
+    // the near sub-list: the same count-then-fill, over the list just made
+    auto is_near = [&](std::size_t a, std::uint32_t b) {
+      return (x[a] - x[b]).squaredNorm() < near_reach_sq;
+    };
     std::size_t near_total = 0;
     for (std::size_t a = lo; a < hi; ++a) {
       begin_[a] = next;
       for_candidates(a, [&](std::uint32_t b) { *next++ = b; });
       std::sort(next - count_[a], next);
-      std::uint32_t near_count = 0;
-      for (const std::uint32_t* it = begin_[a]; it != next; ++it)
-        near_count += (x[a] - x[*it]).squaredNorm() < near_reach_sq;
-      near_count_[a] = near_count;
-      near_total += near_count;
+      near_count_[a] = static_cast<std::uint32_t>(
+          std::count_if(next - count_[a], next, [&](std::uint32_t b) { return is_near(a, b); }));
+      near_total += near_count_[a];
     }
     auto& near_out = thread_near_[t].value;
     near_out.resize(near_total);
     std::uint32_t* near_next = near_out.data();
     for (std::size_t a = lo; a < hi; ++a) {
       near_begin_[a] = near_next;
-      for (const std::uint32_t* it = begin_[a]; it != begin_[a] + count_[a]; ++it)
-        if ((x[a] - x[*it]).squaredNorm() < near_reach_sq) *near_next++ = *it;
+      near_next = std::copy_if(begin_[a], begin_[a] + count_[a], near_next,
+                               [&](std::uint32_t b) { return is_near(a, b); });
     }
   }
   pairs_ = 0;

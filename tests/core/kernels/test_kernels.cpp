@@ -55,7 +55,7 @@ TEMPLATE_LIST_TEST_CASE("kernel derivatives equal finite differences", "[kernel]
     const auto both = TestType::value_and_factor_inv(r, 1.0 / h);
     CHECK(both.value == Approx(TestType::value(r, h)).epsilon(1e-14));
     CHECK(both.factor == Approx(TestType::gradient_factor(r, h)).epsilon(1e-14));
-    // the pair loops' untested form inside the support is the same number
+    // the pair loops' form without the range test is the same number inside the support
     CHECK(TestType::h_derivative_inside_inv(r, 1.0 / h) == TestType::h_derivative(r, h));
   }
   // F(0) is finite and equals the limit of dW/dr / r; dW/dh(0) = -d W(0)/h

@@ -7,10 +7,15 @@
 
 namespace sphdrop {
 
-/// n_1 x ... x n_D lattice with the given spacing, centred on the origin
-/// (x_i = (i - (n-1)/2) spacing), equal masses, at rest.
+/// The sites of the n_1 x ... x n_D lattice (x_i = (i - (n-1)/2) spacing, centred on the
+/// origin) that `initial.shape` keeps, with equal masses, at rest, ordered with the first
+/// index fastest. `Round` keeps the sites with sum_d ((2 i_d - (n_d - 1)) / n_d)^2 <= 1,
+/// those inside the ellipse (ellipsoid) inscribed in the lattice's box.
 template <int D>
 Particles<D> make_lattice(const InitialOptions& initial);
+
+/// The number of particles make_lattice gives (without making them).
+long lattice_site_count(const InitialOptions& initial);
 
 /// Moves to centre-of-mass coordinates, sets v = 0.
 template <int D>

@@ -1,5 +1,7 @@
 #include "core/config/run_config.h"
 
+#include "core/scenarios.h"
+
 namespace sphdrop {
 
 RunConfig RunConfig::from_json(const config::json& input) {
@@ -37,6 +39,7 @@ RunConfig RunConfig::read(const config::json& document) {
 
   const auto& in = j["initial"];
   c.initial.lattice = in["lattice"].get<std::vector<int>>();
+  c.initial.shape = in["shape"] == "round" ? LatticeShape::Round : LatticeShape::Square;
   c.initial.spacing = in["spacing"];
   c.initial.mass = in["mass"];
   c.initial.temperature = in["temperature"];
@@ -104,10 +107,6 @@ RunConfig RunConfig::read(const config::json& document) {
   return c;
 }
 
-long RunConfig::particle_count() const {
-  long n = 1;
-  for (int side : initial.lattice) n *= side;
-  return n;
-}
+long RunConfig::particle_count() const { return lattice_site_count(initial); }
 
 }  // namespace sphdrop

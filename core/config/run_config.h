@@ -39,8 +39,11 @@ struct OutputOptions {
   FrameOptions frame;
 };
 
+enum class LatticeShape { Square, Round };
+
 struct InitialOptions {
   std::vector<int> lattice;
+  LatticeShape shape{};
   double spacing{}, mass{}, temperature{};
   std::optional<std::string> from_checkpoint;
   std::optional<std::string> from_job;

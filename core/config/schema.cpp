@@ -94,6 +94,11 @@ std::vector<Param> build_table() {
       int_array("initial.lattice", json::array({30, 30}), 2, 3, 1, 2000,
                 "Particles per side of the initial square (cubic in 3-D) lattice; its length "
                 "must equal `dimension`."),
+      choice("initial.shape", "square", {"square", "round"},
+             "Which lattice sites hold a particle: `square` every one (the paper's square; a "
+             "cube in 3-D); `round` those inside the disc (ball in 3-D; an ellipse or ellipsoid "
+             "when the sides differ) inscribed in the lattice, a start near the drop's final "
+             "shape that releases less energy as it forms."),
       number("initial.spacing", 0.75, 0.0, 1e3, "Lattice spacing Delta s (paper: 0.75).", true),
       number("initial.mass", 1.0, 0.0, 1e6, "Mass of every particle (paper: 1).", true),
       number("initial.temperature", 0.2, 0.0, 1e3, "Initial temperature T0 (paper: 0.2).", true),

@@ -39,12 +39,8 @@ double checkpoint_bytes(int dimension, long particles) {
 /// Data units across the drop's initial shape along its long axis.
 double drop_extent(const RunConfig& c, long particles) {
   double side = 0;
-  long lattice_count = 1;
-  for (int n : c.initial.lattice) {
-    side = std::max(side, static_cast<double>(n));
-    lattice_count *= n;
-  }
-  if (lattice_count != particles)  // a chained job: the parent's drop
+  for (int n : c.initial.lattice) side = std::max(side, static_cast<double>(n));
+  if (c.particle_count() != particles)  // a chained job: the parent's drop
     side = std::pow(static_cast<double>(std::max(particles, 1L)), 1.0 / c.physics.dimension);
   return std::max(side - 1.0, 1.0) * c.initial.spacing * std::sqrt(c.initial.aspect_ratio);
 }

@@ -25,8 +25,10 @@ runs, in order:
                       "analyze": ["--window", "400:"]}}   optional sphdrop analyze options
 
 Runs that already finished in OUT/runs (successfully, or with a numerical failure, which a
-rerun repeats) are not run again; a run whose definition differs from the one that made it is
-refused (rename it in the spec). Needs python3-numpy, -pandas and -matplotlib (Debian:
+rerun repeats) are not run again; one that was interrupted (killed, the machine stopped)
+continues from its last checkpoint (`sphdrop run --resume`; set `output.checkpoint_every` to
+bound what is lost); a run whose definition differs from the one that made it is refused
+(rename it in the spec). Needs python3-numpy, -pandas and -matplotlib (Debian:
 scripts/install-deps.sh --studies), the system /usr/bin/python3.
 """
 import argparse
@@ -67,7 +69,7 @@ def successful(run_dir):
 
 def run_command(binary, out, name, run, threads):
     cmd = [binary, "run", os.path.join(REPO, run["config"]), "--out", os.path.join(out, name),
-           "--threads", str(run.get("threads", threads)), "--quiet"]
+           "--threads", str(run.get("threads", threads)), "--quiet", "--resume"]
     sets = dict(run.get("set", {}))
     if "from" in run:
         sets["initial.from_checkpoint"] = os.path.join(out, run["from"], "checkpoint.bin")

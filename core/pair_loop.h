@@ -13,7 +13,8 @@
 // Threads work on contiguous ranges of first particles and add into their own scratch arrays;
 // the sums are then reduced per particle in thread order. The result is deterministic for a
 // given thread count; on one thread it does not depend on when the neighbour list was rebuilt
-// (on several, the ranges are balanced by listed pairs, which a rebuild changes).
+// (on several, the ranges are balanced by listed pairs, which a rebuild changes: see
+// neighbor_list.h for how checkpoints keep a resume bit-identical all the same).
 //
 // A neighbour pass takes one first particle a at a time: the kernels of all its listed pairs in
 // one branch-free loop that the compiler vectorises (columns in a per-thread PairBlock), the

@@ -108,14 +108,10 @@ class PairPhysics final : public RightHandSide<D> {
 
   void pilot_and_smoothing_lengths(Particles<D>& p, const std::vector<Vec>& v, bool grad_h) {
     const std::size_t n = p.size();
-    const double h0 = this->params_.h0, skin = this->params_.neighbor_skin;
+    const double h0 = this->params_.h0;
     const CohesiveRange range_H = this->params_.cohesive_range();
-    // the list covers max(h0, H_ab, h_ab): with a fixed H, the longest of h0 and H, and h_ab
-    const double min_reach = range_H.fixed() ? std::max(h0, range_H.length) : h0;
-    const double c = range_H.fixed() ? 1.0 : range_H.c;
     auto& list = this->list_;
-    if (list.empty() || !list.still_valid(p.x, nullptr))
-      list.build(p.x, p.h, min_reach, c, skin, h0);
+    if (list.empty() || !list.still_valid(p.x, nullptr)) this->rebuild_neighbor_list(p);
     const double self_w = Kernel::value_inv(0.0, 1.0 / h0);
     const PilotDensity<D> pilot{p.m.data()};
     const PairGeometry<D> geometry{p.x, p.h, h0, range_H};
@@ -154,7 +150,7 @@ class PairPhysics final : public RightHandSide<D> {
       for (std::size_t a = 0; a < n; ++a)
         h_dot_[a] = s * p.h[a] * (rho_hat_dot_[a] / p.rho_pilot[a] - mean);
     }
-    if (!list.still_valid(p.x, &p.h)) list.build(p.x, p.h, min_reach, c, skin, h0);
+    if (!list.still_valid(p.x, &p.h)) this->rebuild_neighbor_list(p);
   }
 
   template <bool kSensitivity>
@@ -369,6 +365,16 @@ class PairPhysics final : public RightHandSide<D> {
 }  // namespace
 
 template <int D>
+void RightHandSide<D>::rebuild_neighbor_list(const Particles<D>& p) {
+  const double h0 = params_.h0;
+  const CohesiveRange range_H = params_.cohesive_range();
+  // the list covers max(h0, H_ab, h_ab): with a fixed H, the longest of h0 and H, and h_ab
+  const double min_reach = range_H.fixed() ? std::max(h0, range_H.length) : h0;
+  const double c = range_H.fixed() ? 1.0 : range_H.c;
+  list_.build(p.x, p.h, min_reach, c, params_.neighbor_skin, h0);
+}
+
+template <int D>
 std::unique_ptr<RightHandSide<D>> make_right_hand_side(const PhysicsParams& params) {
   return with_kernel<D>(params.kernel, [&](auto kernel) {
     using Kernel = decltype(kernel);
@@ -381,6 +387,8 @@ std::unique_ptr<RightHandSide<D>> make_right_hand_side(const PhysicsParams& para
   });
 }
 
+template class RightHandSide<2>;
+template class RightHandSide<3>;
 template std::unique_ptr<RightHandSide<2>> make_right_hand_side<2>(const PhysicsParams&);
 template std::unique_ptr<RightHandSide<3>> make_right_hand_side<3>(const PhysicsParams&);
 

@@ -42,6 +42,11 @@ class RightHandSide {
   virtual double pair_virial(const Particles<D>& p,
                              const std::vector<unsigned char>& in_region) const = 0;
 
+  /// Builds the neighbour list afresh from the current x and h, as the first evaluation of a
+  /// new RightHandSide would. At a resume point (a checkpoint) this makes the continuing run's
+  /// list, and so its thread shares and summation order, those of a run resumed from there.
+  void rebuild_neighbor_list(const Particles<D>& p);
+
   const PhysicsParams& params() const { return params_; }
   const std::vector<unsigned char>& bad_density() const { return bad_density_; }
   double geometric_mean_pilot() const { return g_; }
@@ -65,6 +70,8 @@ class RightHandSide {
 template <int D>
 std::unique_ptr<RightHandSide<D>> make_right_hand_side(const PhysicsParams& params);
 
+extern template class RightHandSide<2>;
+extern template class RightHandSide<3>;
 extern template std::unique_ptr<RightHandSide<2>> make_right_hand_side<2>(const PhysicsParams&);
 extern template std::unique_ptr<RightHandSide<3>> make_right_hand_side<3>(const PhysicsParams&);
 

@@ -46,6 +46,11 @@ class Simulation {
   /// Evaluates densities and rates at the current state (after positions were changed).
   void refresh();
 
+  /// Builds the neighbour list afresh, as a Simulation made from a checkpoint of this state
+  /// would: call it where a checkpoint is written, so that a run resumed from there and this
+  /// one continue bit-identically on any thread count.
+  void rebuild_neighbor_list() { rhs_->rebuild_neighbor_list(p_); }
+
   /// Advances one time step. Throws NumericalFailure on a blow-up.
   void step();
 

@@ -13,7 +13,10 @@ namespace sphdrop {
 namespace {
 
 constexpr char kMagic[12] = {'S', 'P', 'H', 'D', 'R', 'O', 'P', 'C', 'K', 'P', 'T', '\0'};
-constexpr std::uint32_t kVersion = 1;
+// version 2 added the smoothing lengths h (a resumed run then rebuilds its neighbour list from
+// the same h as the run that wrote it); version 1 files are still read, with h left 0
+constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kOldestVersion = 1;
 
 std::uint64_t fnv1a(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ull;
@@ -63,7 +66,8 @@ class Reader {
   std::size_t pos_ = 0;
 };
 
-Reader open_checked(const std::filesystem::path& path) {
+/// Opens and verifies a checkpoint, leaving the reader after the version, which it returns.
+Reader open_checked(const std::filesystem::path& path, std::uint32_t* version = nullptr) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path.string() + ": cannot open checkpoint");
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -76,7 +80,9 @@ Reader open_checked(const std::filesystem::path& path) {
   if (fnv1a(body) != stored) r.fail("checksum mismatch");
   char magic[sizeof(kMagic)];
   r.take(magic, sizeof(magic));
-  if (r.get<std::uint32_t>() != kVersion) r.fail("unsupported version");
+  const std::uint32_t v = r.get<std::uint32_t>();
+  if (v < kOldestVersion || v > kVersion) r.fail("unsupported version " + std::to_string(v));
+  if (version) *version = v;
   return r;
 }
 
@@ -106,6 +112,7 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint<D>& c)
   w.put_bytes(p.id.data(), sizeof(std::int64_t) * n);
   put_vecs(p.acc);
   w.put_bytes(p.dUdt.data(), sizeof(double) * n);
+  w.put_bytes(p.h.data(), sizeof(double) * n);
   w.put(fnv1a(w.bytes()));
 
   try {
@@ -117,7 +124,8 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint<D>& c)
 
 template <int D>
 Checkpoint<D> read_checkpoint(const std::filesystem::path& path) {
-  Reader r = open_checked(path);
+  std::uint32_t version = 0;
+  Reader r = open_checked(path, &version);
   const int dim = r.get<std::int32_t>();
   if (dim != D)
     r.fail("it holds a " + std::to_string(dim) + "-D state, expected " + std::to_string(D) + "-D");
@@ -143,6 +151,7 @@ Checkpoint<D> read_checkpoint(const std::filesystem::path& path) {
   r.take(p.id.data(), sizeof(std::int64_t) * n);
   get_vecs(p.acc);
   r.take(p.dUdt.data(), sizeof(double) * n);
+  if (version >= 2) r.take(p.h.data(), sizeof(double) * n);
   if (r.pos() + 8 != r.bytes().size()) r.fail("unexpected trailing bytes");
   return c;
 }

@@ -1,10 +1,12 @@
 // Exact binary checkpoints: everything the time loop needs to continue bit-identically
-// (positions, velocities, internal energies, masses, ids and the rates of the kick-drift-kick
-// integrator), the clock, the initial total energy and the configuration that produced it.
+// (positions, velocities, internal energies, masses, ids, the rates of the kick-drift-kick
+// integrator and the smoothing lengths the neighbour list is built from), the clock, the
+// initial total energy and the configuration that produced it.
 //
-// Layout (little-endian host order): magic "SPHDROPCKPT\0" + u32 version, i32 dimension,
+// Layout (little-endian host order): magic "SPHDROPCKPT\0" + u32 version (2), i32 dimension,
 // u64 N, i64 step, f64 time, f64 E0, u64 length + configuration JSON, then N*D x, N*D v, N U,
-// N m, N id (i64), N*D acc, N dUdt, and a u64 FNV-1a checksum of everything before it.
+// N m, N id (i64), N*D acc, N dUdt, N h, and a u64 FNV-1a checksum of everything before it.
+// Version 1 files (without h) are read with h = 0.
 #pragma once
 
 #include "core/particles.h"

@@ -7,9 +7,11 @@
 // particle satisfies |x_a - x_a^build| + (c/2) max(0, h_a - h_a^build) < skin/2, since then
 // r_now < R_now implies r_build < R_build + skin. Each particle's neighbours are sorted by index,
 // so every pair sum runs in the same order whenever the list was built: on one thread results do
-// not depend on the rebuild schedule (checkpoint/resume is bit-identical). On several threads the
-// shares are balanced by listed pair counts (balanced_range), which change at rebuilds, so the
-// per-thread partial sums, and the round-off, do.
+// not depend on the rebuild schedule. On several threads the shares are balanced by listed pair
+// counts (balanced_range), which change at rebuilds, so the per-thread partial sums, and the
+// round-off, do: a run therefore rebuilds its list wherever it writes a checkpoint, as a run
+// resumed from that checkpoint does when it starts (Simulation::rebuild_neighbor_list), and
+// checkpoint/resume is bit-identical on any thread count.
 //
 // Beside it the list keeps a near sub-list: the listed b with r_ab < near + skin at build time
 // (near: the pilot kernel's h0), in the same order. It stays complete for the pairs within

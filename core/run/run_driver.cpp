@@ -431,6 +431,7 @@ class Runner {
     c.config_json = cfg_.normalised.dump();
     writing("checkpoint.bin", [&] { write_checkpoint(out_ / "checkpoint.bin", c); });
     record("checkpoint.bin");
+    sim_->rebuild_neighbor_list();  // the list a run resumed from this checkpoint starts with
     if (cfg_.output.keep_checkpoints) {
       char name[64];
       std::snprintf(name, sizeof name, "checkpoint_%08ld.bin", c.step);

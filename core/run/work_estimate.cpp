@@ -33,7 +33,7 @@ double snapshot_bytes(long particles) {
 }
 
 double checkpoint_bytes(int dimension, long particles) {
-  return kCheckpointHeaderBytes + (3.0 * dimension + 4.0) * 8.0 * static_cast<double>(particles);
+  return kCheckpointHeaderBytes + (3.0 * dimension + 5.0) * 8.0 * static_cast<double>(particles);
 }
 
 /// Data units across the drop's initial shape along its long axis.

@@ -151,6 +151,7 @@ def analyze(binary, out, name, run, again=False):
     with open(os.path.join(run_dir, "run.json")) as f:
         r = json.load(f)
     a["run_status"] = r.get("status")
+    a["failure"] = r.get("failure")
     a["wall_seconds"] = r.get("summary", {}).get("wall_seconds")
     a["config"] = r.get("config")
     return a
@@ -414,8 +415,13 @@ def study_laplace(spec, runs, out, res, plt):
     """P_core against 1/R for drops of several sizes: P R = sigma constant?"""
     dim = None
     Rs, Ps, Pe, Rerr, rows = [], [], [], [], []
+    failed = []
     for name in spec["drops"]:
-        a = res[name]
+        a = res.get(name)
+        if a is None or "window" not in a:  # not run, or failed before its window
+            reason = (a or {}).get("failure") or {}
+            failed.append(f"`{name}`: {reason.get('reason', 'not run')}")
+            continue
         dim = a["config"]["dimension"]
         P, Perr = avg(a, "pressure_virial")
         R, Re = avg(a, "radius")
@@ -424,6 +430,10 @@ def study_laplace(spec, runs, out, res, plt):
         rows.append([name, a["final_state"]["particles"] if "final_state" in a else "-",
                      f"{R:.3f}", pm(P, Perr), pm(s / (1 if dim == 2 else 1), se),
                      pm(*avg(a, "sigma_eos")), f"{a['wall_seconds']:.0f}"])
+    if len(Rs) < 2:
+        md = table(["run", "N", "R", "P_core", "σ = P R/(d−1) (virial)", "σ (EOS)", "run s"], rows)
+        return {"radius": Rs, "pressure": Ps, "failed": failed}, md + "".join(
+            f"\nFailed: {f}.\n" for f in failed)
     c0, c1, e0, e1, chi2 = weighted_line([1 / R for R in Rs], Ps, Pe)
     sigma_inf = c1 / (dim - 1)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -443,9 +453,9 @@ def study_laplace(spec, runs, out, res, plt):
     fig.savefig(os.path.join(out, "figure.png"), dpi=90)
     md = table(["run", "N", "R", "P_core", "σ = P R/(d−1) (virial)", "σ (EOS)", "run s"], rows)
     md += (f"\nLinear fit P = P₀ + (d−1)σ∞/R: P₀ = {pm(c0, e0)}, σ∞ = {pm(sigma_inf, e1 / (dim - 1))}, "
-           f"χ²/dof = {chi2:.1f}.\n")
+           f"χ²/dof = {chi2:.1f}.\n") + "".join(f"\nFailed: {f}.\n" for f in failed)
     return {"radius": Rs, "pressure": Ps, "pressure_error": Pe, "P0": [c0, e0],
-            "sigma_inf": [sigma_inf, e1 / (dim - 1)], "chi2_per_dof": chi2}, md
+            "sigma_inf": [sigma_inf, e1 / (dim - 1)], "chi2_per_dof": chi2, "failed": failed}, md
 
 
 def study_timestep(spec, runs, out, res, plt):

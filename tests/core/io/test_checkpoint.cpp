@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -13,8 +14,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-config::json config_with(int steps, int checkpoint_every, const std::string& integrator) {
-  return {{"initial", {{"lattice", {12, 12}}}},
+config::json config_with(int steps, int checkpoint_every, const std::string& integrator,
+                         int side = 12) {
+  return {{"initial", {{"lattice", {side, side}}}},
           {"kernel", {{"adke", {{"k", 0.9}, {"sensitivity", 0.6}}}}},
           {"time", {{"steps", steps}, {"integrator", integrator}}},
           {"output",
@@ -81,6 +83,58 @@ TEST_CASE("a resumed run is bit-identical to the uninterrupted one", "[checkpoin
     const auto resumed = run_to_end(config_with(300, 100, integrator), split, 0, true);
     require_identical(uninterrupted, resumed);
   }
+}
+
+TEST_CASE("a resumed run is bit-identical to the uninterrupted one on 2 threads as well",
+          "[checkpoint][threads]") {
+  // On several threads the pair sums depend on the threads' shares of the list, which are
+  // balanced at each rebuild; a run rebuilds its list wherever it writes a checkpoint, as the
+  // resumed run does when it starts. A 40 x 40 lattice is big enough for the shares to move
+  // (without the rebuild all 1600 particles differ at step 1200).
+  for (const std::string integrator : {"kdk", "midpoint"}) {
+    CAPTURE(integrator);
+    const fs::path whole = fs::temp_directory_path() / "sphdrop-test-resume2-whole";
+    const fs::path split = fs::temp_directory_path() / "sphdrop-test-resume2-split";
+    fs::remove_all(whole);
+    fs::remove_all(split);
+    const auto uninterrupted = run_to_end(config_with(1200, 300, integrator, 40), whole, 2, false);
+    run_to_end(config_with(400, 300, integrator, 40), split, 2, false);  // checkpoints 300, 400
+    const auto resumed = run_to_end(config_with(1200, 300, integrator, 40), split, 2, true);
+    require_identical(uninterrupted, resumed);
+    fs::remove_all(whole);
+    fs::remove_all(split);
+  }
+}
+
+TEST_CASE("a version-1 checkpoint (without h) is still read", "[checkpoint]") {
+  const fs::path dir = fs::temp_directory_path() / "sphdrop-test-ckpt-v1";
+  fs::remove_all(dir);
+  const auto c = run_to_end(config_with(20, 0, "kdk"), dir, 0, false);
+  std::string bytes;
+  {
+    std::ifstream in(dir / "checkpoint.bin", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // version 2 is version 1 with N h before the checksum: drop them, set the version, re-sum
+  auto with_version = [](std::string body, std::uint32_t version) {
+    std::memcpy(&body[12], &version, 4);  // after the 12-byte magic
+    std::uint64_t hash = 1469598103934665603ull;  // FNV-1a, 64-bit
+    for (unsigned char ch : body) hash = (hash ^ ch) * 1099511628211ull;
+    return body.append(reinterpret_cast<const char*>(&hash), 8);
+  };
+  auto write = [&](const fs::path& path, const std::string& data) {
+    std::ofstream out(path, std::ios::binary);
+    out << data;
+  };
+  const std::size_t n = c.particles.size();
+  write(dir / "v1.bin", with_version(bytes.substr(0, bytes.size() - 8 - 8 * n), 1));
+  const Checkpoint<2> old = read_checkpoint<2>(dir / "v1.bin");
+  require_identical(c, old);
+  CHECK(std::all_of(old.particles.h.begin(), old.particles.h.end(), [](double h) { return h == 0.0; }));
+  CHECK(std::all_of(c.particles.h.begin(), c.particles.h.end(), [](double h) { return h > 0.0; }));
+  write(dir / "v3.bin", with_version(bytes.substr(0, bytes.size() - 8), 3));
+  CHECK_THROWS_WITH(read_checkpoint<2>(dir / "v3.bin"), Catch::Contains("unsupported version 3"));
+  fs::remove_all(dir);
 }
 
 TEST_CASE("two runs with the same thread count are bit-identical", "[checkpoint][threads]") {

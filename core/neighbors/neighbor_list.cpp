@@ -34,9 +34,13 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
   ++builds_;
   x_build_ = x;
   h_build_ = h;
-  double h_max = 0.0;
-  for (double hv : h) h_max = std::max(h_max, hv);
-  const double cell = std::max(h0, c * h_max) + skin;
+  // The grid's cells are sized for every particle but the few with the largest h: sized for the
+  // largest, as they once were, the stray evaporated particles of a 3-D drop (h ~ 10 against
+  // the bulk's 2.3) made each cell hold the whole drop, and a rebuild compared all N^2/2
+  // pairs. Those few "wide" particles search as many cells as their own reach needs instead,
+  // and every pair of a wide particle is listed from a wide particle's search alone.
+  const double h_cut = wide_threshold(h);
+  const double cell = std::max(h0, c * h_cut) + skin;
   const double inv_cell = 1.0 / cell;
 
   std::uint32_t table = 16;
@@ -57,6 +61,10 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
     fill.assign(bucket_start_.begin(), bucket_start_.end() - 1);
     for (std::size_t a = 0; a < n; ++a) sorted_[fill[bucket_of_[a]]++] = static_cast<std::uint32_t>(a);
   }
+  wide_.assign(n, 0);
+  bool any_wide = false;
+  for (std::size_t a = 0; a < n; ++a) any_wide |= (wide_[a] = h[a] > h_cut);
+  list_wide_pairs(x, h, h0, c, skin, inv_cell, mask);
 
   const int max_threads = omp_get_max_threads();
   thread_indices_.resize(max_threads);
@@ -95,17 +103,26 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
       for (int k = 0; k < nb; ++k)
         for (std::uint32_t i = bucket_start_[buckets[k]]; i < bucket_start_[buckets[k] + 1]; ++i) {
           const std::uint32_t b = sorted_[i];
-          if (b <= a) continue;  // half list: each pair once, at its lower index
+          // half list: each pair once, at its lower index; a wide particle's pairs come from
+          // the wide particles' searches
+          if (b <= a || (any_wide && wide_[b])) continue;
           const double reach = pair_reach(h[a], h[b], h0, c) + skin;
           if ((x[a] - x[b]).squaredNorm() < reach * reach) take(b);
         }
+    };
+    // a's listed pairs: those of its own search (unless it is wide), then those found by wide
+    // particles' searches (wide_pairs_, grouped by their lower index a)
+    auto for_pairs = [&](std::size_t a, auto&& take) {
+      if (!any_wide) return for_candidates(a, take);
+      if (!wide_[a]) for_candidates(a, take);
+      for (std::uint32_t k = wide_start_[a]; k < wide_start_[a + 1]; ++k) take(wide_pairs_[k]);
     };
     // two passes (count, then fill) so that the buffer is sized exactly: no growth by
     // doubling, no transient copies
     std::size_t total = 0;
     for (std::size_t a = lo; a < hi; ++a) {
       std::uint32_t count = 0;
-      for_candidates(a, [&](std::uint32_t) { ++count; });
+      for_pairs(a, [&](std::uint32_t) { ++count; });
       count_[a] = count;
       total += count;
     }
@@ -122,7 +139,7 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
     std::size_t near_total = 0;
     for (std::size_t a = lo; a < hi; ++a) {
       begin_[a] = next;
-      for_candidates(a, [&](std::uint32_t b) { *next++ = b; });
+      for_pairs(a, [&](std::uint32_t b) { *next++ = b; });
       std::sort(next - count_[a], next);
       near_count_[a] = static_cast<std::uint32_t>(
           std::count_if(next - count_[a], next, [&](std::uint32_t b) { return is_near(a, b); }));
@@ -142,6 +159,72 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
   cumulative_.resize(n + 1);
   cumulative_[0] = 0;
   for (std::size_t a = 0; a < n; ++a) cumulative_[a + 1] = cumulative_[a] + count_[a];
+}
+
+template <int D>
+double NeighborList<D>::wide_threshold(const std::vector<double>& h) {
+  const std::size_t n = h.size();
+  const std::size_t wide = std::min<std::size_t>(n > 0 ? n - 1 : 0, std::max<std::size_t>(8, n / 1000));
+  if (n == 0) return 0.0;
+  h_scratch_.assign(h.begin(), h.end());
+  // the (wide + 1)-th largest h: at most `wide` particles lie above it
+  auto kth = h_scratch_.begin() + static_cast<std::ptrdiff_t>(n - 1 - wide);
+  std::nth_element(h_scratch_.begin(), kth, h_scratch_.end());
+  const double h_max = *std::max_element(kth, h_scratch_.end());
+  // no wide particles unless they would make the cells much larger (a surface layer's spread
+  // of h is better served by one grid: its wide searches cost more than they save)
+  return h_max > 1.5 * *kth ? *kth : h_max;
+}
+
+template <int D>
+void NeighborList<D>::list_wide_pairs(const std::vector<Vec>& x, const std::vector<double>& h,
+                                      double h0, double c, double skin, double inv_cell,
+                                      std::uint32_t mask) {
+  const std::size_t n = x.size();
+  // (lower index, higher index) of every pair in reach that a wide particle's search finds:
+  // wide B takes every non-wide b, and the wide b with a smaller h (equal h: a higher index),
+  // whose pair reach max(h0, c (h_B + h_b)/2) + skin is then within its own max(h0, c h_B) + skin
+  auto& found = wide_found_;
+  auto& buckets = wide_buckets_;
+  found.clear();
+  for (std::size_t B = 0; B < n; ++B) {
+    if (!wide_[B]) continue;
+    const double own_reach = std::max(h0, c * h[B]) + skin;
+    const long long layers = static_cast<long long>(std::ceil(own_reach * inv_cell));
+    long long base[D];
+    for (int d = 0; d < D; ++d) base[d] = static_cast<long long>(std::floor(x[B][d] * inv_cell));
+    buckets.clear();
+    const long long side = 2 * layers + 1;
+    long long cells = 1;
+    for (int d = 0; d < D; ++d) cells *= side;
+    for (long long s = 0; s < cells; ++s) {
+      long long cc[D];
+      long long rem = s;
+      for (int d = 0; d < D; ++d) {
+        cc[d] = base[d] + (rem % side) - layers;
+        rem /= side;
+      }
+      buckets.push_back(bucket_hash(cc, D, mask));
+    }
+    std::sort(buckets.begin(), buckets.end());
+    buckets.erase(std::unique(buckets.begin(), buckets.end()), buckets.end());
+    for (std::uint32_t bk : buckets)
+      for (std::uint32_t i = bucket_start_[bk]; i < bucket_start_[bk + 1]; ++i) {
+        const std::uint32_t b = sorted_[i];
+        if (b == B) continue;
+        if (wide_[b] && !(h[b] < h[B] || (h[b] == h[B] && b > B))) continue;
+        const double reach = pair_reach(h[B], h[b], h0, c) + skin;
+        if ((x[B] - x[b]).squaredNorm() < reach * reach)
+          found.emplace_back(std::min<std::uint32_t>(B, b), std::max<std::uint32_t>(B, b));
+      }
+  }
+  // grouped by the lower index (counting sort)
+  wide_start_.assign(n + 1, 0);
+  for (const auto& pr : found) ++wide_start_[pr.first + 1];
+  for (std::size_t a = 0; a < n; ++a) wide_start_[a + 1] += wide_start_[a];
+  wide_pairs_.resize(found.size());
+  counts_.assign(wide_start_.begin(), wide_start_.end() - 1);
+  for (const auto& pr : found) wide_pairs_[counts_[pr.first]++] = pr.second;
 }
 
 template <int D>

@@ -13,6 +13,11 @@
 // resumed from that checkpoint does when it starts (Simulation::rebuild_neighbor_list), and
 // checkpoint/resume is bit-identical on any thread count.
 //
+// The hashed grid's cells are sized for the reach of all but a few "wide" particles, those whose
+// h exceeds the rest by half or more (evaporated particles: h ~ 10 against a bulk's 2.3): each
+// wide particle searches the cells its own reach covers, and every pair with a wide particle is
+// taken from a wide particle's search. The list is the same set of pairs either way.
+//
 // Beside it the list keeps a near sub-list: the listed b with r_ab < near + skin at build time
 // (near: the pilot kernel's h0), in the same order. It stays complete for the pairs within
 // `near` while the displacement part of the condition above holds, and lets the pilot pass
@@ -24,6 +29,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace sphdrop {
@@ -70,9 +76,21 @@ class NeighborList {
   std::vector<double> h_build_;
   double c_ = 2.0, skin_ = 0.0, near_ = 0.0;
   long builds_ = 0;
+  /// The h above which a particle is wide (see build): the largest h but for the
+  /// max(8, N/1000) largest, if those exceed it by half or more; else the largest h (none wide).
+  double wide_threshold(const std::vector<double>& h);
+  /// Fills wide_pairs_/wide_start_ from the wide particles' searches.
+  void list_wide_pairs(const std::vector<Vec>& x, const std::vector<double>& h, double h0,
+                       double c, double skin, double inv_cell, std::uint32_t mask);
+
   // scratch for the hashed grid (kept to avoid reallocation)
   std::vector<std::uint32_t> bucket_of_, bucket_start_, sorted_;
   std::vector<std::uint32_t> counts_;
+  std::vector<double> h_scratch_;
+  std::vector<unsigned char> wide_;
+  std::vector<std::uint32_t> wide_start_, wide_pairs_;  // pairs found by wide searches, by lower index
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> wide_found_;
+  std::vector<std::uint32_t> wide_buckets_;
 };
 
 /// The O(N^2) reference: every b > a with r_ab < max(h0, c (h_a + h_b)/2) + skin, sorted.

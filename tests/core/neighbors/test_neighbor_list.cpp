@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <iterator>
 #include <random>
 #include <set>
 
@@ -46,6 +47,32 @@ TEMPLATE_TEST_CASE_SIG("cell list equals brute force on random clouds", "[neighb
     list.build(c.x, c.h, 1.5, 2.0, 0.3);
     const auto brute = brute_force_neighbors<D>(c.x, c.h, 1.5, 2.0, 0.3);
     CHECK(as_lists(list, c.x.size()) == brute);
+  }
+}
+
+TEMPLATE_TEST_CASE_SIG("cell list equals brute force with a few particles of very large h",
+                       "[neighbors]", ((int D), D), 2, 3) {
+  // like the evaporated particles of a 3-D drop (h ~ 10 against ~2.3): the grid is sized for
+  // the others and these search wider; ties among them (equal h) must list each pair once
+  for (unsigned seed : {4u, 5u}) {
+    auto c = random_cloud<D>(D == 2 ? 900 : 1200, D == 2 ? 14.0 : 7.0, seed);
+    const std::size_t n = c.x.size();
+    const double wide_h[] = {10.0, 10.0, 10.0, 6.5, 6.5, 3.1, 25.0};
+    for (std::size_t k = 0; k < std::size(wide_h); ++k) c.h[(k * 131 + seed) % n] = wide_h[k];
+    c.x[(6 * 131 + seed) % n] *= 3.0;  // the h = 25 one outside the cloud
+    NeighborList<D> list;
+    list.build(c.x, c.h, 1.5, 2.0, 0.3, 1.5);
+    const auto brute = brute_force_neighbors<D>(c.x, c.h, 1.5, 2.0, 0.3);
+    CHECK(as_lists(list, n) == brute);
+    // and the near sub-list is the listed pairs within near + skin
+    std::size_t wrong = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+      std::vector<std::uint32_t> near;
+      for (std::uint32_t b : brute[a])
+        if ((c.x[a] - c.x[b]).norm() < 1.5 + 0.3) near.push_back(b);
+      wrong += near != std::vector<std::uint32_t>(list.near_begin(a), list.near_end(a));
+    }
+    CHECK(wrong == 0);
   }
 }
 

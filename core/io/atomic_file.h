@@ -3,6 +3,8 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
+#include <ostream>
 #include <string_view>
 
 namespace sphdrop::io {
@@ -11,5 +13,10 @@ namespace sphdrop::io {
 /// missing directory, no permission); the temporary is removed then.
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes,
                            bool sync = false);
+
+/// The same for a file written piece by piece: `write` streams into PATH.tmp through stdio's
+/// buffer, so that a large text file (a snapshot) is never held in memory whole.
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(std::ostream&)>& write, bool sync = false);
 
 }  // namespace sphdrop::io

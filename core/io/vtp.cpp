@@ -36,8 +36,11 @@ std::string attribute(const std::string& tag, const std::string& name) {
 }  // namespace
 
 void write_vtp(const std::filesystem::path& path, const Snapshot& s) {
+  write_file_atomically(path, [&](std::ostream& os) { write_vtp_text(os, s); });
+}
+
+void write_vtp_text(std::ostream& os, const Snapshot& s) {
   const size_t n = s.points.size() / 3;
-  std::ostringstream os;
   os << "<?xml version=\"1.0\"?>\n"
      << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
         "header_type=\"UInt64\">\n<PolyData>\n<FieldData>\n"
@@ -65,7 +68,6 @@ void write_vtp(const std::filesystem::path& path, const Snapshot& s) {
   os << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
   for (size_t i = 0; i < n; ++i) os << i + 1 << ((i + 1) % 12 == 0 ? '\n' : ' ');
   os << "\n</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-  write_file_atomically(path, os.str());
 }
 
 Snapshot read_vtp(const std::filesystem::path& path) {

@@ -5,6 +5,7 @@
 #include "core/run/frame_data.h"
 
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,8 @@ struct Snapshot {
 
 /// Writes atomically (temporary file, then rename).
 void write_vtp(const std::filesystem::path& path, const Snapshot& snapshot);
+/// The VTP text of a snapshot, streamed (write_vtp writes it atomically to a file).
+void write_vtp_text(std::ostream& os, const Snapshot& snapshot);
 
 /// Reads a file written by write_vtp. Throws std::runtime_error naming the file on bad input.
 Snapshot read_vtp(const std::filesystem::path& path);

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Compares the particle state of two sphdrop checkpoints (checkpoint.bin), ignoring the
-configuration text stored in them: step, time, E0 and every array (x, v, U, m, id, acc, dU/dt).
+configuration text stored in them: step, time, E0 and every array (x, v, U, m, id, acc, dU/dt,
+and h in version 2 files).
 
   compare_states.py A/checkpoint.bin B/checkpoint.bin   -> prints 'identical' or the largest
                                                           relative difference per array
@@ -22,9 +23,11 @@ def read(path):
     (length,) = struct.unpack_from("<Q", data, off)
     off += 8 + length
     arrays = {}
-    for name, count, dtype in (("x", n * dim, "<f8"), ("v", n * dim, "<f8"), ("U", n, "<f8"),
-                               ("m", n, "<f8"), ("id", n, "<i8"), ("acc", n * dim, "<f8"),
-                               ("dUdt", n, "<f8")):
+    layout = [("x", n * dim, "<f8"), ("v", n * dim, "<f8"), ("U", n, "<f8"), ("m", n, "<f8"),
+              ("id", n, "<i8"), ("acc", n * dim, "<f8"), ("dUdt", n, "<f8")]
+    if version >= 2:
+        layout.append(("h", n, "<f8"))
+    for name, count, dtype in layout:
         values = array.array("q" if dtype == "<i8" else "d")
         values.frombytes(data[off:off + 8 * count])
         arrays[name] = values
@@ -39,7 +42,7 @@ def main():
     a, b = read(sys.argv[1]), read(sys.argv[2])
     same = True
     report = []
-    for key in a:
+    for key in [k for k in a if k in b]:  # h only when both files hold it
         x, y = a[key], b[key]
         if len(x) != len(y):
             report.append(f"{key}: lengths differ")

@@ -89,7 +89,7 @@ echo "| 2-D, particles | steps | particle-steps/s, 1 thread | particle-steps/s, 
 echo "|---|---|---|---|"
 for side in 32 100 316 1000; do
   n=$((side * side))
-  steps=$((3000000 / n)); [ "$steps" -lt 3 ] && steps=3
+  steps=$((3000000 / n)); [ "$steps" -lt 10 ] && steps=10  # the 10^6 rate from 10 extra steps, not 3
   [ "$quick" = 1 ] && steps=$(( steps / 20 > 2 ? steps / 20 : 2 ))
   [ "$quick" = 1 ] && [ "$side" = 1000 ] && continue
   echo "| $n | $steps | $(rate $n $steps 1 --set "initial.lattice=[$side,$side]") | $(rate $n $steps 2 --set "initial.lattice=[$side,$side]") |"

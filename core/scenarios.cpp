@@ -7,15 +7,16 @@ namespace sphdrop {
 
 namespace {
 
-/// The first-axis indices [lo, hi) kept in the row at the other indices `rest` (rest[d - 1] is
-/// i_d), and the squared normalised offset of a site from the centre along one axis.
+/// The first-axis indices [lo, hi) kept in one row of the lattice.
 struct Row {
   long lo, hi;
 };
+/// u^2 with u = (2 i - (n - 1)) / n, the site's offset from the centre in half-sides.
 double offset2(long i, int side) {
   const double u = (2.0 * static_cast<double>(i) - (side - 1)) / side;
   return u * u;
 }
+/// The row at the other indices `rest` (rest[d - 1] is i_d) that the shape keeps.
 Row kept_row(const InitialOptions& in, const long* rest) {
   const int n0 = in.lattice[0];
   if (in.shape == LatticeShape::Square) return {0, n0};

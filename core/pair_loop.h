@@ -43,6 +43,10 @@ namespace sphdrop {
 /// The per-particle outputs of the terms of one pass, side by side.
 template <class... Outs>
 struct PassOutputs : Outs... {};
+/// The same, padded to a multiple of 4 doubles, so that in the pass's 64-byte aligned scratch no
+/// particle's sums straddle two cache lines (for outputs of 7 or 8 doubles).
+template <class... Outs>
+struct alignas(32) PaddedPassOutputs : Outs... {};
 
 /// Per-thread scratch of a neighbour pass: columns of per-pair reals (capacity() each), two
 /// flag and two index columns for the pairs of one first particle. Grows once, to the longest
@@ -76,12 +80,13 @@ class PairAccumulator {
   PairBlock& block(int t) { return blocks_[t].value; }
 
   /// In one parallel region: calls body(t, nt, out) on every thread, where out is that
-  /// thread's array of n zeroed Out (particle a's at out[a]); then, after a barrier,
+  /// thread's array of n zeroed Out (particle a's at out[a]; the array starts on a 64-byte
+  /// boundary); then, after a barrier,
   /// finish(a, sum) for every particle with its Out summed over threads in thread order.
   template <class Out, class Body, class Finish>
   void accumulate(std::size_t n, Body&& body, Finish&& finish) {
     static_assert(std::is_trivially_copyable_v<Out> && sizeof(Out) % sizeof(double) == 0 &&
-                      alignof(Out) == alignof(double),
+                      alignof(Out) % alignof(double) == 0,
                   "a pass output is a struct of doubles");
     constexpr std::size_t width = sizeof(Out) / sizeof(double);
     const int max_threads = omp_get_max_threads();
@@ -92,8 +97,8 @@ class PairAccumulator {
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
       std::vector<double>& mine = scratch_[t].value;
-      if (mine.size() < len) mine.resize(len);  // grows once, on the first evaluation
-      Out* out = ::new (static_cast<void*>(mine.data())) Out[n]();  // zeroed
+      if (mine.size() < len + 8) mine.resize(len + 8);  // grows once, on the first evaluation
+      Out* out = ::new (static_cast<void*>(aligned(mine))) Out[n]();  // zeroed
       body(t, nt, out);
 #pragma omp barrier
       const ThreadRange range(n, t, nt);
@@ -102,8 +107,8 @@ class PairAccumulator {
       for (std::size_t a = range.lo; a < range.hi; ++a) {
         const std::size_t at = a * width;
         for (std::size_t w = 0; w < width; ++w) {
-          double s = scratch_[0].value[at + w];
-          for (int k = 1; k < nt; ++k) s += scratch_[k].value[at + w];
+          double s = aligned(scratch_[0].value)[at + w];
+          for (int k = 1; k < nt; ++k) s += aligned(scratch_[k].value)[at + w];
           sums[w] = s;
         }
         finish(a, static_cast<const Out&>(sum));
@@ -112,6 +117,11 @@ class PairAccumulator {
   }
 
  private:
+  /// The first 64-byte boundary in a scratch buffer (8 doubles are kept spare for it).
+  static double* aligned(std::vector<double>& v) {
+    const auto p = reinterpret_cast<std::uintptr_t>(v.data());
+    return reinterpret_cast<double*>((p + 63) & ~static_cast<std::uintptr_t>(63));
+  }
   std::vector<PerThread<std::vector<double>>> scratch_;
   std::vector<PerThread<PairBlock>> blocks_;
 };

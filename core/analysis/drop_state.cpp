@@ -80,6 +80,14 @@ DropState measure_drop(const Simulation<D>& sim, double spacing, double bin) {
   s.pressure_eos = eos_p / n_core;
   s.sigma_virial = theory::surface_tension_from_pressure(D, s.pressure_virial, R);
   s.sigma_eos = theory::surface_tension_from_pressure(D, s.pressure_eos, R);
+  if constexpr (D == 3) {
+    // the extents of the x-y projection (the plane of the l = 2 release's stretch) of the
+    // liquid: a formed cube's stray corners are vapour (rho ~ 0.07 rho_core) far outside
+    std::vector<double> x, y;
+    for (std::size_t a = 0; a < n; ++a)
+      if (p.rho[a] >= 0.25 * s.rho_core) x.push_back(p.x[a][0]), y.push_back(p.x[a][1]);
+    s.extents = extent_shape(x, y);
+  }
   if constexpr (D == 2) {
     std::vector<double> x(n), y(n);
     for (std::size_t a = 0; a < n; ++a) x[a] = p.x[a][0], y[a] = p.x[a][1];

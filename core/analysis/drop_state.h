@@ -31,7 +31,7 @@ struct DropState {
   double sigma_virial = 0, sigma_eos = 0;        // R P / (d - 1)
   double aspect_inertia = 1;         // sqrt(lambda_max / lambda_min) of the inertia tensor
   double deformation = 0;            // (I_yy - I_xx) / (I_yy + I_xx)
-  ExtentShape extents;               // 2-D only
+  ExtentShape extents;               // 2-D; in 3-D of the liquid (rho >= rho_core/4) in x-y
   RingStructure rings;               // 2-D only
   SurfaceLayers layers;              // 2-D only
   double h_core = 0, h_outer = 0;    // mean smoothing length: core, and the outer spacing

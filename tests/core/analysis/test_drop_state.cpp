@@ -101,3 +101,32 @@ TEST_CASE("the snapshots of a run in a time window, and their averages", "[analy
   CHECK(avg.sigma_virial.mean == Approx(mean));
   CHECK(avg.radius.mean > 0);
 }
+
+TEST_CASE("3-D extents are those of the liquid in the x-y plane, without stray vapour",
+          "[analysis][drop_state]") {
+  // a round 12^3 lattice stretched by eq. 16 (x / s, y s): the extents' a/b is s^2 exactly;
+  // one particle far out on the x axis, alone (its density is its own, ~0), is left out
+  InitialOptions in = RunConfig::defaults().initial;
+  in.lattice = {12, 12, 12};
+  in.shape = LatticeShape::Round;
+  in.spacing = 0.85;
+  Particles<3> p = make_lattice<3>(in);
+  const double s = 1.1;
+  stretch(p, s);
+  const std::size_t n = p.size();
+  p.resize(n + 1);
+  p.x[n] = Particles<3>::Vec(40.0, 0.0, 0.0);
+  p.m[n] = in.mass;
+  p.id[n] = static_cast<std::int64_t>(n);
+  PhysicsParams params = RunConfig::defaults().physics;
+  params.dimension = 3;
+  params.h0 = 3 * 0.85;
+  params.neighbor_skin = 0.2;
+  Simulation<3> sim(params, std::move(p));
+  sim.set_uniform_temperature(0.2);
+  const auto state = analysis::measure_drop(sim, 0.85, 0.2);
+  const double half_x = 5.5 * 0.85 / s, half_y = 5.5 * 0.85 * s;  // the outermost sites
+  CHECK(state.extents.semi_major == Approx(half_y).epsilon(1e-12));
+  CHECK(state.extents.semi_minor == Approx(half_x).epsilon(1e-12));
+  CHECK(state.extents.aspect_ratio == Approx(s * s).epsilon(1e-12));
+}

@@ -92,23 +92,26 @@ class PairAccumulator {
     const int max_threads = omp_get_max_threads();
     if (static_cast<int>(scratch_.size()) < max_threads) scratch_.resize(max_threads);
     if (static_cast<int>(blocks_.size()) < max_threads) blocks_.resize(max_threads);
+    if (static_cast<int>(bases_.size()) < max_threads) bases_.resize(max_threads);
     const std::size_t len = n * width;
 #pragma omp parallel num_threads(max_threads)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
       std::vector<double>& mine = scratch_[t].value;
       if (mine.size() < len + 8) mine.resize(len + 8);  // grows once, on the first evaluation
-      Out* out = ::new (static_cast<void*>(aligned(mine))) Out[n]();  // zeroed
+      bases_[t] = aligned(mine);
+      Out* out = ::new (static_cast<void*>(bases_[t])) Out[n]();  // zeroed
       body(t, nt, out);
 #pragma omp barrier
       const ThreadRange range(n, t, nt);
+      const double* const* base = bases_.data();
       Out sum;
       double* sums = reinterpret_cast<double*>(&sum);
       for (std::size_t a = range.lo; a < range.hi; ++a) {
         const std::size_t at = a * width;
         for (std::size_t w = 0; w < width; ++w) {
-          double s = aligned(scratch_[0].value)[at + w];
-          for (int k = 1; k < nt; ++k) s += aligned(scratch_[k].value)[at + w];
+          double s = base[0][at + w];
+          for (int k = 1; k < nt; ++k) s += base[k][at + w];
           sums[w] = s;
         }
         finish(a, static_cast<const Out&>(sum));
@@ -123,6 +126,7 @@ class PairAccumulator {
     return reinterpret_cast<double*>((p + 63) & ~static_cast<std::uintptr_t>(63));
   }
   std::vector<PerThread<std::vector<double>>> scratch_;
+  std::vector<double*> bases_;  // each thread's aligned scratch of the current pass
   std::vector<PerThread<PairBlock>> blocks_;
 };
 

@@ -248,18 +248,26 @@ def study_capillary(spec, runs, out, res, plt):
         a = res.get(name)
         if a is None:
             continue
+        # theory from the drop the release started from, where the spec names it
+        own = res.get(spec.get("from", {}).get(name) or "")
+        if own is not None and "window" in own:
+            T_th_r, T_th_err_r = theory_period(dim, own)
+            rho_r, R_r = avg(own, "rho_core")[0], avg(own, "radius")[0]
+        else:
+            T_th_r, T_th_err_r, rho_r, R_r = T_th, T_th_err, rho, R
         ex, li = fit(a, "exponential"), fit(a, "linear")
         ext = a["history"]["deformation"]["extrema"]
         eta = a["config"]["fluid"]["shear_viscosity"]
         D0 = float(energy(runs, name).deformation[0])
-        ratio = T_th / ex["period"]
+        ratio = T_th_r / ex["period"]
         r = {"aspect_ratio_start": a["config"]["initial"]["aspect_ratio"],
              "period": ex["period"], "period_error": ex["period_error"],
              "gamma": ex["damping"], "gamma_error": ex["damping_error"], "fit_ok": ex["ok"],
-             "gamma_viscous_theory": viscous_gamma(dim, eta / rho, R),
+             "gamma_viscous_theory": viscous_gamma(dim, eta / rho_r, R_r),
+             "period_theory": [T_th_r, T_th_err_r],
              "omega_over_theory": ratio,
-             "omega_over_theory_error": ratio * math.hypot(ex["period_error"] / ex["period"], T_th_err / T_th),
-             "sigma_from_frequency": ex["omega"] ** 2 * rho * R ** 3 / (6 if dim == 2 else 8),
+             "omega_over_theory_error": ratio * math.hypot(ex["period_error"] / ex["period"], T_th_err_r / T_th_r),
+             "sigma_from_frequency": ex["omega"] ** 2 * rho_r * R_r ** 3 / (6 if dim == 2 else 8),
              "rms_exponential": ex["rms_residual"], "rms_linear": li["rms_residual"],
              "first_extremum": ext[0] if ext else None,
              "first_half_period_amplitude_ratio": abs(ext[0]["deformation"] / D0) if ext else None,
@@ -312,6 +320,8 @@ def study_capillary(spec, runs, out, res, plt):
            ", ".join(f"{viscous_gamma(dim, eta / rho, R):.1e} at η = {eta:g}" for eta in sorted(
                {res[n]["config"]["fluid"]["shear_viscosity"] for n in names if n in res})) +
            f" ({'4ν/R²' if dim == 2 else '5ν/R²'}).\n")
+    if spec.get("from"):
+        md += "Each release's ω/ω_theory is against the drop it started from.\n"
     if "ensemble" in summary:
         e = summary["ensemble"]
         md += (f"\nEnsemble of {e['runs']} releases from a/b = 1.2 at different microstates: period "
@@ -592,7 +602,8 @@ def study_drop3d(spec, runs, out, res, plt):
     """3-D: Laplace 2 sigma / R over sizes, and the n = 2 frequency against Rayleigh."""
     lap, md = study_laplace({"drops": spec["drops"]}, runs, out, res, plt)
     os.replace(os.path.join(out, "figure.png"), os.path.join(out, "figure-laplace.png"))
-    cap, md2 = study_capillary({"drop": spec["drop"], "oscillations": spec["oscillations"]},
+    cap, md2 = study_capillary({"drop": spec["drop"], "oscillations": spec["oscillations"],
+                                "from": {n: spec["runs"][n].get("from") for n in spec["oscillations"]}},
                                runs, out, res, plt)
     return {"laplace": lap, "capillary": cap}, md + "\n" + md2
 

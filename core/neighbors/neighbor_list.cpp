@@ -195,8 +195,13 @@ void NeighborList<D>::list_wide_pairs(const std::vector<Vec>& x, const std::vect
     for (int d = 0; d < D; ++d) base[d] = static_cast<long long>(std::floor(x[B][d] * inv_cell));
     buckets.clear();
     const long long side = 2 * layers + 1;
-    long long cells = 1;
-    for (int d = 0; d < D; ++d) cells *= side;
+    double cells_wanted = 1.0;
+    for (int d = 0; d < D; ++d) cells_wanted *= static_cast<double>(side);
+    // a reach wider than the grid has buckets: visit every bucket once instead of hashing
+    // (2 layers + 1)^D cells (an h 10^3 times the rest would ask for 10^10 of them in 3-D)
+    const long long cells = cells_wanted > static_cast<double>(mask) ? 0 : static_cast<long long>(cells_wanted);
+    if (cells == 0)
+      for (std::uint32_t bk = 0; bk <= mask; ++bk) buckets.push_back(bk);
     for (long long s = 0; s < cells; ++s) {
       long long cc[D];
       long long rem = s;

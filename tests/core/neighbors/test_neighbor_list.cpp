@@ -57,7 +57,8 @@ TEMPLATE_TEST_CASE_SIG("cell list equals brute force with a few particles of ver
   for (unsigned seed : {4u, 5u}) {
     auto c = random_cloud<D>(D == 2 ? 900 : 1200, D == 2 ? 14.0 : 7.0, seed);
     const std::size_t n = c.x.size();
-    const double wide_h[] = {10.0, 10.0, 10.0, 6.5, 6.5, 3.1, 25.0};
+    // (the h = 400 one reaches further than the grid has buckets)
+    const double wide_h[] = {10.0, 10.0, 10.0, 6.5, 6.5, 3.1, 25.0, 400.0};
     for (std::size_t k = 0; k < std::size(wide_h); ++k) c.h[(k * 131 + seed) % n] = wide_h[k];
     c.x[(6 * 131 + seed) % n] *= 3.0;  // the h = 25 one outside the cloud
     NeighborList<D> list;

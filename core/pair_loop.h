@@ -22,6 +22,7 @@
 // a's own sums in registers.
 #pragma once
 
+#include "core/kernels/scaling.h"
 #include "core/neighbors/neighbor_list.h"
 #include "core/parallel.h"
 #include "core/physics_params.h"
@@ -329,7 +330,8 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 const auto kv = Kernel::value_and_factor_inv(r, inv_h0);  // used within h0
                 ws[k] = kv.value;
                 if constexpr (gradient) Fs[k] = kv.factor;
-                if constexpr (h_derivative || rec) dWs[k] = Kernel::h_derivative_inside_inv(r, inv_h0);
+                if constexpr (h_derivative || rec)
+                  dWs[k] = h_derivative_from_scaling<D>(kv.value, kv.factor, r2, inv_h0);
               }
               std::uint32_t* __restrict ks = block.indices(0);
               std::size_t n_in = 0;
@@ -419,14 +421,16 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   const auto kH = Kernel::value_and_factor_inv(r, inv_H);
                   wH[k] = kH.value;
                   FH[k] = kH.factor;
-                  if constexpr (cohesive_dWdh) dWH[k] = Kernel::h_derivative_inside_inv(r, inv_H);
+                  if constexpr (cohesive_dWdh)
+                    dWH[k] = h_derivative_from_scaling<D>(kH.value, kH.factor, r2, inv_H);
                 }
                 within_h[k] = in_outer & (!(cohesive || fixed) | (r < hab));
                 const double inv_h = fixed ? 1.0 / hab : c * inv_H;  // 1/h_ab = c/H_ab
                 const auto kh = Kernel::value_and_factor_inv(r, inv_h);
                 wh[k] = kh.value;
                 Fh[k] = kh.factor;
-                if constexpr (smoothing_dWdh) dWh[k] = Kernel::h_derivative_inside_inv(r, inv_h);
+                if constexpr (smoothing_dWdh)
+                  dWh[k] = h_derivative_from_scaling<D>(kh.value, kh.factor, r2, inv_h);
               }
               mine += in;
               // the pairs within each range, in list order (no branch)

@@ -2,6 +2,7 @@
 // and dW/dh against finite differences, compact support, positivity; then each kernel's
 // published central value.
 #include "core/kernels/kernels.h"
+#include "core/kernels/scaling.h"
 
 #include <catch2/catch.hpp>
 
@@ -57,6 +58,9 @@ TEMPLATE_LIST_TEST_CASE("kernel derivatives equal finite differences", "[kernel]
     CHECK(both.factor == Approx(TestType::gradient_factor(r, h)).epsilon(1e-14));
     // the pair loops' form without the range test is the same number inside the support
     CHECK(TestType::h_derivative_inside_inv(r, 1.0 / h) == TestType::h_derivative(r, h));
+    // the pair loops take dW/dh from W and F by the kernel family's scaling (scaling.h)
+    CHECK(h_derivative_from_scaling<D>(both.value, both.factor, r * r, 1.0 / h) ==
+          Approx(TestType::h_derivative(r, h)).epsilon(1e-12).margin(1e-15));
   }
   // F(0) is finite and equals the limit of dW/dr / r; dW/dh(0) = -d W(0)/h
   const double f0 = TestType::gradient_factor(0.0, h);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <ostream>
 #include <stdexcept>
 #include <vector>
 
@@ -18,26 +19,50 @@ constexpr char kMagic[12] = {'S', 'P', 'H', 'D', 'R', 'O', 'P', 'C', 'K', 'P', '
 constexpr std::uint32_t kVersion = 2;
 constexpr std::uint32_t kOldestVersion = 1;
 
-std::uint64_t fnv1a(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-class Writer {
+/// FNV-1a, 64 bit, fed piece by piece.
+class Fnv1a {
  public:
-  template <class T>
-  void put(const T& v) {
-    buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  void add(const void* data, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) {
+      h_ ^= c[i];
+      h_ *= 1099511628211ull;
+    }
   }
-  void put_bytes(const void* data, std::size_t n) { buf_.append(static_cast<const char*>(data), n); }
-  std::string& bytes() { return buf_; }
+  std::uint64_t value() const { return h_; }
 
  private:
-  std::string buf_;
+  std::uint64_t h_ = 1469598103934665603ull;
+};
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  Fnv1a h;
+  h.add(bytes.data(), bytes.size());
+  return h.value();
+}
+
+/// Streams the checkpoint's bytes into the file and hashes them on the way, so that neither a
+/// copy of the state nor the file's bytes are held in memory.
+class Writer {
+ public:
+  explicit Writer(std::ostream& out) : out_(out) {}
+  template <class T>
+  void put(const T& v) {
+    put_bytes(&v, sizeof(T));
+  }
+  void put_bytes(const void* data, std::size_t n) {
+    hash_.add(data, n);
+    out_.write(static_cast<const char*>(data), static_cast<std::streamsize>(n));
+  }
+  /// The checksum of everything put so far, appended (not itself hashed).
+  void put_checksum() {
+    const std::uint64_t h = hash_.value();
+    out_.write(reinterpret_cast<const char*>(&h), sizeof h);
+  }
+
+ private:
+  std::ostream& out_;
+  Fnv1a hash_;
 };
 
 class Reader {
@@ -89,37 +114,43 @@ Reader open_checked(const std::filesystem::path& path, std::uint32_t* version = 
 }  // namespace
 
 template <int D>
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint<D>& c) {
+void write_checkpoint(const std::filesystem::path& path, const CheckpointView<D>& c) {
   const auto& p = c.particles;
   const std::uint64_t n = p.size();
-  Writer w;
-  w.put_bytes(kMagic, sizeof(kMagic));
-  w.put(kVersion);
-  w.put(static_cast<std::int32_t>(D));
-  w.put(n);
-  w.put(static_cast<std::int64_t>(c.step));
-  w.put(c.time);
-  w.put(c.initial_energy);
-  w.put(static_cast<std::uint64_t>(c.config_json.size()));
-  w.put_bytes(c.config_json.data(), c.config_json.size());
-  auto put_vecs = [&](const auto& vs) {
-    for (const auto& v : vs) w.put_bytes(v.data(), sizeof(double) * D);
+  auto write = [&](std::ostream& out) {
+    Writer w(out);
+    w.put_bytes(kMagic, sizeof(kMagic));
+    w.put(kVersion);
+    w.put(static_cast<std::int32_t>(D));
+    w.put(n);
+    w.put(static_cast<std::int64_t>(c.step));
+    w.put(c.time);
+    w.put(c.initial_energy);
+    w.put(static_cast<std::uint64_t>(c.config_json.size()));
+    w.put_bytes(c.config_json.data(), c.config_json.size());
+    static_assert(sizeof(typename Particles<D>::Vec) == sizeof(double) * D,
+                  "vectors are D contiguous doubles");
+    w.put_bytes(p.x.data(), sizeof(double) * D * n);
+    w.put_bytes(p.v.data(), sizeof(double) * D * n);
+    w.put_bytes(p.U.data(), sizeof(double) * n);
+    w.put_bytes(p.m.data(), sizeof(double) * n);
+    w.put_bytes(p.id.data(), sizeof(std::int64_t) * n);
+    w.put_bytes(p.acc.data(), sizeof(double) * D * n);
+    w.put_bytes(p.dUdt.data(), sizeof(double) * n);
+    w.put_bytes(p.h.data(), sizeof(double) * n);
+    w.put_checksum();
   };
-  put_vecs(p.x);
-  put_vecs(p.v);
-  w.put_bytes(p.U.data(), sizeof(double) * n);
-  w.put_bytes(p.m.data(), sizeof(double) * n);
-  w.put_bytes(p.id.data(), sizeof(std::int64_t) * n);
-  put_vecs(p.acc);
-  w.put_bytes(p.dUdt.data(), sizeof(double) * n);
-  w.put_bytes(p.h.data(), sizeof(double) * n);
-  w.put(fnv1a(w.bytes()));
-
   try {
-    io::write_file_atomically(path, w.bytes(), /*sync=*/true);
+    io::write_file_atomically(path, write, /*sync=*/true);
   } catch (const std::runtime_error&) {
     throw std::runtime_error(path.string() + ": writing the checkpoint failed (disk full?)");
   }
+}
+
+template <int D>
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint<D>& c) {
+  write_checkpoint(path, CheckpointView<D>{c.particles, c.step, c.time, c.initial_energy,
+                                           c.config_json});
 }
 
 template <int D>
@@ -163,6 +194,8 @@ int checkpoint_dimension(const std::filesystem::path& path) {
 
 template void write_checkpoint<2>(const std::filesystem::path&, const Checkpoint<2>&);
 template void write_checkpoint<3>(const std::filesystem::path&, const Checkpoint<3>&);
+template void write_checkpoint<2>(const std::filesystem::path&, const CheckpointView<2>&);
+template void write_checkpoint<3>(const std::filesystem::path&, const CheckpointView<3>&);
 template Checkpoint<2> read_checkpoint<2>(const std::filesystem::path&);
 template Checkpoint<3> read_checkpoint<3>(const std::filesystem::path&);
 

@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 namespace sphdrop {
 
@@ -25,7 +26,21 @@ struct Checkpoint {
   std::string config_json;
 };
 
+/// A checkpoint's contents where they already are (a running Simulation's state), for writing
+/// without a copy.
+template <int D>
+struct CheckpointView {
+  const Particles<D>& particles;
+  long step = 0;
+  double time = 0.0;
+  double initial_energy = 0.0;
+  std::string_view config_json;
+};
+
 /// Writes atomically (temporary file, fsync, rename): a crash never leaves a torn checkpoint.
+/// The bytes stream into the temporary file; nothing of the size of the state is allocated.
+template <int D>
+void write_checkpoint(const std::filesystem::path& path, const CheckpointView<D>& c);
 template <int D>
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint<D>& c);
 

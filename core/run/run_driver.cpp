@@ -423,12 +423,8 @@ class Runner {
   }
 
   void write_checkpoint_now() {
-    Checkpoint<D> c;
-    c.particles = sim_->particles();
-    c.step = sim_->step_count();
-    c.time = sim_->time();
-    c.initial_energy = e0_;
-    c.config_json = cfg_.normalised.dump();
+    const std::string config_json = cfg_.normalised.dump();
+    const CheckpointView<D> c{sim_->particles(), sim_->step_count(), sim_->time(), e0_, config_json};
     writing("checkpoint.bin", [&] { write_checkpoint(out_ / "checkpoint.bin", c); });
     record("checkpoint.bin");
     sim_->rebuild_neighbor_list();  // the list a run resumed from this checkpoint starts with

@@ -70,6 +70,30 @@ TEST_CASE("checkpoint round trip is exact and corruption is detected", "[checkpo
   CHECK_THROWS_WITH(read_checkpoint<2>(dir / "copy.bin"), Catch::Contains("checksum"));
 }
 
+TEST_CASE("a checkpoint streamed from the state in place is the run's file byte for byte",
+          "[checkpoint]") {
+  const fs::path dir = fs::temp_directory_path() / "sphdrop-test-ckpt-view";
+  fs::remove_all(dir);
+  const auto c = run_to_end(config_with(20, 0, "kdk"), dir, 0, false);
+  // the run driver writes through a CheckpointView of its Simulation; the copy written from
+  // the Checkpoint it was read back into must be the same bytes
+  write_checkpoint(dir / "copy.bin", c);
+  auto bytes = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  CHECK(bytes(dir / "copy.bin") == bytes(dir / "checkpoint.bin"));
+  const CheckpointView<2> view{c.particles, c.step + 1, c.time, c.initial_energy, c.config_json};
+  write_checkpoint(dir / "view.bin", view);
+  const auto back = read_checkpoint<2>(dir / "view.bin");
+  CHECK(back.step == c.step + 1);
+  require_identical(Checkpoint<2>{c.particles, c.step + 1, c.time, c.initial_energy, ""}, back);
+  CHECK(back.config_json == c.config_json);
+  // a directory that cannot take the file: the error names it, and no temporary is left
+  CHECK_THROWS_WITH(write_checkpoint(dir / "missing" / "c.bin", view), Catch::Contains("checkpoint"));
+  CHECK_FALSE(fs::exists(dir / "missing"));
+}
+
 TEST_CASE("a resumed run is bit-identical to the uninterrupted one", "[checkpoint]") {
   for (const std::string integrator : {"kdk", "midpoint"}) {
     CAPTURE(integrator);

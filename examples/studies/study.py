@@ -437,11 +437,12 @@ def study_laplace(spec, runs, out, res, plt):
         R, Re = avg(a, "radius")
         s, se = avg(a, "sigma_virial")
         Rs.append(R), Ps.append(P), Pe.append(Perr), Rerr.append(Re)
+        T_core = pm(*avg(a, "T_core"), digits=2) if "T_core" in a["window"] else "-"
         rows.append([name, a["final_state"]["particles"] if "final_state" in a else "-",
-                     f"{R:.3f}", pm(P, Perr), pm(s / (1 if dim == 2 else 1), se),
+                     f"{R:.3f}", T_core, pm(P, Perr), pm(s / (1 if dim == 2 else 1), se),
                      pm(*avg(a, "sigma_eos")), f"{a['wall_seconds']:.0f}"])
     if len(Rs) < 2:
-        md = table(["run", "N", "R", "P_core", "σ = P R/(d−1) (virial)", "σ (EOS)", "run s"], rows)
+        md = table(["run", "N", "R", "T_core", "P_core", "σ = P R/(d−1) (virial)", "σ (EOS)", "run s"], rows)
         return {"radius": Rs, "pressure": Ps, "failed": failed}, md + "".join(
             f"\nFailed: {f}.\n" for f in failed)
     c0, c1, e0, e1, chi2 = weighted_line([1 / R for R in Rs], Ps, Pe)
@@ -461,7 +462,7 @@ def study_laplace(spec, runs, out, res, plt):
     fig.suptitle(f"Laplace law ({dim}-D)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "figure.png"), dpi=90)
-    md = table(["run", "N", "R", "P_core", "σ = P R/(d−1) (virial)", "σ (EOS)", "run s"], rows)
+    md = table(["run", "N", "R", "T_core", "P_core", "σ = P R/(d−1) (virial)", "σ (EOS)", "run s"], rows)
     md += (f"\nLinear fit P = P₀ + (d−1)σ∞/R: P₀ = {pm(c0, e0)}, σ∞ = {pm(sigma_inf, e1 / (dim - 1))}, "
            f"χ²/dof = {chi2:.1f}.\n") + "".join(f"\nFailed: {f}.\n" for f in failed)
     return {"radius": Rs, "pressure": Ps, "pressure_error": Pe, "P0": [c0, e0],

@@ -602,7 +602,8 @@ def study_convergence(spec, runs, out, res, plt):
 def study_drop3d(spec, runs, out, res, plt):
     """3-D: Laplace 2 sigma / R over sizes, and the n = 2 frequency against Rayleigh."""
     lap, md = study_laplace({"drops": spec["drops"]}, runs, out, res, plt)
-    os.replace(os.path.join(out, "figure.png"), os.path.join(out, "figure-laplace.png"))
+    if os.path.exists(os.path.join(out, "figure.png")):  # a Laplace figure needs two drops
+        os.replace(os.path.join(out, "figure.png"), os.path.join(out, "figure-laplace.png"))
     cap, md2 = study_capillary({"drop": spec["drop"], "oscillations": spec["oscillations"],
                                 "from": {n: spec["runs"][n].get("from") for n in spec["oscillations"]}},
                                runs, out, res, plt)

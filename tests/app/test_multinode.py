@@ -74,7 +74,8 @@ def main():
         victim = submit(LONG)
         shorts = [submit(SHORT) for _ in range(29)]
         jobs = [victim] + shorts
-        wait_for(lambda: status(victim).get("sim", {}) and status(victim)["sim"]["step"] >= 1500,
+        # one status read per poll: "sim" exists before its first step is reported
+        wait_for(lambda: (status(victim).get("sim") or {}).get("step", -1) >= 1500,
                  120, "the long job to pass step 1500")
         row = c.sql("SELECT worker, attempts FROM jobs WHERE id = '%s'" % victim)[0]
         holder_pid = int(row[0].split(":")[1])

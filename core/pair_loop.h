@@ -147,25 +147,12 @@ struct PairSample {
   double r, w, F, dWdh;
 };
 
-/// The pairs one thread's share of a neighbour pass recorded for the passes after it, grouped
-/// by first particle: the pairs of particle first + i are b[k], factor[k] (F at the recorded
-/// range) for k in [begin[i], begin[i + 1]). 12 bytes a pair and 4 a first particle.
-struct RecordedPairs {
-  std::uint32_t first = 0;
-  UninitialisedVector<std::uint32_t> begin;  // one more than the first particles
-  UninitialisedVector<std::uint32_t> b;
-  UninitialisedVector<double> factor;
-
-  std::size_t size() const { return b.size(); }
-  std::size_t first_particles() const { return begin.empty() ? 0 : begin.size() - 1; }
-  void clear(std::uint32_t first_particle) {
-    first = first_particle;
-    begin.assign(1, 0);
-    b.clear();
-    factor.clear();
-  }
+/// A pair recorded by a neighbour pass for the passes after it, with F at the recorded range.
+struct ListedPair {
+  std::uint32_t a, b;
+  double factor;
 };
-using PairLists = std::vector<PerThread<RecordedPairs>>;
+using PairLists = std::vector<PerThread<UninitialisedVector<ListedPair>>>;
 using ScalarLists = std::vector<PerThread<UninitialisedVector<double>>>;
 
 /// Where a neighbour pass records its pairs within h0 (pilot pass) or h_ab (otherwise): the
@@ -240,12 +227,7 @@ template <class Lists>
 void prepare(Lists* lists, int threads) {
   if (!lists) return;
   if (static_cast<int>(lists->size()) < threads) lists->resize(threads);
-  for (auto& list : *lists) {
-    if constexpr (std::is_same_v<Lists, PairLists>)
-      list.value.clear(0);
-    else
-      list.value.clear();
-  }
+  for (auto& list : *lists) list.value.clear();
 }
 }  // namespace detail
 
@@ -289,26 +271,21 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
   acc.accumulate<Out>(
       n,
       [&](int t, int nt, Out* out) {
-        RecordedPairs* shorts = record.pairs ? &(*record.pairs)[t].value : nullptr;
+        UninitialisedVector<ListedPair>* shorts = record.pairs ? &(*record.pairs)[t].value : nullptr;
         UninitialisedVector<double>* dwdh =
             record.h_derivatives ? &(*record.h_derivatives)[t].value : nullptr;
         std::size_t mine = 0;
         const ThreadRange range = list.balanced_range(t, nt);
-        if (shorts) {
-          shorts->clear(static_cast<std::uint32_t>(range.lo));
-          shorts->begin.reserve(range.hi - range.lo + 1);
-        }
         // the first pass sizes the record from the list (pairs within h_ab are about 1/c^d of
         // those listed), so that it does not grow by doubling and then get trimmed: the two
         // copies side by side were the peak of a 3-D run's memory
         if constexpr (!pilot) {
           const double c = geo.cohesive.fixed() ? 1.0 : geo.cohesive.c;
-          if (shorts && shorts->b.capacity() == 0 && c > 1.0) {
+          if (shorts && shorts->capacity() == 0 && c > 1.0) {
             const double share = 1.25 / std::pow(c, D);
             const std::size_t estimate =
                 static_cast<std::size_t>(share * static_cast<double>(list.pairs_in(range.lo, range.hi))) + 64;
-            shorts->b.reserve(estimate);
-            shorts->factor.reserve(estimate);
+            shorts->reserve(estimate);
             if (dwdh) dwdh->reserve(estimate);
           }
         }
@@ -363,9 +340,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 n_in += within[k];
               }
               mine += n_in;
-              std::uint32_t* recorded_b = rec && shorts ? detail::extend(shorts->b, n_in) : nullptr;
-              double* recorded_F = rec && shorts ? detail::extend(shorts->factor, n_in) : nullptr;
-              if (rec && shorts) shorts->begin.push_back(static_cast<std::uint32_t>(shorts->b.size()));
+              ListedPair* recorded = rec && shorts ? detail::extend(*shorts, n_in) : nullptr;
               double* recorded_dWdh = rec_dWdh ? detail::extend(*dwdh, n_in) : nullptr;
               s.a = static_cast<std::uint32_t>(a);
               Out out_a{};  // a's own pairs' sum, in registers (out[b] cannot alias it)
@@ -379,10 +354,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 if (h_derivative || rec_dWdh) s.dWdh = dWs[k];
                 detail::apply_terms<PairRange::Pilot>(s, out_a, out[s.b], terms...);
                 if constexpr (rec) {
-                  if (recorded_b) {
-                    recorded_b[j] = s.b;
-                    recorded_F[j] = s.F;
-                  }
+                  if (recorded) recorded[j] = {s.a, s.b, s.F};
                   if (recorded_dWdh) recorded_dWdh[j] = s.dWdh;
                 }
               }
@@ -489,9 +461,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   detail::apply_terms<PairRange::Cohesive>(s, out_a, out[s.b], terms...);
                 }
               if (short_pairs) {
-                std::uint32_t* recorded_b = shorts ? detail::extend(shorts->b, n_h) : nullptr;
-                double* recorded_F = shorts ? detail::extend(shorts->factor, n_h) : nullptr;
-                if (shorts) shorts->begin.push_back(static_cast<std::uint32_t>(shorts->b.size()));
+                ListedPair* recorded = shorts ? detail::extend(*shorts, n_h) : nullptr;
                 double* recorded_dWdh = rec_dWdh ? detail::extend(*dwdh, n_h) : nullptr;
                 for (std::size_t j = 0; j < n_h; ++j) {
                   const std::size_t k = ks_h[j];
@@ -500,10 +470,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   s.F = Fh[k];
                   if constexpr (smoothing_dWdh) s.dWdh = dWh[k];
                   detail::apply_terms<PairRange::Smoothing>(s, out_a, out[s.b], terms...);
-                  if (recorded_b) {
-                    recorded_b[j] = s.b;
-                    recorded_F[j] = s.F;
-                  }
+                  if (recorded) recorded[j] = {s.a, s.b, s.F};
                   if constexpr (rec_dWdh) recorded_dWdh[j] = s.dWdh;
                 }
               }
@@ -515,10 +482,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
           else
             dwdh ? visit(std::false_type{}, std::true_type{}) : visit(std::false_type{}, std::false_type{});
         }
-        if (shorts) {
-          trim_capacity(shorts->b);
-          trim_capacity(shorts->factor);
-        }
+        if (shorts) trim_capacity(*shorts);
         if (dwdh) trim_capacity(*dwdh);
 #pragma omp atomic
         in_range += mine;
@@ -549,22 +513,28 @@ void listed_pair_pass(PairAccumulator& acc, ListedPairs listed,
       [&](int t, int, Out* out) {
         PairSample<D> s;
         s.r = s.w = s.dWdh = 0.0;
-        const RecordedPairs& pairs = listed.pairs[t].value;
+        const UninitialisedVector<ListedPair>& pairs = listed.pairs[t].value;
         const double* dwdh =
             listed.h_derivatives ? (*listed.h_derivatives)[t].value.data() : nullptr;
-        for (std::size_t i = 0; i < pairs.first_particles(); ++i) {
-          const std::uint32_t a = pairs.first + static_cast<std::uint32_t>(i);
-          s.a = a;
-          Out out_a{};  // a's sum in registers (out[b] cannot alias it)
-          for (std::uint32_t k = pairs.begin[i]; k < pairs.begin[i + 1]; ++k) {
-            s.b = pairs.b[k];
-            s.dx = x[a] - x[s.b];
-            s.F = pairs.factor[k];
-            if (dwdh) s.dWdh = dwdh[k];
-            detail::apply_terms<R>(s, out_a, out[s.b], terms...);
+        // the pairs come grouped by first particle: its sum stays in registers until the
+        // first particle changes (out[b] cannot alias it)
+        Out out_a{};
+        std::uint32_t current = pairs.empty() ? 0 : pairs[0].a;
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+          const ListedPair& lp = pairs[k];
+          if (lp.a != current) {
+            detail::add_into(out[current], out_a);
+            out_a = Out{};
+            current = lp.a;
           }
-          detail::add_into(out[a], out_a);
+          s.a = lp.a;
+          s.b = lp.b;
+          s.dx = x[lp.a] - x[lp.b];
+          s.F = lp.factor;
+          if (dwdh) s.dWdh = dwdh[k];
+          detail::apply_terms<R>(s, out_a, out[lp.b], terms...);
         }
+        if (!pairs.empty()) detail::add_into(out[current], out_a);
       },
       finish);
 }

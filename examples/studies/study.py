@@ -218,6 +218,8 @@ def plot_fits(ax, runs, name, a, label):
     ax.plot(e.time, e.deformation, lw=1.2, label=label)
     for env, style in (("exponential", "--"), ("linear", ":")):
         f = fit(a, env)
+        if not f["ok"]:
+            continue
         t = np.linspace(f["from"], f["to"], 800)
         s = t - f["from"]
         envelope = np.exp(-f["damping"] * s) if env == "exponential" else 1 - f["damping"] * s
@@ -259,14 +261,16 @@ def study_capillary(spec, runs, out, res, plt):
         ext = a["history"]["deformation"]["extrema"]
         eta = a["config"]["fluid"]["shear_viscosity"]
         D0 = float(energy(runs, name).deformation[0])
-        ratio = T_th_r / ex["period"]
+        fitted = ex["ok"] and ex["period"] > 0  # a release that does not oscillate has no period
+        ratio = T_th_r / ex["period"] if fitted else float("nan")
         r = {"aspect_ratio_start": a["config"]["initial"]["aspect_ratio"],
              "period": ex["period"], "period_error": ex["period_error"],
              "gamma": ex["damping"], "gamma_error": ex["damping_error"], "fit_ok": ex["ok"],
              "gamma_viscous_theory": viscous_gamma(dim, eta / rho_r, R_r),
              "period_theory": [T_th_r, T_th_err_r],
              "omega_over_theory": ratio,
-             "omega_over_theory_error": ratio * math.hypot(ex["period_error"] / ex["period"], T_th_err_r / T_th_r),
+             "omega_over_theory_error": ratio * math.hypot(ex["period_error"] / ex["period"], T_th_err_r / T_th_r)
+             if fitted else float("nan"),
              "sigma_from_frequency": ex["omega"] ** 2 * rho_r * R_r ** 3 / (6 if dim == 2 else 8),
              "rms_exponential": ex["rms_residual"], "rms_linear": li["rms_residual"],
              "first_extremum": ext[0] if ext else None,
@@ -277,10 +281,10 @@ def study_capillary(spec, runs, out, res, plt):
         rows.append([name, r["aspect_ratio_start"],
                      f"{ext[0]['time']:.1f}: {ext[0]['aspect_ratio']:.3f} / {ext[0].get('aspect_ratio_extent', float('nan')):.3f}" if ext else "-",
                      f"{r['first_half_period_amplitude_ratio']:.2f}" if ext else "-",
-                     pm(ex["period"], ex["period_error"]),
+                     pm(ex["period"], ex["period_error"]) if fitted else "fit failed",
                      f"{r['period_from_extrema']:.1f}" if r["period_from_extrema"] else "-",
-                     pm(ratio, r["omega_over_theory_error"]),
-                     pm(ex["damping"], ex["damping_error"]),
+                     pm(ratio, r["omega_over_theory_error"]) if fitted else "-",
+                     pm(ex["damping"], ex["damping_error"]) if fitted else "-",
                      f"{ex['rms_residual']:.1e} / {li['rms_residual']:.1e}"])
         if name in spec["oscillations"]:
             plot_fits(axes[0], runs, name, a, f"{name} (a/b = {r['aspect_ratio_start']})")
@@ -307,7 +311,7 @@ def study_capillary(spec, runs, out, res, plt):
     axes[1].axhline(s, color="k", lw=0.8)
     axes[1].axhspan(s - se, s + se, color="k", alpha=0.15)
     axes[1].set_xlabel("t (equilibrated drop)")
-    axes[1].set_ylabel("sigma = R P_core")
+    axes[1].set_ylabel("σ = P_core R / (d − 1)")
     axes[1].set_title(f"surface tension of the drop: {pm(s, se)} (window mean, blocking error)")
     axes[1].legend()
     fig.tight_layout()

@@ -51,12 +51,8 @@ struct LucyKernel {
   /// dW/dh at fixed r.
   static double h_derivative(double r, double h) { return h_derivative_inv(r, 1.0 / h); }
   static double h_derivative_inv(double r, double inv_h) {
-    if (r * inv_h >= 1.0) return 0.0;
-    return h_derivative_inside_inv(r, inv_h);
-  }
-  /// dW/dh for r inside the support (q <= 1), without the range test.
-  static double h_derivative_inside_inv(double r, double inv_h) {
     const double q = r * inv_h, s = 1.0 - q;
+    if (q >= 1.0) return 0.0;
     return -norm * inv_pow_d(inv_h) * inv_h * s * s * (D * (1.0 + 3.0 * q) * s - 12.0 * q * q);
   }
 

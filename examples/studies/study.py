@@ -271,7 +271,8 @@ def study_capillary(spec, runs, out, res, plt):
              "omega_over_theory": ratio,
              "omega_over_theory_error": ratio * math.hypot(ex["period_error"] / ex["period"], T_th_err_r / T_th_r)
              if fitted else float("nan"),
-             "sigma_from_frequency": ex["omega"] ** 2 * rho_r * R_r ** 3 / (6 if dim == 2 else 8),
+             "sigma_from_frequency": ex["omega"] ** 2 * rho_r * R_r ** 3 / (6 if dim == 2 else 8)
+             if fitted else float("nan"),
              "rms_exponential": ex["rms_residual"], "rms_linear": li["rms_residual"],
              "first_extremum": ext[0] if ext else None,
              "first_half_period_amplitude_ratio": abs(ext[0]["deformation"] / D0) if ext else None,

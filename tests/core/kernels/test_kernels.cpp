@@ -56,8 +56,6 @@ TEMPLATE_LIST_TEST_CASE("kernel derivatives equal finite differences", "[kernel]
     const auto both = TestType::value_and_factor_inv(r, 1.0 / h);
     CHECK(both.value == Approx(TestType::value(r, h)).epsilon(1e-14));
     CHECK(both.factor == Approx(TestType::gradient_factor(r, h)).epsilon(1e-14));
-    // the pair loops' form without the range test is the same number inside the support
-    CHECK(TestType::h_derivative_inside_inv(r, 1.0 / h) == TestType::h_derivative(r, h));
     // the pair loops take dW/dh from W and F by the kernel family's scaling (scaling.h)
     CHECK(h_derivative_from_scaling<D>(both.value, both.factor, r * r, 1.0 / h) ==
           Approx(TestType::h_derivative(r, h)).epsilon(1e-12).margin(1e-15));

@@ -67,10 +67,10 @@ class PairPhysics final : public RightHandSide<D> {
   double pair_virial(const Particles<D>& p,
                      const std::vector<unsigned char>& in_region) const override {
     const CohesiveRange range_H = this->params_.cohesive_range();
-    const CohesiveForce<D> cohesion{eos_.attraction(), p.m.data(), p.v.data()};
-    const StressMomentumFlux<D> stress{p.m.data(), p.v.data(), p.stress_over_rho2.data(), true};
+    const CohesiveForce<D> cohesion{eos_.attraction(), p.v.data()};
+    const StressMomentumFlux<D> stress{p.v.data(), p.stress_over_rho2.data(), true};
     const bool one_pass = this->params_.second_derivatives == SecondDerivatives::OnePass;
-    const PairViscosity<D> viscosity{p.m.data(), p.v.data(), p.rho.data(),
+    const PairViscosity<D> viscosity{p.v.data(), p.rho.data(),
                                      PairViscosityCoefficients::of(
                                          D, this->params_.shear_viscosity,
                                          this->params_.bulk_viscosity)};
@@ -84,6 +84,8 @@ class PairPhysics final : public RightHandSide<D> {
         const double hab = 0.5 * (p.h[a] + p.h[b]), Hab = range_H.of_pair(hab);
         s.a = static_cast<std::uint32_t>(a);
         s.b = b;
+        s.ma = p.m[a];
+        s.mb = p.m[b];
         s.dx = p.x[a] - p.x[b];
         s.r = s.dx.norm();
         Vec force = Vec::Zero();
@@ -114,10 +116,10 @@ class PairPhysics final : public RightHandSide<D> {
     if (list.empty() || !list.still_valid(p.x, nullptr)) this->rebuild_neighbor_list(p);
     const double self_w = Kernel::value_inv(0.0, 1.0 / h0);
     const PilotDensity<D> pilot{p.m.data()};
-    const PairGeometry<D> geometry{p.x, p.h, h0, range_H};
+    const PairGeometry<D> geometry{p.x, p.h, h0, range_H, p.m};
     if (grad_h) {
       rho_hat_dot_.resize(n);
-      const PilotDensityRate<D> rate{p.m.data(), v.data()};
+      const PilotDensityRate<D> rate{v.data()};
       using Out = PassOutputs<PilotDensitySum, PilotDensityRateSum>;
       neighbor_pass<Kernel, Out>(
           this->pairs_, list, geometry, PairRecord{&pilot_pairs_},
@@ -161,8 +163,8 @@ class PairPhysics final : public RightHandSide<D> {
     const double attraction = eos_.attraction();
     const SummationDensity<D> density{m.data()};
     const CohesiveDensity<D> cohesive_density{m.data()};
-    const CohesiveForce<D> cohesion{attraction, m.data(), v.data()};
-    const PairGeometry<D> geometry{p.x, h, this->params_.h0, range_H};
+    const CohesiveForce<D> cohesion{attraction, v.data()};
+    const PairGeometry<D> geometry{p.x, h, this->params_.h0, range_H, m};
     auto finish_densities = [&](std::size_t a, const auto& s) {
       p.rho[a] = density.total(a, Kernel::value(0.0, h[a]), s);
       p.rho_bar[a] = cohesive_density.total(a, Kernel::value(0.0, range_H.of_particle(h[a])), s);
@@ -175,7 +177,7 @@ class PairPhysics final : public RightHandSide<D> {
     if constexpr (kSensitivity) {
       const std::size_t n = p.size();
       omega_.resize(n);
-      const CohesiveRangeSensitivity<D> sensitivity{m.data(), h_dot_.data()};
+      const CohesiveRangeSensitivity<D> sensitivity{h_dot_.data()};
       const double c = range_H.c;
       // padded to 8 doubles on a 64-byte grid: with 7 (56 bytes) most out[b] straddled two
       // cache lines (grad_h runs 4 % faster)
@@ -223,8 +225,8 @@ class PairPhysics final : public RightHandSide<D> {
   template <bool kGradH>
   void gradients(Particles<D>& p, const std::vector<Vec>& v) {
     const PhysicsParams& params = this->params_;
-    const VelocityGradient<D> velocity_gradient{p.m.data(), v.data()};
-    const TemperatureGradient<D> temperature_gradient{p.m.data(), p.T.data()};
+    const VelocityGradient<D> velocity_gradient{v.data()};
+    const TemperatureGradient<D> temperature_gradient{p.T.data()};
     auto finish_gradients = [&](std::size_t a, const auto& s) {
       const double inv_rho = 1.0 / p.rho[a];
       const VelocityGradientSum<D>& gv = s;
@@ -245,12 +247,12 @@ class PairPhysics final : public RightHandSide<D> {
       pressure_over_rho2(p);
       lambda_h_.resize(n);
       const bool symmetric = params.energy_form == EnergyForm::Symmetric;
-      const PressureSensitivity<D> sensitivity{p.m.data(), P_.data(), h_dot_.data(), symmetric};
+      const PressureSensitivity<D> sensitivity{P_.data(), h_dot_.data(), symmetric};
       const double attraction = eos_.attraction();
       using Out =
           PassOutputs<VelocityGradientSum<D>, TemperatureGradientSum<D>, PressureSensitivitySum>;
       listed_pair_pass<PairRange::Smoothing, Out>(
-          this->pairs_, ListedPairs{this->short_pairs_, &short_dwdh_}, p.x,
+          this->pairs_, ListedPairs{this->short_pairs_, &short_dwdh_}, p.x, p.m,
           [&](std::size_t a, const Out& s) {
             finish_gradients(a, s);
             const PressureSensitivitySum& ps = s;
@@ -264,18 +266,18 @@ class PairPhysics final : public RightHandSide<D> {
     } else {
       using Out = PassOutputs<VelocityGradientSum<D>, TemperatureGradientSum<D>>;
       listed_pair_pass<PairRange::Smoothing, Out>(this->pairs_, ListedPairs{this->short_pairs_},
-                                                  p.x, finish_gradients, velocity_gradient,
+                                                  p.x, p.m, finish_gradients, velocity_gradient,
                                                   temperature_gradient);
     }
   }
 
   void rates(Particles<D>& p, const std::vector<Vec>& v) {
     const bool symmetric = this->params_.energy_form == EnergyForm::Symmetric;
-    const StressMomentumFlux<D> stress{p.m.data(), v.data(), p.stress_over_rho2.data(), symmetric};
-    const HeatFlux<D> heat{p.m.data(), p.heat_over_rho2.data()};
+    const StressMomentumFlux<D> stress{v.data(), p.stress_over_rho2.data(), symmetric};
+    const HeatFlux<D> heat{p.heat_over_rho2.data()};
     using Out = PassOutputs<Rates<D>>;
     listed_pair_pass<PairRange::Smoothing, Out>(
-        this->pairs_, ListedPairs{this->short_pairs_}, p.x,
+        this->pairs_, ListedPairs{this->short_pairs_}, p.x, p.m,
         [&](std::size_t a, const Out& s) {
           const Rates<D>& r = s;
           for (int d = 0; d < D; ++d) p.acc[a][d] += r.acc[d];
@@ -294,11 +296,11 @@ class PairPhysics final : public RightHandSide<D> {
     const std::size_t n = p.size();
     pressure_over_rho2(p);
     const bool symmetric = params.energy_form == EnergyForm::Symmetric;
-    const PressureForce<D> pressure{p.m.data(), v.data(), P_.data(), symmetric};
+    const PressureForce<D> pressure{v.data(), P_.data(), symmetric};
     const PairViscosity<D> viscosity{
-        p.m.data(), v.data(), p.rho.data(),
+        v.data(), p.rho.data(),
         PairViscosityCoefficients::of(D, params.shear_viscosity, params.bulk_viscosity)};
-    const ClearyMonaghanConduction<D> conduction{p.m.data(), p.T.data(), p.rho.data(),
+    const ClearyMonaghanConduction<D> conduction{p.T.data(), p.rho.data(),
                                                  params.conductivity};
     // no per-particle gradients: the stress is the pressure's (for pair_virial and outputs)
 #pragma omp parallel for schedule(static)
@@ -313,11 +315,11 @@ class PairPhysics final : public RightHandSide<D> {
     };
     if constexpr (kGradH) {
       lambda_h_.resize(n);
-      const PressureSensitivity<D> sensitivity{p.m.data(), P_.data(), h_dot_.data(), symmetric};
+      const PressureSensitivity<D> sensitivity{P_.data(), h_dot_.data(), symmetric};
       const double attraction = eos_.attraction();
       using Out = PassOutputs<Rates<D>, PressureSensitivitySum>;
       listed_pair_pass<PairRange::Smoothing, Out>(
-          this->pairs_, ListedPairs{this->short_pairs_, &short_dwdh_}, p.x,
+          this->pairs_, ListedPairs{this->short_pairs_, &short_dwdh_}, p.x, p.m,
           [&](std::size_t a, const Out& s) {
             add_rates(a, s);
             const PressureSensitivitySum& ps = s;
@@ -330,7 +332,7 @@ class PairPhysics final : public RightHandSide<D> {
     } else {
       using Out = PassOutputs<Rates<D>>;
       listed_pair_pass<PairRange::Smoothing, Out>(
-          this->pairs_, ListedPairs{this->short_pairs_}, p.x,
+          this->pairs_, ListedPairs{this->short_pairs_}, p.x, p.m,
           [&](std::size_t a, const Out& s) { add_rates(a, s); }, pressure, viscosity,
           conduction);
     }
@@ -345,10 +347,10 @@ class PairPhysics final : public RightHandSide<D> {
     psi_.resize(n);
     const double s = adke_exponent();
     for (std::size_t a = 0; a < n; ++a) psi_[a] = s * (lambda_h_[a] - mean) / p.rho_pilot[a];
-    const GradHForce<D> force{p.m.data(), psi_.data()};
+    const GradHForce<D> force{psi_.data()};
     using Out = PassOutputs<Rates<D>>;
     listed_pair_pass<PairRange::Pilot, Out>(
-        this->pairs_, ListedPairs{pilot_pairs_}, p.x,
+        this->pairs_, ListedPairs{pilot_pairs_}, p.x, p.m,
         [&](std::size_t a, const Out& sum) {
           const Rates<D>& r = sum;
           for (int d = 0; d < D; ++d) p.acc[a][d] += r.acc[d];

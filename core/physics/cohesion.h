@@ -18,13 +18,12 @@ struct CohesiveForce {
   using Vec = typename PairSample<D>::Vec;
   static constexpr PairRange range = PairRange::Cohesive;
   double a;  // the EOS's attraction
-  const double* m;
   const Vec* v;
 
   void operator()(const PairSample<D>& s, Out& out_a, Out& out_b) const {
     // force 2a m_b F_H dx on a and its reaction on b; work a m F_H v_ba.dx on both
-    const double force_a = 2.0 * a * m[s.b] * s.F, force_b = 2.0 * a * m[s.a] * s.F;
-    const double work_a = a * m[s.b] * s.F, work_b = a * m[s.a] * s.F;
+    const double force_a = 2.0 * a * s.mb * s.F, force_b = 2.0 * a * s.ma * s.F;
+    const double work_a = a * s.mb * s.F, work_b = a * s.ma * s.F;
     const double v_dx = (v[s.b] - v[s.a]).dot(s.dx);
     out_a.dUdt += work_a * v_dx;
     out_b.dUdt += work_b * v_dx;
@@ -34,7 +33,7 @@ struct CohesiveForce {
     }
   }
   /// The force of b on a (m_a times b's part of dv_a/dt).
-  Vec force_on_a(const PairSample<D>& s) const { return (2.0 * a * m[s.a] * m[s.b] * s.F) * s.dx; }
+  Vec force_on_a(const PairSample<D>& s) const { return (2.0 * a * s.ma * s.mb * s.F) * s.dx; }
 };
 
 }  // namespace sphdrop

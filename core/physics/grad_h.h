@@ -39,13 +39,12 @@ struct PilotDensityRate {
   using Out = PilotDensityRateSum;
   using Vec = typename PairSample<D>::Vec;
   static constexpr PairRange range = PairRange::Pilot;
-  const double* m;
   const Vec* v;
 
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
     const double rate = s.F * s.dx.dot(v[s.a] - v[s.b]);  // symmetric in (a, b)
-    a.rho_hat_dot += m[s.b] * rate;
-    b.rho_hat_dot += m[s.a] * rate;
+    a.rho_hat_dot += s.mb * rate;
+    b.rho_hat_dot += s.ma * rate;
   }
 };
 
@@ -54,15 +53,14 @@ struct CohesiveRangeSensitivity {
   using Out = CohesiveRangeSensitivitySum;
   static constexpr PairRange range = PairRange::Cohesive;
   static constexpr bool uses_h_derivative = true;
-  const double* m;
   const double* h_dot;
 
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
     const double hdot = h_dot[s.a] + h_dot[s.b];
-    a.dW += m[s.b] * s.dWdh;
-    b.dW += m[s.a] * s.dWdh;
-    a.dW_hdot += m[s.b] * s.dWdh * hdot;
-    b.dW_hdot += m[s.a] * s.dWdh * hdot;
+    a.dW += s.mb * s.dWdh;
+    b.dW += s.ma * s.dWdh;
+    a.dW_hdot += s.mb * s.dWdh * hdot;
+    b.dW_hdot += s.ma * s.dWdh * hdot;
   }
 };
 
@@ -71,7 +69,6 @@ struct PressureSensitivity {
   using Out = PressureSensitivitySum;
   static constexpr PairRange range = PairRange::Smoothing;
   static constexpr bool uses_h_derivative = true;
-  const double* m;
   const double* pressure_over_rho2;  // P = p/rho^2
   const double* h_dot;
   bool symmetric_work;
@@ -79,15 +76,15 @@ struct PressureSensitivity {
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
     const double Pa = pressure_over_rho2[s.a], Pb = pressure_over_rho2[s.b];
     const double mean_P_dW = 0.5 * (Pa + Pb) * s.dWdh;
-    a.pi += m[s.b] * mean_P_dW;
-    b.pi += m[s.a] * mean_P_dW;
+    a.pi += s.mb * mean_P_dW;
+    b.pi += s.ma * mean_P_dW;
     const double half_hdot = 0.5 * (h_dot[s.a] + h_dot[s.b]);
     if (symmetric_work) {
-      a.work += m[s.b] * mean_P_dW * half_hdot;
-      b.work += m[s.a] * mean_P_dW * half_hdot;
+      a.work += s.mb * mean_P_dW * half_hdot;
+      b.work += s.ma * mean_P_dW * half_hdot;
     } else {
-      a.work += m[s.b] * Pa * s.dWdh * half_hdot;
-      b.work += m[s.a] * Pb * s.dWdh * half_hdot;
+      a.work += s.mb * Pa * s.dWdh * half_hdot;
+      b.work += s.ma * Pb * s.dWdh * half_hdot;
     }
   }
 };
@@ -96,12 +93,11 @@ template <int D>
 struct GradHForce {
   using Out = Rates<D>;
   static constexpr PairRange range = PairRange::Pilot;
-  const double* m;
   const double* psi;
 
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
-    const double f = (psi[s.a] * m[s.b] + psi[s.b] * m[s.a]) * s.F;
-    const double on_a = f / m[s.a], on_b = f / m[s.b];
+    const double f = (psi[s.a] * s.mb + psi[s.b] * s.ma) * s.F;
+    const double on_a = f / s.ma, on_b = f / s.mb;
     for (int d = 0; d < D; ++d) {
       a.acc[d] -= on_a * s.dx[d];
       b.acc[d] += on_b * s.dx[d];

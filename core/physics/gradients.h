@@ -23,7 +23,6 @@ struct VelocityGradient {
   using Out = VelocityGradientSum<D>;
   using Vec = typename PairSample<D>::Vec;
   static constexpr PairRange range = PairRange::Smoothing;
-  const double* m;
   const Vec* v;
 
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
@@ -32,8 +31,8 @@ struct VelocityGradient {
     for (int i = 0; i < D; ++i)
       for (int j = 0; j < D; ++j) {
         const double X = v_ba[i] * grad_w[j];
-        a.G[i * D + j] += m[s.b] * X;
-        b.G[i * D + j] += m[s.a] * X;
+        a.G[i * D + j] += s.mb * X;
+        b.G[i * D + j] += s.ma * X;
       }
   }
 };
@@ -43,15 +42,14 @@ struct TemperatureGradient {
   using Out = TemperatureGradientSum<D>;
   using Vec = typename PairSample<D>::Vec;
   static constexpr PairRange range = PairRange::Smoothing;
-  const double* m;
   const double* T;
 
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
     const Vec grad_w = s.F * s.dx;
     const double T_ba = T[s.b] - T[s.a];
     for (int i = 0; i < D; ++i) {
-      a.grad_T[i] += m[s.b] * T_ba * grad_w[i];
-      b.grad_T[i] += m[s.a] * T_ba * grad_w[i];
+      a.grad_T[i] += s.mb * T_ba * grad_w[i];
+      b.grad_T[i] += s.ma * T_ba * grad_w[i];
     }
   }
 };

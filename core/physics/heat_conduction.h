@@ -30,13 +30,12 @@ struct HeatFlux {
   using Out = Rates<D>;
   using Vec = typename PairSample<D>::Vec;
   static constexpr PairRange range = PairRange::Smoothing;
-  const double* m;
   const Vec* heat_over_rho2;  // q_a / rho_a^2
 
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
     const double heat = (heat_over_rho2[s.a] + heat_over_rho2[s.b]).dot(s.F * s.dx);
-    a.dUdt -= m[s.b] * heat;
-    b.dUdt += m[s.a] * heat;
+    a.dUdt -= s.mb * heat;
+    b.dUdt += s.ma * heat;
   }
 };
 
@@ -48,7 +47,6 @@ template <int D>
 struct ClearyMonaghanConduction {
   using Out = Rates<D>;
   static constexpr PairRange range = PairRange::Smoothing;
-  const double* m;
   const double* T;
   const double* rho;
   double conductivity;
@@ -56,8 +54,8 @@ struct ClearyMonaghanConduction {
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
     const double flow =
         2.0 * conductivity * (T[s.a] - T[s.b]) * s.F / (rho[s.a] * rho[s.b]);  // into a, per m_b
-    a.dUdt += m[s.b] * flow;
-    b.dUdt -= m[s.a] * flow;
+    a.dUdt += s.mb * flow;
+    b.dUdt -= s.ma * flow;
   }
 };
 

@@ -30,7 +30,6 @@ struct PairViscosity {
   using Out = Rates<D>;
   using Vec = typename PairSample<D>::Vec;
   static constexpr PairRange range = PairRange::Smoothing;
-  const double* m;
   const Vec* v;
   const double* rho;
   PairViscosityCoefficients k;
@@ -38,7 +37,7 @@ struct PairViscosity {
   /// The force of b on a.
   Vec force_on_a(const PairSample<D>& s) const {
     const Vec v_ba = v[s.b] - v[s.a];
-    const double weight = -s.F * m[s.a] * m[s.b] / (rho[s.a] * rho[s.b]);
+    const double weight = -s.F * s.ma * s.mb / (rho[s.a] * rho[s.b]);
     const double along = s.dx.dot(v_ba) / s.dx.squaredNorm();
     return weight * (k.A * v_ba + (k.B * along) * s.dx);
   }
@@ -46,11 +45,11 @@ struct PairViscosity {
     const Vec force = force_on_a(s);
     const double heat = 0.5 * force.dot(v[s.b] - v[s.a]);  // half of Q_ab each
     for (int d = 0; d < D; ++d) {
-      a.acc[d] += force[d] / m[s.a];
-      b.acc[d] -= force[d] / m[s.b];
+      a.acc[d] += force[d] / s.ma;
+      b.acc[d] -= force[d] / s.mb;
     }
-    a.dUdt += heat / m[s.a];
-    b.dUdt += heat / m[s.b];
+    a.dUdt += heat / s.ma;
+    b.dUdt += heat / s.mb;
   }
 };
 

@@ -21,8 +21,8 @@ struct PilotDensity {
   const double* m;
 
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
-    a.rho_hat += m[s.b] * s.w;
-    b.rho_hat += m[s.a] * s.w;
+    a.rho_hat += s.mb * s.w;
+    b.rho_hat += s.ma * s.w;
   }
   /// With the self term m_a W(0, h0) = m_a w0.
   double total(std::size_t a, double w0, const Out& sum) const { return m[a] * w0 + sum.rho_hat; }

@@ -17,7 +17,6 @@ struct PressureForce {
   using Out = Rates<D>;
   using Vec = typename PairSample<D>::Vec;
   static constexpr PairRange range = PairRange::Smoothing;
-  const double* m;
   const Vec* v;
   const double* pressure_over_rho2;  // P = p / rho^2
   bool symmetric_work;
@@ -26,22 +25,22 @@ struct PressureForce {
     const double Pa = pressure_over_rho2[s.a], Pb = pressure_over_rho2[s.b];
     const double f = (Pa + Pb) * s.F;  // acceleration of a per m_b, along dx (negated)
     for (int d = 0; d < D; ++d) {
-      a.acc[d] -= m[s.b] * f * s.dx[d];
-      b.acc[d] += m[s.a] * f * s.dx[d];
+      a.acc[d] -= s.mb * f * s.dx[d];
+      b.acc[d] += s.ma * f * s.dx[d];
     }
     const double compression = s.F * s.dx.dot(v[s.a] - v[s.b]);  // d rho/dt per m_b
     if (symmetric_work) {
       const double work = 0.5 * (Pa + Pb) * compression;
-      a.dUdt += m[s.b] * work;
-      b.dUdt += m[s.a] * work;
+      a.dUdt += s.mb * work;
+      b.dUdt += s.ma * work;
     } else {
-      a.dUdt += m[s.b] * Pa * compression;
-      b.dUdt += m[s.a] * Pb * compression;
+      a.dUdt += s.mb * Pa * compression;
+      b.dUdt += s.ma * Pb * compression;
     }
   }
   /// The force of b on a.
   Vec force_on_a(const PairSample<D>& s) const {
-    return (-m[s.a] * m[s.b] * (pressure_over_rho2[s.a] + pressure_over_rho2[s.b]) * s.F) * s.dx;
+    return (-s.ma * s.mb * (pressure_over_rho2[s.a] + pressure_over_rho2[s.b]) * s.F) * s.dx;
   }
 };
 

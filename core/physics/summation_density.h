@@ -25,8 +25,8 @@ struct SummationDensity {
   const double* m;
 
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
-    a.rho += m[s.b] * s.w;
-    b.rho += m[s.a] * s.w;
+    a.rho += s.mb * s.w;
+    b.rho += s.ma * s.w;
   }
   /// With the self term m_a W(0, h_a) = m_a w0.
   double total(std::size_t a, double w0, const Out& sum) const { return m[a] * w0 + sum.rho; }
@@ -39,8 +39,8 @@ struct CohesiveDensity {
   const double* m;
 
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
-    a.rho_bar += m[s.b] * s.w;
-    b.rho_bar += m[s.a] * s.w;
+    a.rho_bar += s.mb * s.w;
+    b.rho_bar += s.ma * s.w;
   }
   /// With the self term m_a W(0, c h_a) = m_a w0.
   double total(std::size_t a, double w0, const Out& sum) const { return m[a] * w0 + sum.rho_bar; }

@@ -33,7 +33,6 @@ struct StressMomentumFlux {
   using Vec = typename PairSample<D>::Vec;
   using Mat = Eigen::Matrix<double, D, D>;
   static constexpr PairRange range = PairRange::Smoothing;
-  const double* m;
   const Vec* v;
   const Mat* stress_over_rho2;  // S_a / rho_a^2
   bool symmetric_work;          // the 1/2 (a + b) pair form; else the engine adds (S_a : G_a)/rho_a
@@ -44,17 +43,17 @@ struct StressMomentumFlux {
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
     const Vec f = flux(s);
     for (int d = 0; d < D; ++d) {
-      a.acc[d] += m[s.b] * f[d];
-      b.acc[d] -= m[s.a] * f[d];
+      a.acc[d] += s.mb * f[d];
+      b.acc[d] -= s.ma * f[d];
     }
     if (symmetric_work) {  // symmetric in (a, b)
       const double work = 0.5 * (v[s.b] - v[s.a]).dot(f);
-      a.dUdt += m[s.b] * work;
-      b.dUdt += m[s.a] * work;
+      a.dUdt += s.mb * work;
+      b.dUdt += s.ma * work;
     }
   }
   /// The force of b on a.
-  Vec force_on_a(const PairSample<D>& s) const { return (m[s.a] * m[s.b]) * flux(s); }
+  Vec force_on_a(const PairSample<D>& s) const { return (s.ma * s.mb) * flux(s); }
   /// The asymmetric work of particle a: (S_a/rho_a^2) : sum_b m_b v_ba grad W = (S_a : G_a)/rho_a.
   static double asymmetric_work(double rho, const Mat& stress_over_rho2, const Mat& grad_v) {
     return rho * (stress_over_rho2.array() * grad_v.array()).sum();

@@ -348,26 +348,50 @@ Shape shape(const std::vector<double>& x, const std::vector<double>& y,
   return s;
 }
 
+namespace {
+
+/// The turning points of D (indices of its local maxima and minima, alternating): a maximum
+/// counts once D has fallen below it by more than the hysteresis, 2 % of max |D| (a minimum
+/// likewise), so that noise below that makes none. Zero crossings play no part: a drop that
+/// oscillates about a deformed shape (a yield stress, docs/validation.md study 6) has its
+/// extrema too. The first and last samples are never turning points.
+std::vector<std::size_t> turning_points(const std::vector<double>& D, std::size_t n) {
+  std::vector<std::size_t> turns;
+  double scale = 0;
+  for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, std::fabs(D[i]));
+  const double hysteresis = 0.02 * scale;
+  if (n < 3 || !(hysteresis > 0)) return turns;
+  int heading = 0;  // +1 rising towards a maximum, -1 falling towards a minimum, 0 not yet known
+  std::size_t hi = 0, lo = 0;  // the highest and lowest sample since the last turning point
+  auto turn = [&](std::size_t at) {
+    if (at > 0 && at + 1 < n) turns.push_back(at);
+  };
+  for (std::size_t i = 1; i < n; ++i) {
+    if (D[i] > D[hi]) hi = i;
+    if (D[i] < D[lo]) lo = i;
+    if (heading >= 0 && D[i] < D[hi] - hysteresis) {  // the maximum at hi is behind us
+      if (heading > 0) turn(hi);
+      heading = -1;
+      lo = i;
+    } else if (heading <= 0 && D[i] > D[lo] + hysteresis) {  // the minimum at lo is behind us
+      if (heading < 0) turn(lo);
+      heading = 1;
+      hi = i;
+    }
+  }
+  return turns;
+}
+
+}  // namespace
+
 Oscillation oscillation(const std::vector<double>& t, const std::vector<double>& D) {
   Oscillation o;
   const std::size_t n = std::min(t.size(), D.size());
   for (std::size_t i = 1; i < n; ++i)
     if ((D[i - 1] > 0) != (D[i] > 0) && D[i - 1] != D[i])
       o.zero_crossings.push_back(t[i - 1] - D[i - 1] * (t[i] - t[i - 1]) / (D[i] - D[i - 1]));
-  // one extremum of |D| between consecutive crossings (and before the first, after the last)
-  std::vector<double> bounds;
-  bounds.push_back(n ? t[0] : 0);
-  bounds.insert(bounds.end(), o.zero_crossings.begin(), o.zero_crossings.end());
-  bounds.push_back(n ? t[n - 1] : 0);
-  for (std::size_t k = 0; k + 1 < bounds.size(); ++k) {
-    std::size_t best = n;
-    for (std::size_t i = 0; i < n; ++i)
-      if (t[i] > bounds[k] && t[i] < bounds[k + 1] && (best == n || std::fabs(D[i]) > std::fabs(D[best])))
-        best = i;
-    if (best == n || best == 0 || best + 1 >= n) continue;  // at an end: not a true extremum
-    if (std::fabs(D[best - 1]) > std::fabs(D[best]) || std::fabs(D[best + 1]) > std::fabs(D[best]))
-      continue;  // |D| still falling from the start (or rising to the end) of the interval
-    // parabola through the three samples around the maximum of |D|
+  for (const std::size_t best : turning_points(D, n)) {
+    // parabola through the three samples around the turning point
     const double t0 = t[best - 1], t1 = t[best], t2 = t[best + 1];
     const double d0 = D[best - 1], d1 = D[best], d2 = D[best + 1];
     const double denom = (t0 - t1) * (t0 - t2) * (t1 - t2);

@@ -126,7 +126,7 @@ Shape shape(const std::vector<double>& x, const std::vector<double>& y,
 /// Zero crossings, extrema and period of a deformation history D(t).
 struct Oscillation {
   std::vector<double> zero_crossings;                // linear interpolation
-  std::vector<std::array<double, 2>> extrema;        // (t, D) at local |D| maxima, parabolic fit
+  std::vector<std::array<double, 2>> extrema;        // (t, D) at D's turning points, parabolic fit
   std::vector<double> period_estimates;              // between every other zero crossing
   double period = 0;                                 // mean of period_estimates (0 if none)
   double decay_rate = 0;                             // fit of log|D| at the extrema (0 if < 2)

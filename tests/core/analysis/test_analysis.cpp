@@ -106,6 +106,39 @@ TEST_CASE("a damped sine D(t): crossings, extrema, period and decay", "[analysis
   CHECK(o.decay_rate == Approx(gamma).epsilon(0.01));
 }
 
+TEST_CASE("extrema of a D(t) that oscillates about a deformed shape", "[analysis]") {
+  // released from D = 0.18 towards an offset of -0.09 (a body with a yield stress): D crosses
+  // zero once, then turns at every half-period without crossing again
+  const double omega = 2 * pi / 30.0, gamma = 0.03, offset = -0.09, A = 0.27;
+  std::vector<double> t, D;
+  for (double s = 0; s <= 100; s += 0.1) {
+    t.push_back(s);
+    D.push_back(offset + A * std::exp(-gamma * s) * std::cos(omega * s));
+  }
+  const Oscillation o = oscillation(t, D);
+  CHECK(o.zero_crossings.size() == 1);
+  const double shift = std::atan(gamma / omega) / omega;
+  REQUIRE(o.extrema.size() == 6);
+  for (std::size_t k = 0; k < o.extrema.size(); ++k) {
+    CAPTURE(k);
+    CHECK(o.extrema[k][0] == Approx((k + 1) * pi / omega - shift).epsilon(1e-3));
+    const double s = o.extrema[k][0];
+    CHECK(o.extrema[k][1] ==
+          Approx(offset + A * std::exp(-gamma * s) * std::cos(omega * s)).epsilon(1e-4));
+  }
+  CHECK(o.extrema[0][1] < o.extrema[1][1]);  // a minimum, then a maximum, both below zero
+  CHECK(o.extrema[1][1] < 0);
+
+  // wiggles below 2 % of max |D| are not turning points; a larger one is
+  std::vector<double> flat(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i)
+    flat[i] = 0.2 - 0.001 * t[i] + 0.003 * std::sin(2 * pi * t[i] / 7.0);
+  CHECK(oscillation(t, flat).extrema.empty());
+  for (std::size_t i = 0; i < t.size(); ++i)
+    flat[i] = 0.2 - 0.001 * t[i] + 0.01 * std::sin(2 * pi * t[i] / 7.0);
+  CHECK(oscillation(t, flat).extrema.size() > 20);
+}
+
 TEST_CASE("dissipation time of a kinetic-energy history", "[analysis]") {
   std::vector<double> t, ke;
   for (double s = 0; s <= 200; s += 0.5) {

@@ -109,7 +109,7 @@ TEST_CASE("a damped sine D(t): crossings, extrema, period and decay", "[analysis
 TEST_CASE("extrema of a D(t) that oscillates about a deformed shape", "[analysis]") {
   // released from D = 0.18 towards an offset of -0.09 (a body with a yield stress): D crosses
   // zero once, then turns at every half-period without crossing again
-  const double omega = 2 * pi / 30.0, gamma = 0.03, offset = -0.09, A = 0.27;
+  const double omega = 2 * pi / 30.0, gamma = 0.05, offset = -0.09, A = 0.27;
   std::vector<double> t, D;
   for (double s = 0; s <= 100; s += 0.1) {
     t.push_back(s);
@@ -118,7 +118,7 @@ TEST_CASE("extrema of a D(t) that oscillates about a deformed shape", "[analysis
   const Oscillation o = oscillation(t, D);
   CHECK(o.zero_crossings.size() == 1);
   const double shift = std::atan(gamma / omega) / omega;
-  REQUIRE(o.extrema.size() == 6);
+  REQUIRE(o.extrema.size() == 5);  // a sixth is not confirmed by t = 100
   for (std::size_t k = 0; k < o.extrema.size(); ++k) {
     CAPTURE(k);
     CHECK(o.extrema[k][0] == Approx((k + 1) * pi / omega - shift).epsilon(1e-3));

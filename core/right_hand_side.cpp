@@ -348,12 +348,12 @@ class PairPhysics final : public RightHandSide<D> {
     const double s = adke_exponent();
     for (std::size_t a = 0; a < n; ++a) psi_[a] = s * (lambda_h_[a] - mean) / p.rho_pilot[a];
     const GradHForce<D> force{psi_.data()};
-    using Out = PassOutputs<Rates<D>>;
+    using Out = PassOutputs<GradHForceSum<D>>;
     listed_pair_pass<PairRange::Pilot, Out>(
         this->pairs_, ListedPairs{pilot_pairs_}, p.x, p.m,
         [&](std::size_t a, const Out& sum) {
-          const Rates<D>& r = sum;
-          for (int d = 0; d < D; ++d) p.acc[a][d] += r.acc[d];
+          const double inv_m = 1.0 / p.m[a];
+          for (int d = 0; d < D; ++d) p.acc[a][d] += sum.force[d] * inv_m;
         },
         force);
   }

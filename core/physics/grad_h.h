@@ -89,18 +89,23 @@ struct PressureSensitivity {
   }
 };
 
+/// The dh/dx force (not yet divided by the mass: the pass's finish does that once per particle).
+template <int D>
+struct GradHForceSum {
+  double force[D];
+};
+
 template <int D>
 struct GradHForce {
-  using Out = Rates<D>;
+  using Out = GradHForceSum<D>;
   static constexpr PairRange range = PairRange::Pilot;
   const double* psi;
 
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
     const double f = (psi[s.a] * s.mb + psi[s.b] * s.ma) * s.F;
-    const double on_a = f / s.ma, on_b = f / s.mb;
     for (int d = 0; d < D; ++d) {
-      a.acc[d] -= on_a * s.dx[d];
-      b.acc[d] += on_b * s.dx[d];
+      a.force[d] -= f * s.dx[d];
+      b.force[d] += f * s.dx[d];
     }
   }
 };

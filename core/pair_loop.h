@@ -137,11 +137,11 @@ enum class PairRange { Pilot, Cohesive, Smoothing };
 
 /// One pair as the terms see it: b's effect on a (and a's on b). The masses come with the pair
 /// (loaded once by the driver: terms that each read m[b] reloaded it after every write to
-/// out[b], and held a pointer register each; 8 % of the default step, 14 % with grad_h).
-/// w, F = (1/r) dW/dr (so that
-/// grad_a W_ab = F dx) and dWdh = dW/dh are the kernel's at the term's range; w is computed
-/// in neighbour passes only, F unless no term uses it, dWdh only when a term asks for it. In
-/// passes over listed pairs r and w are not known and left 0.
+/// out[b], and held a pointer register each: docs/performance.md, "The masses with the
+/// pair"). w, F = (1/r) dW/dr (so that grad_a W_ab = F dx) and dWdh = dW/dh are the
+/// kernel's at the term's range; w is computed in neighbour passes only, F unless no term uses
+/// it, dWdh only when a term asks for it. In passes over listed pairs r and w are not known and
+/// left 0.
 template <int D>
 struct PairSample {
   using Vec = Eigen::Matrix<double, D, 1>;

@@ -18,7 +18,6 @@
 #pragma once
 
 #include "core/pair_loop.h"
-#include "core/physics/rates.h"
 
 namespace sphdrop {
 

@@ -12,6 +12,7 @@
 #include "core/io/energy_table.h"
 #include "core/io/vtp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -31,8 +32,9 @@ const char* kHelp =
     "Measures a run directory (run.json, energy.csv, checkpoint.bin) and writes\n"
     "DIR/analysis.json:\n"
     "  - energy history: KE maximum and the time KE falls to 5 % of it (t95), final energies\n"
-    "  - deformation D(t) = (I_yy - I_xx)/(I_yy + I_xx): zero crossings, extrema, period,\n"
-    "    aspect ratios at the extrema, decay rate\n"
+    "  - deformation D(t) = (I_yy - I_xx)/(I_yy + I_xx) of the liquid (energy.csv's\n"
+    "    deformation_liquid; every particle's for runs older than that column): zero\n"
+    "    crossings, extrema, period, aspect ratios at the extrema, decay rate\n"
     "  - final state (2-D): radial number-density profile, 90 %->10 % interface width, ring\n"
     "    count, surface tension from the Laplace pressure (pair virial of the core r < R/2, and\n"
     "    the EOS value p + p_co), bulk density against the vdW coexistence density at T,\n"
@@ -56,6 +58,18 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& f, d
   return f.empty() ? 0 : f.back();
 }
 
+/// The energy.csv columns of the drop's shape: those of its liquid where the run wrote them
+/// (since 2026-12-24), else those of every particle (identical while no particle is vapour).
+struct ShapeColumns {
+  const char* deformation;
+  const char* aspect_ratio;
+};
+ShapeColumns shape_columns(const io::EnergyTable& energy) {
+  if (energy.has("deformation_liquid") && energy.has("aspect_ratio_liquid"))
+    return {"deformation_liquid", "aspect_ratio_liquid"};
+  return {"deformation", "aspect_ratio"};
+}
+
 json history(const io::EnergyTable& energy) {
   const auto& t = energy.column("time");
   json j;
@@ -75,17 +89,25 @@ json history(const io::EnergyTable& energy) {
                 {"t_min", energy.column("t_min").back()},
                 {"t_max", energy.column("t_max").back()},
                 {"radius", energy.column("radius").back()}};
+  for (const char* liquid : {"aspect_ratio_liquid", "deformation_liquid", "radius_liquid"})
+    if (energy.has(liquid)) j["final"][liquid] = energy.column(liquid).back();
   const auto& e = energy.column("e_total");
   double drift = 0;
   for (double v : e) drift = std::max(drift, std::fabs(v - e.front()));
   j["energy_max_abs_drift"] = drift;
   j["energy_drift_over_ke_max"] = drift / std::max(diss.ke_max, 1e-300);
 
-  const auto& D = energy.column("deformation");
+  const ShapeColumns shape = shape_columns(energy);
+  const auto& D = energy.column(shape.deformation);
   double d_max = 0;
   for (double v : D) d_max = std::max(d_max, std::fabs(v));
   json o;
+  o["column"] = shape.deformation;
   o["max_abs_deformation"] = d_max;
+  if (energy.has("liquid_fraction")) {
+    const auto& f = energy.column("liquid_fraction");
+    o["liquid_fraction_min"] = *std::min_element(f.begin(), f.end());
+  }
   if (d_max < 1e-2) {  // a drop formation: D is noise or slight symmetry breaking, no oscillation
     j["deformation"] = o;
     return j;
@@ -96,7 +118,7 @@ json history(const io::EnergyTable& energy) {
   for (const auto& x : osc.extrema)
     ext.push_back({{"time", x[0]},
                    {"deformation", x[1]},
-                   {"aspect_ratio", interpolate(t, energy.column("aspect_ratio"), x[0])}});
+                   {"aspect_ratio", interpolate(t, energy.column(shape.aspect_ratio), x[0])}});
   o["extrema"] = ext;
   o["period_estimates"] = osc.period_estimates;
   o["period"] = osc.period;
@@ -159,7 +181,7 @@ json to_json(const analysis::OscillationFit& f) {
 /// D(t) fitted with both envelopes on [from, to] (to <= from: to the end).
 json deformation_fits(const io::EnergyTable& energy, double from, double to) {
   const auto& t = energy.column("time");
-  const auto& D = energy.column("deformation");
+  const auto& D = energy.column(shape_columns(energy).deformation);
   const auto ex = analysis::fit_oscillation(t, D, analysis::Envelope::Exponential, from, to);
   const auto li = analysis::fit_oscillation(t, D, analysis::Envelope::Linear, from, to);
   json j;
@@ -180,6 +202,8 @@ json to_json(const analysis::DropAverages& a) {
           {"sigma_eos", to_json(a.sigma_eos)},
           {"pressure_virial", to_json(a.pressure_virial)},
           {"radius", to_json(a.radius)},
+          {"radius_equimolar", to_json(a.radius_equimolar)},
+          {"sigma_virial_equimolar", to_json(a.sigma_virial_equimolar)},
           {"rho_core", to_json(a.rho_core)},
           {"T_core", to_json(a.T_core)},
           {"aspect_ratio_inertia", to_json(a.aspect_inertia)},
@@ -202,9 +226,12 @@ json series_json(const std::vector<analysis::DropState>& states) {
   column("sigma_eos", [](const S& s) { return s.sigma_eos; });
   column("pressure_virial", [](const S& s) { return s.pressure_virial; });
   column("radius", [](const S& s) { return s.radius; });
+  column("radius_equimolar", [](const S& s) { return s.radius_equimolar; });
+  column("sigma_virial_equimolar", [](const S& s) { return s.sigma_virial_equimolar; });
   column("rho_core", [](const S& s) { return s.rho_core; });
   column("T_core", [](const S& s) { return s.T_core; });
   column("deformation", [](const S& s) { return s.deformation; });
+  column("deformation_liquid", [](const S& s) { return s.deformation_liquid; });
   column("aspect_ratio_inertia", [](const S& s) { return s.aspect_inertia; });
   column("aspect_ratio_extent", [](const S& s) { return s.extents.aspect_ratio; });
   column("rings", [](const S& s) { return s.rings.rings; });

@@ -9,6 +9,52 @@
 
 namespace sphdrop {
 
+double liquid_density_cut(const std::vector<double>& rho, double rho_max) {
+  double dense_sum = 0;
+  std::size_t dense = 0;
+  for (double r : rho)
+    if (r > 0.25 * rho_max) {
+      dense_sum += r;
+      ++dense;
+    }
+  return dense ? 0.5 * dense_sum / static_cast<double>(dense) : 0.0;
+}
+
+namespace {
+
+template <int D>
+struct Shape {
+  typename Particles<D>::Mat I = Particles<D>::Mat::Zero();  // sum m (x - c)(x - c)^T
+  double r2 = 0;                                             // <|x - c|^2>, mass-weighted
+};
+
+/// Moments of the particles a with selected(a) about the point c.
+template <int D, class Selected>
+Shape<D> shape_about(const Particles<D>& p, const typename Particles<D>::Vec& c,
+                     Selected selected) {
+  Shape<D> s;
+  double mass = 0;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    if (!selected(a)) continue;
+    const typename Particles<D>::Vec rel = p.x[a] - c;
+    s.I.noalias() += p.m[a] * rel * rel.transpose();
+    s.r2 += p.m[a] * rel.squaredNorm();
+    mass += p.m[a];
+  }
+  if (mass > 0) s.r2 /= mass;
+  return s;
+}
+
+/// a/b = sqrt(lambda_max / lambda_min) of an inertia tensor (0 when degenerate).
+template <class Mat>
+double aspect_ratio(const Mat& I) {
+  Eigen::SelfAdjointEigenSolver<Mat> eig(I);
+  const auto ev = eig.eigenvalues();
+  return ev.minCoeff() > 0 ? std::sqrt(ev.maxCoeff() / ev.minCoeff()) : 0.0;
+}
+
+}  // namespace
+
 template <int D>
 Diagnostics measure(const Simulation<D>& sim) {
   const auto& p = sim.particles();
@@ -19,7 +65,6 @@ Diagnostics measure(const Simulation<D>& sim) {
   d.step = sim.step_count();
   d.time = sim.time();
   using Vec = typename Particles<D>::Vec;
-  using Mat = typename Particles<D>::Mat;
   Vec momentum = Vec::Zero(), com = Vec::Zero();
   double mass = 0;
   d.t_min = d.h_min = 1e308;
@@ -46,26 +91,38 @@ Diagnostics measure(const Simulation<D>& sim) {
   d.t_mean /= n;
   d.rho_mean /= n;
   d.h_mean /= n;
-  Mat I = Mat::Zero();
-  double r2 = 0;
-  for (std::size_t a = 0; a < n; ++a) {
-    const Vec rel = p.x[a] - com;
-    I.noalias() += p.m[a] * rel * rel.transpose();
-    r2 += p.m[a] * rel.squaredNorm();
-  }
-  r2 /= mass;
-  d.radius = std::sqrt((D == 2 ? 2.0 : 5.0 / 3.0) * r2);
+  const Shape<D> all = shape_about(p, com, [](std::size_t) { return true; });
+  d.radius = std::sqrt((D == 2 ? 2.0 : 5.0 / 3.0) * all.r2);
   for (int i = 0; i < D; ++i) {
     d.momentum[i] = momentum[i];
     d.com[i] = com[i];
-    for (int j = 0; j < D; ++j) d.inertia[3 * i + j] = I(i, j);
+    for (int j = 0; j < D; ++j) d.inertia[3 * i + j] = all.I(i, j);
   }
-  Eigen::SelfAdjointEigenSolver<Mat> eig(I);
-  const auto ev = eig.eigenvalues();
-  d.aspect_ratio = ev.minCoeff() > 0 ? std::sqrt(ev.maxCoeff() / ev.minCoeff()) : 0.0;
-  const double ixx = I(0, 0), iyy = I(1, 1), ixy = I(0, 1);
+  d.aspect_ratio = aspect_ratio(all.I);
+  const double ixx = all.I(0, 0), iyy = all.I(1, 1), ixy = all.I(0, 1);
   d.deformation = (iyy - ixx) / (iyy + ixx);
   d.anisotropy = std::sqrt((ixx - iyy) * (ixx - iyy) + 4 * ixy * ixy) / (ixx + iyy);
+
+  const double cut = liquid_density_cut(p.rho, d.rho_max);
+  auto is_liquid = [&](std::size_t a) { return p.rho[a] > cut; };
+  Vec liquid_com = Vec::Zero();
+  double liquid_mass = 0;
+  std::size_t liquid_count = 0;
+  for (std::size_t a = 0; a < n; ++a)
+    if (is_liquid(a)) {
+      liquid_com += p.m[a] * p.x[a];
+      liquid_mass += p.m[a];
+      ++liquid_count;
+    }
+  d.liquid_fraction = static_cast<double>(liquid_count) / static_cast<double>(n);
+  if (liquid_mass > 0) {
+    liquid_com /= liquid_mass;
+    for (int i = 0; i < D; ++i) d.com_liquid[i] = liquid_com[i];
+    const Shape<D> liquid = shape_about(p, liquid_com, is_liquid);
+    d.aspect_ratio_liquid = aspect_ratio(liquid.I);
+    d.radius_liquid = std::sqrt((D == 2 ? 2.0 : 5.0 / 3.0) * liquid.r2);
+    d.deformation_liquid = (liquid.I(1, 1) - liquid.I(0, 0)) / (liquid.I(1, 1) + liquid.I(0, 0));
+  }
   return d;
 }
 
@@ -113,6 +170,10 @@ const std::vector<Column>& columns() {
              {"aspect_ratio", &Diagnostics::aspect_ratio},
              {"deformation", &Diagnostics::deformation},
              {"anisotropy", &Diagnostics::anisotropy},
+             {"liquid_fraction", &Diagnostics::liquid_fraction},
+             {"aspect_ratio_liquid", &Diagnostics::aspect_ratio_liquid},
+             {"deformation_liquid", &Diagnostics::deformation_liquid},
+             {"radius_liquid", &Diagnostics::radius_liquid},
              {"radius", &Diagnostics::radius},
              {"t_mean", &Diagnostics::t_mean},
              {"t_min", &Diagnostics::t_min},

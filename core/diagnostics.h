@@ -5,6 +5,10 @@
 //   I = sum m (x - x_c)(x - x_c)^T;  a/b = sqrt(lambda_max / lambda_min);
 //   D = (I_yy - I_xx)/(I_yy + I_xx);  A = sqrt((I_xx - I_yy)^2 + 4 I_xy^2)/(I_xx + I_yy);
 //   R_eq = sqrt(2 <r^2>) in 2-D (uniform disc), sqrt(5/3 <r^2>) in 3-D (uniform ball).
+// The liquid: the particles denser than half the liquid's density, taken as the mean density of
+// the particles denser than a quarter of the densest (a Gibbs-like dividing density between a
+// liquid and its vapour). Hot drops evaporate; particles that leave keep moving outwards and
+// dominate the moments of all particles, so the shape of the drop is that of its liquid.
 #pragma once
 
 #include "core/simulation.h"
@@ -22,7 +26,9 @@ struct Diagnostics {
   double time = 0;
   double e_kinetic = 0, e_thermal = 0, e_cohesive = 0, e_total = 0;
   std::array<double, 3> momentum{}, com{};
+  std::array<double, 3> com_liquid{};  // not an energy.csv column
   double aspect_ratio = 1, deformation = 0, anisotropy = 0, radius = 0;
+  double liquid_fraction = 1, aspect_ratio_liquid = 1, deformation_liquid = 0, radius_liquid = 0;
   double t_mean = 0, t_min = 0, t_max = 0;
   double rho_mean = 0, rho_max = 0;
   double h_min = 0, h_max = 0, h_mean = 0;
@@ -31,6 +37,10 @@ struct Diagnostics {
 
 template <int D>
 Diagnostics measure(const Simulation<D>& sim);
+
+/// The density above which a particle counts as liquid: half the mean density of the particles
+/// denser than rho_max / 4 (0 when there are none).
+double liquid_density_cut(const std::vector<double>& rho, double rho_max);
 
 /// The energies of a run under one set of names and definitions: the energy.csv columns,
 /// run.json's definitions and summary, the job status (Progress::energies).

@@ -54,6 +54,7 @@ DropState measure_drop(const Simulation<D>& sim, double spacing, double bin) {
   s.radius = diag.radius;
   s.aspect_inertia = diag.aspect_ratio;
   s.deformation = diag.deformation;
+  s.deformation_liquid = diag.deformation_liquid;
   const double R = diag.radius;
   std::vector<unsigned char> core(n, 0);
   double kinetic2 = 0, eos_p = 0;
@@ -80,6 +81,17 @@ DropState measure_drop(const Simulation<D>& sim, double spacing, double bin) {
   s.pressure_eos = eos_p / n_core;
   s.sigma_virial = theory::surface_tension_from_pressure(D, s.pressure_virial, R);
   s.sigma_eos = theory::surface_tension_from_pressure(D, s.pressure_eos, R);
+  double condensed_mass = 0;
+  const double reach2 = 4 * diag.radius_liquid * diag.radius_liquid;
+  for (std::size_t a = 0; a < n; ++a) {
+    double r2 = 0;
+    for (int d = 0; d < D; ++d) r2 += std::pow(p.x[a][d] - diag.com_liquid[d], 2);
+    if (r2 < reach2) condensed_mass += p.m[a];
+  }
+  const double unit_volume = D == 2 ? pi : 4.0 / 3.0 * pi;
+  s.radius_equimolar = std::pow(condensed_mass / (unit_volume * s.rho_core), 1.0 / D);
+  s.sigma_virial_equimolar =
+      theory::surface_tension_from_pressure(D, s.pressure_virial, s.radius_equimolar);
   if constexpr (D == 3) {
     // the extents of the x-y projection (the plane of the l = 2 release's stretch) of the
     // liquid: a formed cube's stray corners are vapour (rho ~ 0.07 rho_core) far outside
@@ -146,6 +158,9 @@ DropAverages average_states(const std::vector<DropState>& states) {
   avg.sigma_eos = series([](const DropState& s) { return s.sigma_eos; });
   avg.pressure_virial = series([](const DropState& s) { return s.pressure_virial; });
   avg.radius = series([](const DropState& s) { return s.radius; });
+  avg.radius_equimolar = series([](const DropState& s) { return s.radius_equimolar; });
+  avg.sigma_virial_equimolar =
+      series([](const DropState& s) { return s.sigma_virial_equimolar; });
   avg.rho_core = series([](const DropState& s) { return s.rho_core; });
   avg.T_core = series([](const DropState& s) { return s.T_core; });
   avg.aspect_inertia = series([](const DropState& s) { return s.aspect_inertia; });

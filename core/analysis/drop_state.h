@@ -8,6 +8,12 @@
 //         sqrt(5/3 <r^2>) in 3-D), volume V = (pi/4) R^2 or (pi/6) R^3;
 //   P_core = (sum_core m |v|^2 + virial / 2) / (d V), virial = Simulation::pair_virial(core);
 //   sigma = R P_core / (d - 1) (Young-Laplace in d dimensions, outside pressure 0: vacuum).
+// R_eq assumes a uniform disc or ball; where the interface is diffuse against R (hot 3-D drops)
+// the equimolar radius is also given: the radius of a uniform drop of density rho_core holding
+// the mass M of the drop, R_e = (M / (c_d rho_core))^(1/d), c_2 = pi, c_3 = 4 pi / 3, and
+// sigma_equimolar = R_e P_core / (d - 1). M counts the particles within twice the liquid's
+// R_eq of its centre (diagnostics.h): the liquid with its diffuse interface, without the
+// vapour that has left.
 #pragma once
 
 #include "core/analysis/analysis.h"
@@ -26,11 +32,14 @@ struct DropState {
   double time = 0;
   std::size_t particles = 0;
   double radius = 0;                 // R_eq
+  double radius_equimolar = 0;       // R_e
   double rho_core = 0, T_core = 0;   // means over the core
   double pressure_virial = 0, pressure_eos = 0;  // P_core; mean of p + p_co over the core
   double sigma_virial = 0, sigma_eos = 0;        // R P / (d - 1)
+  double sigma_virial_equimolar = 0;             // R_e P_core / (d - 1)
   double aspect_inertia = 1;         // sqrt(lambda_max / lambda_min) of the inertia tensor
   double deformation = 0;            // (I_yy - I_xx) / (I_yy + I_xx)
+  double deformation_liquid = 0;     // the same of the liquid (diagnostics.h)
   ExtentShape extents;               // 2-D; in 3-D of the liquid (rho >= rho_core/4) in x-y
   RingStructure rings;               // 2-D only
   SurfaceLayers layers;              // 2-D only
@@ -62,6 +71,7 @@ struct DropAverages {
   double from = 0, to = 0;
   std::size_t states = 0;
   BlockAverage sigma_virial, sigma_eos, pressure_virial, radius, rho_core, T_core;
+  BlockAverage radius_equimolar, sigma_virial_equimolar;
   BlockAverage aspect_inertia, aspect_extent, rings, layers, equivalent_layers;
 };
 DropAverages average_states(const std::vector<DropState>& states);

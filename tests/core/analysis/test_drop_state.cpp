@@ -44,6 +44,10 @@ TEST_CASE("virial pressure of a homogeneous interior is the EOS pressure p + p_c
   CHECK(s.rho_core == Approx(1.78299).epsilon(1e-4));
   CHECK(s.T_core == Approx(0.2).epsilon(1e-9));
   CHECK(s.sigma_virial == Approx(s.pressure_virial * s.radius));
+  // the equimolar radius: the disc of the square's area (side 44 x 0.75), since the core's
+  // summation density is the lattice's number density 1/0.75^2 to 0.3 %
+  CHECK(s.radius_equimolar == Approx(33.0 / std::sqrt(M_PI)).epsilon(3e-3));
+  CHECK(s.sigma_virial_equimolar == Approx(s.pressure_virial * s.radius_equimolar));
 }
 
 TEST_CASE("a snapshot re-evaluates to the state it was taken from", "[analysis][drop_state]") {

@@ -215,6 +215,11 @@ class Runner {
                     result.wall_seconds, rate, relative_drift(d), d.aspect_ratio, d.radius,
                     d.t_mean);
       result.message = line;
+      if (d.liquid_fraction < 0.999) {  // vapour or strays: the drop's own shape too
+        std::snprintf(line, sizeof line, "; liquid (%.1f %% of the particles) a/b %.3f, R %.3f",
+                      100.0 * d.liquid_fraction, d.aspect_ratio_liquid, d.radius_liquid);
+        result.message += line;
+      }
       write_run_json("successful", &result);
     } else {
       write_run_json("stopped", &result);
@@ -455,7 +460,10 @@ class Runner {
     j["definitions"] = {
         {"aspect_ratio", "sqrt(lambda_max/lambda_min) of the inertia tensor about the centre of mass"},
         {"deformation", "(I_yy - I_xx)/(I_yy + I_xx)"},
-        {"radius", "equivalent radius sqrt(2<r^2>) (2-D), sqrt(5<r^2>/3) (3-D)"}};
+        {"radius", "equivalent radius sqrt(2<r^2>) (2-D), sqrt(5<r^2>/3) (3-D)"},
+        {"liquid_fraction",
+         "fraction of the particles denser than half the mean density of those denser than "
+         "rho_max/4 (the liquid; the *_liquid values are of these alone)"}};
     for (const EnergyTerm& e : energy_terms()) j["definitions"][e.name] = e.definition;
     if (sim_) {
       const Diagnostics d = measure(*sim_);
@@ -466,6 +474,10 @@ class Runner {
                       {"energy_rel_drift", relative_drift(d)},
                       {"aspect_ratio", d.aspect_ratio},
                       {"radius", d.radius},
+                      {"liquid_fraction", d.liquid_fraction},
+                      {"aspect_ratio_liquid", d.aspect_ratio_liquid},
+                      {"deformation_liquid", d.deformation_liquid},
+                      {"radius_liquid", d.radius_liquid},
                       {"t_mean", d.t_mean},
                       {"rho_max", d.rho_max},
                       {"h_min", d.h_min},

@@ -782,12 +782,17 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="simulations at a time")
     ap.add_argument("--threads", type=int, default=1, help="OpenMP threads per simulation")
-    ap.add_argument("--bin", default=os.environ.get("SPHDROP", os.path.join(REPO, "build/app/sphdrop")))
+    ap.add_argument("--bin", default=os.environ.get("SPHDROP", os.path.join(REPO, "build/app/sphdrop")),
+                    help="the sphdrop binary that runs the simulations")
+    ap.add_argument("--analyze-bin", help="the sphdrop binary that analyses them (default: --bin); "
+                    "pin --bin to a copy during a long study and analyse with the newest build")
     ap.add_argument("--analysis-only", action="store_true", help="do not run missing simulations")
     ap.add_argument("--reanalyze", action="store_true", help="run sphdrop analyze on every run again")
     args = ap.parse_args()
-    if not os.access(args.bin, os.X_OK):
-        sys.exit(f"study: {args.bin} not found: build first (scripts/build.sh)")
+    args.analyze_bin = args.analyze_bin or args.bin
+    for binary in {args.bin, args.analyze_bin}:
+        if not os.access(binary, os.X_OK):
+            sys.exit(f"study: {binary} not found: build first (scripts/build.sh)")
     runs_dir = os.path.join(args.out, "runs")
     os.makedirs(runs_dir, exist_ok=True)
     specs, all_runs = [], {}
@@ -808,7 +813,7 @@ def main():
     res = {}
     for name, run in all_runs.items():  # failed runs too: how they failed is a result
         try:
-            res[name] = analyze(args.bin, runs_dir, name, run, args.reanalyze)
+            res[name] = analyze(args.analyze_bin, runs_dir, name, run, args.reanalyze)
         except (subprocess.CalledProcessError, OSError, ValueError) as e:
             print(f"study: {name}: not analysed: {e}")
     import matplotlib

@@ -158,8 +158,14 @@ def analyze(binary, out, name, run, again=False):
 
 
 def energy(out, name):
+    """energy.csv of a run; its `deformation` is the liquid's where the run wrote that column
+    (the D(t) sphdrop analyze fits), every particle's in `deformation_all`."""
     import pandas
-    return pandas.read_csv(os.path.join(out, name, "energy.csv"))
+    e = pandas.read_csv(os.path.join(out, name, "energy.csv"))
+    e["deformation_all"] = e["deformation"]
+    if "deformation_liquid" in e.columns:
+        e["deformation"] = e["deformation_liquid"]
+    return e
 
 
 # ---- shared pieces ------------------------------------------------------------------------

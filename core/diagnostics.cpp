@@ -126,6 +126,29 @@ Diagnostics measure(const Simulation<D>& sim) {
   return d;
 }
 
+template <int D>
+DropMoments drop_moments(const Particles<D>& p, const Diagnostics& d) {
+  using Vec = typename Particles<D>::Vec;
+  Vec centre;
+  for (int i = 0; i < D; ++i) centre[i] = d.com_liquid[i];
+  const double reach2 = 4 * d.radius_liquid * d.radius_liquid;
+  auto in_drop = [&](std::size_t a) { return (p.x[a] - centre).squaredNorm() < reach2; };
+  DropMoments out;
+  Vec com = Vec::Zero();
+  for (std::size_t a = 0; a < p.size(); ++a)
+    if (in_drop(a)) {
+      com += p.m[a] * p.x[a];
+      out.mass += p.m[a];
+      ++out.particles;
+    }
+  if (out.mass <= 0) return out;
+  com /= out.mass;
+  const Shape<D> shape = shape_about(p, com, in_drop);
+  out.radius = std::sqrt((D == 2 ? 2.0 : 5.0 / 3.0) * shape.r2);
+  for (int i = 0; i < D; ++i) out.com[i] = com[i];
+  return out;
+}
+
 const std::vector<EnergyTerm>& energy_terms() {
   static const std::vector<EnergyTerm> terms = {
       {"e_kinetic", "sum m |v|^2 / 2", &Diagnostics::e_kinetic},
@@ -211,5 +234,7 @@ std::vector<double> diagnostic_values(const Diagnostics& d) {
 
 template Diagnostics measure<2>(const Simulation<2>&);
 template Diagnostics measure<3>(const Simulation<3>&);
+template DropMoments drop_moments<2>(const Particles<2>&, const Diagnostics&);
+template DropMoments drop_moments<3>(const Particles<3>&, const Diagnostics&);
 
 }  // namespace sphdrop

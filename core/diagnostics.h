@@ -38,6 +38,17 @@ struct Diagnostics {
 template <int D>
 Diagnostics measure(const Simulation<D>& sim);
 
+/// Centre of mass, R_eq and mass of the drop without the vapour that has left it: the
+/// particles within twice the liquid's R_eq of the liquid's centre (all of them, and then the
+/// same values as measure()'s com and radius to the last bit, while none is farther).
+struct DropMoments {
+  std::array<double, 3> com{};
+  double radius = 0, mass = 0;
+  std::size_t particles = 0;
+};
+template <int D>
+DropMoments drop_moments(const Particles<D>& p, const Diagnostics& d);
+
 /// The density above which a particle counts as liquid: half the mean density of the particles
 /// denser than rho_max / 4 (0 when there are none).
 double liquid_density_cut(const std::vector<double>& rho, double rho_max);

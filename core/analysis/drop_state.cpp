@@ -51,17 +51,20 @@ DropState measure_drop(const Simulation<D>& sim, double spacing, double bin) {
   s.step = sim.step_count();
   s.time = sim.time();
   s.particles = n;
-  s.radius = diag.radius;
+  // the drop without the vapour that has left it (every particle, while none has)
+  const DropMoments drop = drop_moments(p, diag);
+  const auto& com = drop.com;
+  s.radius = drop.radius;
   s.aspect_inertia = diag.aspect_ratio;
   s.deformation = diag.deformation;
   s.deformation_liquid = diag.deformation_liquid;
-  const double R = diag.radius;
+  const double R = drop.radius;
   std::vector<unsigned char> core(n, 0);
   double kinetic2 = 0, eos_p = 0;
   std::size_t n_core = 0;
   for (std::size_t a = 0; a < n; ++a) {
     double r2 = 0;
-    for (int d = 0; d < D; ++d) r2 += (p.x[a][d] - diag.com[d]) * (p.x[a][d] - diag.com[d]);
+    for (int d = 0; d < D; ++d) r2 += (p.x[a][d] - com[d]) * (p.x[a][d] - com[d]);
     if (r2 >= 0.25 * R * R) continue;
     core[a] = 1;
     ++n_core;
@@ -81,15 +84,8 @@ DropState measure_drop(const Simulation<D>& sim, double spacing, double bin) {
   s.pressure_eos = eos_p / n_core;
   s.sigma_virial = theory::surface_tension_from_pressure(D, s.pressure_virial, R);
   s.sigma_eos = theory::surface_tension_from_pressure(D, s.pressure_eos, R);
-  double condensed_mass = 0;
-  const double reach2 = 4 * diag.radius_liquid * diag.radius_liquid;
-  for (std::size_t a = 0; a < n; ++a) {
-    double r2 = 0;
-    for (int d = 0; d < D; ++d) r2 += std::pow(p.x[a][d] - diag.com_liquid[d], 2);
-    if (r2 < reach2) condensed_mass += p.m[a];
-  }
   const double unit_volume = D == 2 ? pi : 4.0 / 3.0 * pi;
-  s.radius_equimolar = std::pow(condensed_mass / (unit_volume * s.rho_core), 1.0 / D);
+  s.radius_equimolar = std::pow(drop.mass / (unit_volume * s.rho_core), 1.0 / D);
   s.sigma_virial_equimolar =
       theory::surface_tension_from_pressure(D, s.pressure_virial, s.radius_equimolar);
   if constexpr (D == 3) {
@@ -110,7 +106,7 @@ DropState measure_drop(const Simulation<D>& sim, double spacing, double bin) {
     std::size_t n_outer = 0;
     const double r_ring = s.rings.rings > 0 ? s.rings.outer_radius : s.layers.r_outer;
     for (std::size_t a = 0; a < n; ++a)
-      if (std::hypot(x[a] - diag.com[0], y[a] - diag.com[1]) > r_ring - 0.5 * spacing)
+      if (std::hypot(x[a] - com[0], y[a] - com[1]) > r_ring - 0.5 * spacing)
         h_outer += p.h[a], ++n_outer;
     s.h_outer = n_outer ? h_outer / n_outer : 0;
   }

@@ -5,15 +5,15 @@
 // the engine's own pair virial.
 //
 //   core: r < R/2 about the centre of mass, R = R_eq (diagnostics.h: sqrt(2 <r^2>) in 2-D,
-//         sqrt(5/3 <r^2>) in 3-D), volume V = (pi/4) R^2 or (pi/6) R^3;
+//         sqrt(5/3 <r^2>) in 3-D), volume V = (pi/4) R^2 or (pi/6) R^3; centre and R_eq are
+//         those of the drop without the vapour that has left it (drop_moments: every
+//         particle while none has left), so that a hot drop's evaporation does not move them;
 //   P_core = (sum_core m |v|^2 + virial / 2) / (d V), virial = Simulation::pair_virial(core);
 //   sigma = R P_core / (d - 1) (Young-Laplace in d dimensions, outside pressure 0: vacuum).
 // R_eq assumes a uniform disc or ball; where the interface is diffuse against R (hot 3-D drops)
 // the equimolar radius is also given: the radius of a uniform drop of density rho_core holding
 // the mass M of the drop, R_e = (M / (c_d rho_core))^(1/d), c_2 = pi, c_3 = 4 pi / 3, and
-// sigma_equimolar = R_e P_core / (d - 1). M counts the particles within twice the liquid's
-// R_eq of its centre (diagnostics.h): the liquid with its diffuse interface, without the
-// vapour that has left.
+// sigma_equimolar = R_e P_core / (d - 1), with M the mass of the drop without its vapour.
 #pragma once
 
 #include "core/analysis/analysis.h"

@@ -65,6 +65,15 @@ void check_liquid_shape() {
   CHECK(both.aspect_ratio_liquid == Approx(alone.aspect_ratio_liquid).epsilon(1e-10));
   CHECK(both.radius_liquid == Approx(alone.radius_liquid).epsilon(1e-10));
   CHECK(alone.deformation_liquid == Approx(alone.deformation).epsilon(0.05));
+  // the drop's moments: every particle's, to the bit, while none has left; without the far
+  // ones when some have
+  const DropMoments drop_alone = drop_moments(drop.particles(), alone);
+  const DropMoments drop_beside = drop_moments(beside.particles(), both);
+  CHECK(drop_alone.radius == alone.radius);
+  CHECK(drop_alone.com == alone.com);
+  CHECK(drop_alone.particles == drop.particles().size());
+  CHECK(drop_beside.particles == drop.particles().size());
+  CHECK(drop_beside.radius == Approx(alone.radius).epsilon(1e-10));
   CHECK(alone.deformation > 0.15);
   CHECK(both.deformation < 0);
   CHECK(both.radius > 1.5 * alone.radius);

@@ -59,7 +59,7 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& f, d
 }
 
 /// The energy.csv columns of the drop's shape: those of its liquid where the run wrote them
-/// (since 2026-12-24), else those of every particle (identical while no particle is vapour).
+/// (since 2026-12-23), else those of every particle (identical while no particle is vapour).
 struct ShapeColumns {
   const char* deformation;
   const char* aspect_ratio;

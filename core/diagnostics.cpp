@@ -17,7 +17,7 @@ double liquid_density_cut(const std::vector<double>& rho, double rho_max) {
       dense_sum += r;
       ++dense;
     }
-  return dense ? 0.5 * dense_sum / static_cast<double>(dense) : 0.0;
+  return dense ? 0.25 * dense_sum / static_cast<double>(dense) : 0.0;
 }
 
 namespace {

@@ -5,10 +5,13 @@
 //   I = sum m (x - x_c)(x - x_c)^T;  a/b = sqrt(lambda_max / lambda_min);
 //   D = (I_yy - I_xx)/(I_yy + I_xx);  A = sqrt((I_xx - I_yy)^2 + 4 I_xy^2)/(I_xx + I_yy);
 //   R_eq = sqrt(2 <r^2>) in 2-D (uniform disc), sqrt(5/3 <r^2>) in 3-D (uniform ball).
-// The liquid: the particles denser than half the liquid's density, taken as the mean density of
-// the particles denser than a quarter of the densest (a Gibbs-like dividing density between a
-// liquid and its vapour). Hot drops evaporate; particles that leave keep moving outwards and
-// dominate the moments of all particles, so the shape of the drop is that of its liquid.
+// The liquid: the particles denser than a quarter of the liquid's density, taken as the mean
+// density of the particles denser than a quarter of the densest. Not half (the continuum's
+// dividing density between a liquid and its vapour): an SPH drop's outermost particles have half
+// a kernel of neighbours and about half the bulk's summation density (a 14,400-particle 2-D drop
+// had 2.3 % of its particles below half), while lone vapour particles have far less. Hot drops
+// evaporate; particles that leave keep moving outwards and dominate the moments of all
+// particles, so the shape of the drop is that of its liquid.
 #pragma once
 
 #include "core/simulation.h"
@@ -49,7 +52,7 @@ struct DropMoments {
 template <int D>
 DropMoments drop_moments(const Particles<D>& p, const Diagnostics& d);
 
-/// The density above which a particle counts as liquid: half the mean density of the particles
+/// The density above which a particle counts as liquid: a quarter of the mean density of the particles
 /// denser than rho_max / 4 (0 when there are none).
 double liquid_density_cut(const std::vector<double>& rho, double rho_max);
 

@@ -462,7 +462,7 @@ class Runner {
         {"deformation", "(I_yy - I_xx)/(I_yy + I_xx)"},
         {"radius", "equivalent radius sqrt(2<r^2>) (2-D), sqrt(5<r^2>/3) (3-D)"},
         {"liquid_fraction",
-         "fraction of the particles denser than half the mean density of those denser than "
+         "fraction of the particles denser than a quarter of the mean density of those denser than "
          "rho_max/4 (the liquid; the *_liquid values are of these alone)"}};
     for (const EnergyTerm& e : energy_terms()) j["definitions"][e.name] = e.definition;
     if (sim_) {

@@ -54,17 +54,16 @@ void check_liquid_shape() {
   const Diagnostics alone = measure(drop), both = measure(beside);
   const double n = static_cast<double>(drop.particles().size());
 
-  // the lone particles (rho = m W(0) < rho_max / 4) are not liquid; of the lattice, all in
-  // 2-D, and in 3-D all but the cube's 8 corners (each has 1/8 of a ball of neighbours)
-  const double liquid = D == 2 ? n : n - 8;
-  CHECK(alone.liquid_fraction == Approx(liquid / n).epsilon(1e-12));
-  CHECK(both.liquid_fraction == Approx(liquid / (n + 12)).epsilon(1e-12));
-  if (D == 2) CHECK(alone.deformation_liquid == Approx(alone.deformation).epsilon(1e-12));
+  // the lone particles (rho = m W(0) < rho_max / 4) are not liquid; every particle of the
+  // lattice is, the 3-D cube's corners too (an eighth of a ball of neighbours: with half the
+  // condensed mean density as the cut, as first written, they were not)
+  CHECK(alone.liquid_fraction == 1.0);
+  CHECK(both.liquid_fraction == Approx(n / (n + 12)).epsilon(1e-12));
+  CHECK(alone.deformation_liquid == Approx(alone.deformation).epsilon(1e-12));
   // the liquid's shape is the drop's; every particle's is pulled along x by the vapour
   CHECK(both.deformation_liquid == Approx(alone.deformation_liquid).epsilon(1e-10));
   CHECK(both.aspect_ratio_liquid == Approx(alone.aspect_ratio_liquid).epsilon(1e-10));
   CHECK(both.radius_liquid == Approx(alone.radius_liquid).epsilon(1e-10));
-  CHECK(alone.deformation_liquid == Approx(alone.deformation).epsilon(0.05));
   // the drop's moments: every particle's, to the bit, while none has left; without the far
   // ones when some have
   const DropMoments drop_alone = drop_moments(drop.particles(), alone);
@@ -86,9 +85,9 @@ TEST_CASE("the liquid's shape ignores particles far from the drop", "[diagnostic
   SECTION("3-D") { check_liquid_shape<3>(); }
 }
 
-TEST_CASE("the liquid density cut is half the condensed particles' mean density",
+TEST_CASE("the liquid density cut is a quarter of the condensed particles' mean density",
           "[diagnostics]") {
   // condensed: 1.8, 1.6, 1.0 (above 1.8 / 4); vapour 0.1, 0.3 below it
-  CHECK(liquid_density_cut({1.8, 1.6, 1.0, 0.1, 0.3}, 1.8) == Approx(0.5 * 4.4 / 3));
+  CHECK(liquid_density_cut({1.8, 1.6, 1.0, 0.1, 0.3}, 1.8) == Approx(0.25 * 4.4 / 3));
   CHECK(liquid_density_cut({}, 0.0) == 0.0);
 }

@@ -22,35 +22,44 @@ double liquid_density_cut(const std::vector<double>& rho, double rho_max) {
 
 namespace {
 
+/// Centre of mass, mass, count, inertia tensor about the centre and R_eq of the particles a
+/// with selected(a).
 template <int D>
-struct Shape {
+struct Moments {
+  typename Particles<D>::Vec com = Particles<D>::Vec::Zero();
+  double mass = 0;
+  std::size_t count = 0;
   typename Particles<D>::Mat I = Particles<D>::Mat::Zero();  // sum m (x - c)(x - c)^T
-  double r2 = 0;                                             // <|x - c|^2>, mass-weighted
+  double radius = 0;  // sqrt(2 <r^2>) (2-D), sqrt(5/3 <r^2>) (3-D), <r^2> mass-weighted
+  double deformation() const { return (I(1, 1) - I(0, 0)) / (I(1, 1) + I(0, 0)); }
+  /// a/b = sqrt(lambda_max / lambda_min) of I (0 when degenerate).
+  double aspect_ratio() const {
+    Eigen::SelfAdjointEigenSolver<typename Particles<D>::Mat> eig(I);
+    const auto ev = eig.eigenvalues();
+    return ev.minCoeff() > 0 ? std::sqrt(ev.maxCoeff() / ev.minCoeff()) : 0.0;
+  }
 };
 
-/// Moments of the particles a with selected(a) about the point c.
 template <int D, class Selected>
-Shape<D> shape_about(const Particles<D>& p, const typename Particles<D>::Vec& c,
-                     Selected selected) {
-  Shape<D> s;
-  double mass = 0;
+Moments<D> moments_of(const Particles<D>& p, Selected selected) {
+  Moments<D> mo;
+  for (std::size_t a = 0; a < p.size(); ++a)
+    if (selected(a)) {
+      mo.com += p.m[a] * p.x[a];
+      mo.mass += p.m[a];
+      ++mo.count;
+    }
+  if (mo.mass <= 0) return mo;
+  mo.com /= mo.mass;
+  double r2 = 0;
   for (std::size_t a = 0; a < p.size(); ++a) {
     if (!selected(a)) continue;
-    const typename Particles<D>::Vec rel = p.x[a] - c;
-    s.I.noalias() += p.m[a] * rel * rel.transpose();
-    s.r2 += p.m[a] * rel.squaredNorm();
-    mass += p.m[a];
+    const typename Particles<D>::Vec rel = p.x[a] - mo.com;
+    mo.I.noalias() += p.m[a] * rel * rel.transpose();
+    r2 += p.m[a] * rel.squaredNorm();
   }
-  if (mass > 0) s.r2 /= mass;
-  return s;
-}
-
-/// a/b = sqrt(lambda_max / lambda_min) of an inertia tensor (0 when degenerate).
-template <class Mat>
-double aspect_ratio(const Mat& I) {
-  Eigen::SelfAdjointEigenSolver<Mat> eig(I);
-  const auto ev = eig.eigenvalues();
-  return ev.minCoeff() > 0 ? std::sqrt(ev.maxCoeff() / ev.minCoeff()) : 0.0;
+  mo.radius = std::sqrt((D == 2 ? 2.0 : 5.0 / 3.0) * (r2 / mo.mass));
+  return mo;
 }
 
 }  // namespace
@@ -65,8 +74,7 @@ Diagnostics measure(const Simulation<D>& sim) {
   d.step = sim.step_count();
   d.time = sim.time();
   using Vec = typename Particles<D>::Vec;
-  Vec momentum = Vec::Zero(), com = Vec::Zero();
-  double mass = 0;
+  Vec momentum = Vec::Zero();
   d.t_min = d.h_min = 1e308;
   d.t_max = d.h_max = d.rho_max = -1e308;
   for (std::size_t a = 0; a < n; ++a) {
@@ -76,8 +84,6 @@ Diagnostics measure(const Simulation<D>& sim) {
     d.e_cohesive -= attraction * m * p.rho_bar[a];
     d.e_total += m * (0.5 * p.v[a].squaredNorm() + p.U[a]);
     momentum += m * p.v[a];
-    com += m * p.x[a];
-    mass += m;
     d.t_mean += p.T[a];
     d.t_min = std::min(d.t_min, p.T[a]);
     d.t_max = std::max(d.t_max, p.T[a]);
@@ -87,65 +93,45 @@ Diagnostics measure(const Simulation<D>& sim) {
     d.h_min = std::min(d.h_min, p.h[a]);
     d.h_max = std::max(d.h_max, p.h[a]);
   }
-  com /= mass;
   d.t_mean /= n;
   d.rho_mean /= n;
   d.h_mean /= n;
-  const Shape<D> all = shape_about(p, com, [](std::size_t) { return true; });
-  d.radius = std::sqrt((D == 2 ? 2.0 : 5.0 / 3.0) * all.r2);
+  const Moments<D> all = moments_of(p, [](std::size_t) { return true; });
+  d.radius = all.radius;
   for (int i = 0; i < D; ++i) {
     d.momentum[i] = momentum[i];
-    d.com[i] = com[i];
+    d.com[i] = all.com[i];
     for (int j = 0; j < D; ++j) d.inertia[3 * i + j] = all.I(i, j);
   }
-  d.aspect_ratio = aspect_ratio(all.I);
+  d.aspect_ratio = all.aspect_ratio();
+  d.deformation = all.deformation();
   const double ixx = all.I(0, 0), iyy = all.I(1, 1), ixy = all.I(0, 1);
-  d.deformation = (iyy - ixx) / (iyy + ixx);
   d.anisotropy = std::sqrt((ixx - iyy) * (ixx - iyy) + 4 * ixy * ixy) / (ixx + iyy);
 
   const double cut = liquid_density_cut(p.rho, d.rho_max);
-  auto is_liquid = [&](std::size_t a) { return p.rho[a] > cut; };
-  Vec liquid_com = Vec::Zero();
-  double liquid_mass = 0;
-  std::size_t liquid_count = 0;
-  for (std::size_t a = 0; a < n; ++a)
-    if (is_liquid(a)) {
-      liquid_com += p.m[a] * p.x[a];
-      liquid_mass += p.m[a];
-      ++liquid_count;
-    }
-  d.liquid_fraction = static_cast<double>(liquid_count) / static_cast<double>(n);
-  if (liquid_mass > 0) {
-    liquid_com /= liquid_mass;
-    for (int i = 0; i < D; ++i) d.com_liquid[i] = liquid_com[i];
-    const Shape<D> liquid = shape_about(p, liquid_com, is_liquid);
-    d.aspect_ratio_liquid = aspect_ratio(liquid.I);
-    d.radius_liquid = std::sqrt((D == 2 ? 2.0 : 5.0 / 3.0) * liquid.r2);
-    d.deformation_liquid = (liquid.I(1, 1) - liquid.I(0, 0)) / (liquid.I(1, 1) + liquid.I(0, 0));
+  const Moments<D> liquid = moments_of(p, [&](std::size_t a) { return p.rho[a] > cut; });
+  d.liquid_fraction = static_cast<double>(liquid.count) / static_cast<double>(n);
+  if (liquid.mass > 0) {
+    for (int i = 0; i < D; ++i) d.com_liquid[i] = liquid.com[i];
+    d.aspect_ratio_liquid = liquid.aspect_ratio();
+    d.radius_liquid = liquid.radius;
+    d.deformation_liquid = liquid.deformation();
   }
   return d;
 }
 
 template <int D>
 DropMoments drop_moments(const Particles<D>& p, const Diagnostics& d) {
-  using Vec = typename Particles<D>::Vec;
-  Vec centre;
+  typename Particles<D>::Vec centre;
   for (int i = 0; i < D; ++i) centre[i] = d.com_liquid[i];
   const double reach2 = 4 * d.radius_liquid * d.radius_liquid;
-  auto in_drop = [&](std::size_t a) { return (p.x[a] - centre).squaredNorm() < reach2; };
+  const Moments<D> drop =
+      moments_of(p, [&](std::size_t a) { return (p.x[a] - centre).squaredNorm() < reach2; });
   DropMoments out;
-  Vec com = Vec::Zero();
-  for (std::size_t a = 0; a < p.size(); ++a)
-    if (in_drop(a)) {
-      com += p.m[a] * p.x[a];
-      out.mass += p.m[a];
-      ++out.particles;
-    }
-  if (out.mass <= 0) return out;
-  com /= out.mass;
-  const Shape<D> shape = shape_about(p, com, in_drop);
-  out.radius = std::sqrt((D == 2 ? 2.0 : 5.0 / 3.0) * shape.r2);
-  for (int i = 0; i < D; ++i) out.com[i] = com[i];
+  out.mass = drop.mass;
+  out.particles = drop.count;
+  out.radius = drop.radius;
+  for (int i = 0; i < D; ++i) out.com[i] = drop.com[i];
   return out;
 }
 

@@ -21,11 +21,7 @@ Particles<D> stretched_lattice() {
   InitialOptions in = D == 2 ? lattice_options(20, 20) : lattice_options(12, 12, 12);
   in.spacing = spacing(D);
   Particles<D> p = make_lattice<D>(in);
-  const double s = std::sqrt(1.5);
-  for (auto& x : p.x) {
-    x[0] /= s;
-    x[1] *= s;
-  }
+  stretch(p, std::sqrt(1.5));  // x / s, y s
   return p;
 }
 

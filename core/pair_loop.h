@@ -50,8 +50,8 @@ template <class... Outs>
 struct alignas(32) PaddedPassOutputs : Outs... {};
 
 /// Per-thread scratch of a neighbour pass: columns of per-pair reals (capacity() each), two
-/// flag and two index columns for the pairs of one first particle. Grows once, to the longest
-/// neighbour list.
+/// flag and two index columns for the pairs of one first particle, and its neighbour indices
+/// when the list is coded. Grows once, to the longest neighbour list.
 class PairBlock {
  public:
   void fit(std::size_t count, int dimension) {
@@ -61,11 +61,13 @@ class PairBlock {
     reals_.resize(cap_ * (dimension + 7));
     flags_.resize(cap_ * 2);
     indices_.resize(cap_ * 2);
+    neighbors_.resize(cap_);
   }
   std::size_t capacity() const { return cap_; }
   double* column(int i) { return reals_.data() + i * cap_; }
   std::int64_t* flags(int i) { return flags_.data() + i * cap_; }
   std::uint32_t* indices(int i) { return indices_.data() + i * cap_; }
+  std::uint32_t* neighbors() { return neighbors_.data(); }
 
  private:
   std::size_t cap_ = 0;
@@ -73,6 +75,7 @@ class PairBlock {
   std::vector<double> reals_;
   std::vector<std::int64_t> flags_;  // as wide as a double: the kernel loop's vector length stays 4
   std::vector<std::uint32_t> indices_;
+  std::vector<std::uint32_t> neighbors_;  // the first particle's, decoded from a coded list
 };
 
 class PairAccumulator {
@@ -313,10 +316,10 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
             // the near sub-list holds every pair within h0 when it was built for h0 or more
             const bool near = list.near_reach() >= geo.h0;
             for (std::size_t a = range.lo; a < range.hi; ++a) {
-              const std::uint32_t* nb = near ? list.near_begin(a) : list.begin(a);
-              const std::size_t count =
-                  static_cast<std::size_t>((near ? list.near_end(a) : list.end(a)) - nb);
+              const std::size_t count = near ? list.near_count(a) : list.count(a);
               block.fit(count, D);
+              const std::uint32_t* __restrict nb = near ? list.near_neighbors(a, block.neighbors())
+                                                        : list.neighbors(a, block.neighbors());
               double* __restrict dx = block.column(0);
               double* __restrict rs = block.column(D);
               double* __restrict ws = block.column(D + 1);
@@ -393,9 +396,9 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
             const double L = fixed ? range_H.length : 0.0;
             const double inv_L = fixed ? 1.0 / range_H.length : 0.0;
             for (std::size_t a = range.lo; a < range.hi; ++a) {
-              const std::uint32_t* nb = list.begin(a);
-              const std::size_t count = static_cast<std::size_t>(list.end(a) - nb);
+              const std::size_t count = list.count(a);
               block.fit(count, D);
+              const std::uint32_t* __restrict nb = list.neighbors(a, block.neighbors());
               double* __restrict dx = block.column(0);  // D columns: dx[d * cap + k]
               double* __restrict rs = block.column(D);
               double* __restrict wH = block.column(D + 1);

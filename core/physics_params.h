@@ -37,6 +37,7 @@ struct PhysicsParams {
   double cohesion_range{};       // H/h
   double cohesion_length{};      // absolute H for every pair; 0: H_ab = cohesion_range h_ab
   double neighbor_skin{};        // absolute length
+  bool coded_neighbor_list{};    // kernel.neighbor_list: coded (core/neighbors/neighbor_list.h)
   EnergyForm energy_form{};
   SecondDerivatives second_derivatives{};
   Integrator integrator{};

@@ -76,9 +76,13 @@ class PairPhysics final : public RightHandSide<D> {
                                          this->params_.bulk_viscosity)};
     double virial = 0.0;
     PairSample<D> s;
-    for (std::size_t a = 0; a < p.size(); ++a)
-      for (const std::uint32_t* it = this->list_.begin(a); it != this->list_.end(a); ++it) {
-        const std::uint32_t b = *it;
+    std::vector<std::uint32_t> neighbors;
+    for (std::size_t a = 0; a < p.size(); ++a) {
+      const std::size_t count = this->list_.count(a);
+      neighbors.resize(count);
+      const std::uint32_t* listed = this->list_.neighbors(a, neighbors.data());
+      for (std::size_t k = 0; k < count; ++k) {
+        const std::uint32_t b = listed[k];
         const int weight = in_region[a] + in_region[b];
         if (!weight) continue;
         const double hab = 0.5 * (p.h[a] + p.h[b]), Hab = range_H.of_pair(hab);
@@ -100,6 +104,7 @@ class PairPhysics final : public RightHandSide<D> {
         }
         virial += weight * s.dx.dot(force);
       }
+    }
     return virial;
   }
 
@@ -375,6 +380,8 @@ void RightHandSide<D>::rebuild_neighbor_list(const Particles<D>& p) {
   // the list covers max(h0, H_ab, h_ab): with a fixed H, the longest of h0 and H, and h_ab
   const double min_reach = range_H.fixed() ? std::max(h0, range_H.length) : h0;
   const double c = range_H.fixed() ? 1.0 : range_H.c;
+  list_.set_storage(params_.coded_neighbor_list ? NeighborList<D>::Storage::Coded
+                                                 : NeighborList<D>::Storage::Indices);
   list_.build(p.x, p.h, min_reach, c, params_.neighbor_skin, h0);
 }
 

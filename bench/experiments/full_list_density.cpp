@@ -100,9 +100,9 @@ int main() {
   // the full list: each particle's half list and the mirrored pairs, sorted by index
   std::vector<std::vector<std::uint32_t>> both(n);
   for (std::size_t a = 0; a < n; ++a)
-    for (const std::uint32_t* it = list.begin(a); it != list.end(a); ++it) {
-      both[a].push_back(*it);
-      both[*it].push_back(static_cast<std::uint32_t>(a));
+    for (const std::uint32_t b : list.neighbor_vector(a)) {
+      both[a].push_back(b);
+      both[b].push_back(static_cast<std::uint32_t>(a));
     }
   std::vector<std::uint32_t> start(n + 1, 0), nb;
   for (std::size_t a = 0; a < n; ++a) {

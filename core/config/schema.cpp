@@ -150,6 +150,11 @@ std::vector<Param> build_table() {
       number("kernel.neighbor_skin", 0.3, 0.0, 10.0,
              "Verlet skin added to the neighbour-list radius, in units of spacing; the list is "
              "rebuilt when any particle's motion or kernel growth uses up half of it."),
+      choice("kernel.neighbor_list", "indices", {"indices", "coded"},
+             "How the neighbour lists are stored: `indices`, 4 bytes a pair; `coded`, the gaps "
+             "between sorted indices in 2 bytes (rarely 6), decoded before each pass: about "
+             "half the lists' memory (a 3-D run's largest buffer) for 7 % more time in 3-D "
+             "and 1.5 % in 2-D (docs/performance.md). The results are the same to the bit."),
       // physics
       choice("physics.energy_form", "asymmetric", {"symmetric", "asymmetric"},
              "Work term of the energy equation: `symmetric` 1/2 sum (S_a/rho_a^2 + S_b/rho_b^2) "

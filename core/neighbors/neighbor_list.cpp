@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <omp.h>
 
 namespace sphdrop {
@@ -67,23 +68,25 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
   list_wide_pairs(x, h, h0, c, skin, inv_cell, mask);
 
   const int max_threads = omp_get_max_threads();
+  built_storage_ = storage_;
+  const bool coded = storage_ == Storage::Coded;
   thread_indices_.resize(max_threads);
-  thread_near_.resize(max_threads);
+  thread_near_indices_.resize(max_threads);
+  thread_units_.resize(max_threads);
+  thread_near_units_.resize(max_threads);
+  thread_sorted_.resize(max_threads);
   begin_.resize(n);
   count_.resize(n);
   near_begin_.resize(n);
   near_count_.resize(n);
   const double near_reach_sq = near > 0.0 ? (near + skin) * (near + skin) : 0.0;
-  int threads = 1;
   constexpr int stencil = D == 2 ? 9 : 27;
-#pragma omp parallel num_threads(max_threads)
+  std::size_t listed = 0;
+#pragma omp parallel num_threads(max_threads) reduction(+ : listed)
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
-#pragma omp single
-    threads = nt;
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    auto& out = thread_indices_[t].value;
     // visits every b > a within reach of a, in bucket order
     auto for_candidates = [&](std::size_t a, auto&& take) {
       long long base[D];
@@ -117,48 +120,154 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
       if (!wide_[a]) for_candidates(a, take);
       for (std::uint32_t k = wide_start_[a]; k < wide_start_[a + 1]; ++k) take(wide_pairs_[k]);
     };
-    // two passes (count, then fill) so that the buffer is sized exactly: no growth by
-    // doubling, no transient copies
-    std::size_t total = 0;
-    for (std::size_t a = lo; a < hi; ++a) {
-      std::uint32_t count = 0;
-      for_pairs(a, [&](std::uint32_t) { ++count; });
-      count_[a] = count;
-      total += count;
-    }
-    if (out.capacity() < total) {
-      std::vector<std::uint32_t>().swap(out);
-      out.reserve(total + total / 8);
-    }
-    out.resize(total);
-    std::uint32_t* next = out.data();
-    // the near sub-list: the same count-then-fill, over the list just made
     auto is_near = [&](std::size_t a, std::uint32_t b) {
       return (x[a] - x[b]).squaredNorm() < near_reach_sq;
     };
-    std::size_t near_total = 0;
+    // two passes (count, then sort and store) so that the buffers are sized before they are
+    // filled: no growth by doubling, no transient copies. The first pass bounds each coded
+    // list without sorting it (units_bound).
+    std::size_t size = 0, near_size = 0;
     for (std::size_t a = lo; a < hi; ++a) {
-      begin_[a] = next;
-      for_pairs(a, [&](std::uint32_t b) { *next++ = b; });
-      std::sort(next - count_[a], next);
-      near_count_[a] = static_cast<std::uint32_t>(
-          std::count_if(next - count_[a], next, [&](std::uint32_t b) { return is_near(a, b); }));
-      near_total += near_count_[a];
+      std::uint32_t all = 0, near_ones = 0, last = 0, near_last = 0;
+      for_pairs(a, [&](std::uint32_t b) {
+        ++all;
+        last = std::max(last, b);
+        if (is_near(a, b)) {
+          ++near_ones;
+          near_last = std::max(near_last, b);
+        }
+      });
+      count_[a] = all;
+      near_count_[a] = near_ones;
+      size += coded ? units_bound(a, all, last) : all;
+      near_size += coded ? units_bound(a, near_ones, near_last) : near_ones;
+      listed += all;
     }
-    auto& near_out = thread_near_[t].value;
-    near_out.resize(near_total);
-    std::uint32_t* near_next = near_out.data();
+    // the buffers of the other storage are freed; those of this one keep their capacity
+    // unless it is short
+    auto fit = [](auto& v, std::size_t wanted) {
+      if (v.capacity() < wanted) {
+        std::decay_t<decltype(v)>().swap(v);
+        v.reserve(wanted + wanted / 8);
+      }
+      v.resize(wanted);
+    };
+    auto& indices = thread_indices_[t].value;
+    auto& near_indices = thread_near_indices_[t].value;
+    auto& units = thread_units_[t].value;
+    auto& near_units = thread_near_units_[t].value;
+    auto free = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
+    if (coded) {
+      free(indices);
+      free(near_indices);
+      fit(units, size);
+      fit(near_units, near_size);
+    } else {
+      free(units);
+      free(near_units);
+      fit(indices, size);
+      fit(near_indices, near_size);
+    }
+    std::uint32_t* next = indices.data();
+    std::uint32_t* near_next = near_indices.data();
+    std::uint16_t* next_unit = units.data();
+    std::uint16_t* near_next_unit = near_units.data();
+    // a's neighbours sorted, then the near ones among them, in this thread's scratch
+    std::vector<std::uint32_t>& sorted = thread_sorted_[t].value;
     for (std::size_t a = lo; a < hi; ++a) {
-      near_begin_[a] = near_next;
-      near_next = std::copy_if(begin_[a], begin_[a] + count_[a], near_next,
-                               [&](std::uint32_t b) { return is_near(a, b); });
+      sorted.clear();
+      for_pairs(a, [&](std::uint32_t b) { sorted.push_back(b); });
+      std::sort(sorted.begin(), sorted.end());
+      const std::size_t all = sorted.size();
+      for (std::size_t k = 0; k < all; ++k)
+        if (is_near(a, sorted[k])) sorted.push_back(sorted[k]);
+      const std::size_t near_ones = sorted.size() - all;
+      if (!coded) {
+        begin_[a] = next;
+        next = std::copy(sorted.data(), sorted.data() + all, next);
+        near_begin_[a] = near_next;
+        near_next = std::copy(sorted.data() + all, sorted.data() + all + near_ones, near_next);
+        continue;
+      }
+      begin_[a] = next_unit;
+      const std::uint16_t* start = next_unit;
+      next_unit = encode_gaps(a, sorted.data(), all, next_unit);
+      if (static_cast<std::size_t>(next_unit - start) != all) count_[a] |= escaped_bit;
+      near_begin_[a] = near_next_unit;
+      start = near_next_unit;
+      near_next_unit = encode_gaps(a, sorted.data() + all, near_ones, near_next_unit);
+      if (static_cast<std::size_t>(near_next_unit - start) != near_ones)
+        near_count_[a] |= escaped_bit;
     }
   }
-  pairs_ = 0;
-  for (int t = 0; t < threads; ++t) pairs_ += thread_indices_[t].value.size();
+  pairs_ = listed;
   cumulative_.resize(n + 1);
   cumulative_[0] = 0;
-  for (std::size_t a = 0; a < n; ++a) cumulative_[a + 1] = cumulative_[a] + count_[a];
+  for (std::size_t a = 0; a < n; ++a) cumulative_[a + 1] = cumulative_[a] + count(a);
+}
+
+template <int D>
+std::size_t NeighborList<D>::coded_units(std::size_t a, const std::uint32_t* b, std::size_t n) {
+  std::size_t units = 0;
+  std::uint32_t previous = static_cast<std::uint32_t>(a);
+  for (std::size_t k = 0; k < n; ++k) {
+    units += b[k] - previous < (1u << 16) ? 1 : 3;
+    previous = b[k];
+  }
+  return units;
+}
+
+template <int D>
+std::size_t NeighborList<D>::units_bound(std::size_t a, std::size_t n, std::uint32_t last) {
+  // a gap of 2^16 or more contains a multiple of 2^16, and the gaps of a's list are disjoint
+  // intervals of (a, last]: there are at most as many escaped gaps as such multiples
+  const std::size_t crossings = (last >> 16) - (static_cast<std::uint32_t>(a) >> 16);
+  return n + 2 * std::min(n, n ? crossings : 0);
+}
+
+template <int D>
+std::uint16_t* NeighborList<D>::encode_gaps(std::size_t a, const std::uint32_t* b, std::size_t n,
+                                            std::uint16_t* out) {
+  std::uint32_t previous = static_cast<std::uint32_t>(a);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t gap = b[k] - previous;  // >= 1: sorted, distinct, above a
+    if (gap < (1u << 16)) {
+      *out++ = static_cast<std::uint16_t>(gap);
+    } else {
+      *out++ = 0;
+      *out++ = static_cast<std::uint16_t>(gap >> 16);
+      *out++ = static_cast<std::uint16_t>(gap & 0xFFFFu);
+    }
+    previous = b[k];
+  }
+  return out;
+}
+
+template <int D>
+std::vector<std::uint32_t> NeighborList<D>::neighbor_vector(std::size_t a) const {
+  std::vector<std::uint32_t> buffer(count(a));
+  const std::uint32_t* b = neighbors(a, buffer.data());
+  return {b, b + count(a)};
+}
+
+template <int D>
+std::vector<std::uint32_t> NeighborList<D>::near_neighbor_vector(std::size_t a) const {
+  std::vector<std::uint32_t> buffer(near_count(a));
+  const std::uint32_t* b = near_neighbors(a, buffer.data());
+  return {b, b + near_count(a)};
+}
+
+template <int D>
+std::size_t NeighborList<D>::bytes() const {
+  std::size_t total = 0;
+  auto add = [&](const auto& buffers) {
+    for (const auto& v : buffers) total += v.value.capacity() * sizeof(v.value[0]);
+  };
+  add(thread_indices_);
+  add(thread_near_indices_);
+  add(thread_units_);
+  add(thread_near_units_);
+  return total;
 }
 
 template <int D>

@@ -22,6 +22,14 @@
 // (near: the pilot kernel's h0), in the same order. It stays complete for the pairs within
 // `near` while the displacement part of the condition above holds, and lets the pilot pass
 // visit its ~h0^d share of the pairs instead of all of them (a quarter in 2-D with H = 2h).
+//
+// Both lists hold 32-bit indices, or, with Storage::Coded (`kernel.neighbor_list: coded`), the
+// gaps between them: a's sorted neighbours b_1 < b_2 < ... as b_1 - a, b_2 - b_1, ..., each one
+// 16-bit unit when it is below 2^16 and otherwise a zero unit followed by the gap's high and low
+// halves. Particles that lie near each other mostly have nearby indices (a lattice's order, kept
+// as a drop forms), so nearly every gap takes one unit: half the memory of the indices, which
+// are a 3-D run's largest buffer, for the time of decoding each list into a buffer before its
+// pass (docs/performance.md: 3-D runs 7 % slower, 2-D 1.5 %).
 #pragma once
 
 #include "core/parallel.h"
@@ -39,6 +47,10 @@ class NeighborList {
  public:
   using Vec = Eigen::Matrix<double, D, 1>;
 
+  enum class Storage { Indices, Coded };
+  /// How the next builds store the lists (see above); Indices unless set.
+  void set_storage(Storage storage) { storage_ = storage; }
+
   /// Builds the list for positions x and smoothing lengths h, with the near sub-list of reach
   /// `near` (<= h0); near = 0 leaves the sub-list empty.
   void build(const std::vector<Vec>& x, const std::vector<double>& h, double h0, double c,
@@ -48,12 +60,24 @@ class NeighborList {
   /// pass h = nullptr to check the displacement alone (valid for the pilot kernel h0).
   bool still_valid(const std::vector<Vec>& x, const std::vector<double>* h) const;
 
-  const std::uint32_t* begin(std::size_t a) const { return begin_[a]; }
-  const std::uint32_t* end(std::size_t a) const { return begin_[a] + count_[a]; }
+  /// The number of a's listed neighbours (each b > a).
+  std::size_t count(std::size_t a) const { return count_[a] & ~escaped_bit; }
+  /// a's neighbours, sorted by index: the stored indices, or, when the list is coded, the
+  /// buffer (room for count(a)) they are decoded into.
+  const std::uint32_t* neighbors(std::size_t a, std::uint32_t* buffer) const {
+    return indices_of(a, begin_[a], count_[a], buffer);
+  }
+  /// The near sub-list of a (see above), sorted by index: its size, and its indices the same way.
+  std::size_t near_count(std::size_t a) const { return near_count_[a] & ~escaped_bit; }
+  const std::uint32_t* near_neighbors(std::size_t a, std::uint32_t* buffer) const {
+    return indices_of(a, near_begin_[a], near_count_[a], buffer);
+  }
+  /// The same as vectors (for tests and diagnostics; the pair loops use reused buffers).
+  std::vector<std::uint32_t> neighbor_vector(std::size_t a) const;
+  std::vector<std::uint32_t> near_neighbor_vector(std::size_t a) const;
   std::size_t pair_count() const { return pairs_; }
-  /// The near sub-list of a (see above), sorted by index.
-  const std::uint32_t* near_begin(std::size_t a) const { return near_begin_[a]; }
-  const std::uint32_t* near_end(std::size_t a) const { return near_begin_[a] + near_count_[a]; }
+  /// The bytes the lists (both) hold, for the memory figures.
+  std::size_t bytes() const;
   double near_reach() const { return near_; }
   /// The share [lo, hi) of first particles for thread t of nt with about equal numbers of
   /// listed pairs (half lists give the low indices more pairs than the high ones).
@@ -65,11 +89,60 @@ class NeighborList {
   long builds() const { return builds_; }
   bool empty() const { return begin_.empty(); }
 
+  /// The 16-bit units that code the sorted neighbours b[0, n) of a (see above).
+  static std::size_t coded_units(std::size_t a, const std::uint32_t* b, std::size_t n);
+  /// An upper bound of coded_units for n neighbours of a, the largest of them `last`, that
+  /// needs no sorting.
+  static std::size_t units_bound(std::size_t a, std::size_t n, std::uint32_t last);
+  /// Codes them into out (coded_units of them); returns the end.
+  static std::uint16_t* encode_gaps(std::size_t a, const std::uint32_t* b, std::size_t n,
+                                    std::uint16_t* out);
+  static void decode_gaps(std::size_t a, const std::uint16_t* in, std::size_t n,
+                          std::uint32_t* out) {
+    std::uint32_t b = static_cast<std::uint32_t>(a);
+    for (std::size_t k = 0; k < n; ++k) {
+      std::uint32_t gap = *in++;
+      if (gap == 0) {  // an escaped gap of 2^16 or more
+        gap = (static_cast<std::uint32_t>(in[0]) << 16) | in[1];
+        in += 2;
+      }
+      b += gap;
+      out[k] = b;
+    }
+  }
+  /// The same for a list without escaped gaps: a prefix sum.
+  static void decode_short_gaps(std::size_t a, const std::uint16_t* __restrict in, std::size_t n,
+                                std::uint32_t* __restrict out) {
+    std::uint32_t b = static_cast<std::uint32_t>(a);
+#pragma omp simd reduction(inscan, + : b)
+    for (std::size_t k = 0; k < n; ++k) {
+      b += in[k];
+#pragma omp scan inclusive(b)
+      out[k] = b;
+    }
+  }
+
  private:
-  // each thread's particles' lists live in that thread's buffer (no copy into one array)
-  std::vector<PerThread<std::vector<std::uint32_t>>> thread_indices_, thread_near_;
-  std::vector<const std::uint32_t*> begin_, near_begin_;
+  Storage storage_ = Storage::Indices, built_storage_ = Storage::Indices;
+  // each thread's particles' lists live in that thread's buffer (no copy into one array): the
+  // indices, or the coded gaps
+  std::vector<PerThread<std::vector<std::uint32_t>>> thread_indices_, thread_near_indices_;
+  std::vector<PerThread<std::vector<std::uint16_t>>> thread_units_, thread_near_units_;
+  std::vector<PerThread<std::vector<std::uint32_t>>> thread_sorted_;  // one particle's, while building
+  std::vector<const void*> begin_, near_begin_;  // into the indices or the units
+  // the counts, with escaped_bit set where a list has an escaped gap
+  static constexpr std::uint32_t escaped_bit = 1u << 31;
   std::vector<std::uint32_t> count_, near_count_;
+  const std::uint32_t* indices_of(std::size_t a, const void* begin, std::uint32_t count,
+                                  std::uint32_t* buffer) const {
+    if (built_storage_ == Storage::Indices) return static_cast<const std::uint32_t*>(begin);
+    const auto* units = static_cast<const std::uint16_t*>(begin);
+    if (count & escaped_bit)
+      decode_gaps(a, units, count & ~escaped_bit, buffer);
+    else
+      decode_short_gaps(a, units, count, buffer);
+    return buffer;
+  }
   std::vector<std::uint64_t> cumulative_;  // pairs listed before particle a
   std::size_t pairs_ = 0;
   std::vector<Vec> x_build_;

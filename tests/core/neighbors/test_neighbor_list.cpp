@@ -30,10 +30,16 @@ Cloud<D> random_cloud(std::size_t n, double box, unsigned seed) {
   return c;
 }
 
+// every test runs on both ways of storing the lists
+template <int D>
+using Storage = typename NeighborList<D>::Storage;
+template <int D>
+const Storage<D> storages[] = {Storage<D>::Indices, Storage<D>::Coded};
+
 template <int D>
 std::vector<std::vector<std::uint32_t>> as_lists(const NeighborList<D>& list, std::size_t n) {
   std::vector<std::vector<std::uint32_t>> out(n);
-  for (std::size_t a = 0; a < n; ++a) out[a].assign(list.begin(a), list.end(a));
+  for (std::size_t a = 0; a < n; ++a) out[a] = list.neighbor_vector(a);
   return out;
 }
 
@@ -41,9 +47,11 @@ std::vector<std::vector<std::uint32_t>> as_lists(const NeighborList<D>& list, st
 
 TEMPLATE_TEST_CASE_SIG("cell list equals brute force on random clouds", "[neighbors]",
                        ((int D), D), 2, 3) {
-  for (unsigned seed : {1u, 2u, 3u}) {
+  for (unsigned seed : {1u, 2u, 3u})
+  for (const auto storage : storages<D>) {
     auto c = random_cloud<D>(D == 2 ? 600 : 800, D == 2 ? 12.0 : 6.0, seed);
     NeighborList<D> list;
+    list.set_storage(storage);
     list.build(c.x, c.h, 1.5, 2.0, 0.3);
     const auto brute = brute_force_neighbors<D>(c.x, c.h, 1.5, 2.0, 0.3);
     CHECK(as_lists(list, c.x.size()) == brute);
@@ -54,7 +62,8 @@ TEMPLATE_TEST_CASE_SIG("cell list equals brute force with a few particles of ver
                        "[neighbors]", ((int D), D), 2, 3) {
   // like the evaporated particles of a 3-D drop (h ~ 10 against ~2.3): the grid is sized for
   // the others and these search wider; ties among them (equal h) must list each pair once
-  for (unsigned seed : {4u, 5u}) {
+  for (unsigned seed : {4u, 5u})
+  for (const auto storage : storages<D>) {
     auto c = random_cloud<D>(D == 2 ? 900 : 1200, D == 2 ? 14.0 : 7.0, seed);
     const std::size_t n = c.x.size();
     // (the h = 400 one reaches further than the grid has buckets)
@@ -62,6 +71,7 @@ TEMPLATE_TEST_CASE_SIG("cell list equals brute force with a few particles of ver
     for (std::size_t k = 0; k < std::size(wide_h); ++k) c.h[(k * 131 + seed) % n] = wide_h[k];
     c.x[(6 * 131 + seed) % n] *= 3.0;  // the h = 25 one outside the cloud
     NeighborList<D> list;
+    list.set_storage(storage);
     list.build(c.x, c.h, 1.5, 2.0, 0.3, 1.5);
     const auto brute = brute_force_neighbors<D>(c.x, c.h, 1.5, 2.0, 0.3);
     CHECK(as_lists(list, n) == brute);
@@ -71,7 +81,7 @@ TEMPLATE_TEST_CASE_SIG("cell list equals brute force with a few particles of ver
       std::vector<std::uint32_t> near;
       for (std::uint32_t b : brute[a])
         if ((c.x[a] - c.x[b]).norm() < 1.5 + 0.3) near.push_back(b);
-      wrong += near != std::vector<std::uint32_t>(list.near_begin(a), list.near_end(a));
+      wrong += near != list.near_neighbor_vector(a);
     }
     CHECK(wrong == 0);
   }
@@ -99,7 +109,8 @@ TEST_CASE("neighbour list validity follows displacement and kernel growth", "[ne
   for (const auto& l : now) pairs_now += l.size();
   CHECK(pairs_now > 1000);
   for (std::size_t a = 0; a < now.size(); ++a) {
-    std::set<std::uint32_t> have(list.begin(a), list.end(a));
+    const auto listed = list.neighbor_vector(a);
+    std::set<std::uint32_t> have(listed.begin(), listed.end());
     for (auto b : now[a]) CHECK(have.count(b) == 1);
   }
   // one particle moving past half the skin invalidates the list
@@ -114,14 +125,92 @@ TEST_CASE("neighbour list validity follows displacement and kernel growth", "[ne
 
 TEST_CASE("neighbour lists hold each pair once, sorted, at the lower index", "[neighbors]") {
   auto c = random_cloud<2>(400, 8.0, 5);
+  for (const auto storage : storages<2>) {
   NeighborList<2> list;
+  list.set_storage(storage);
   list.build(c.x, c.h, 1.5, 2.0, 0.2);
   std::size_t pairs = 0;
   for (std::size_t a = 0; a < c.x.size(); ++a) {
-    CHECK(std::is_sorted(list.begin(a), list.end(a)));
-    for (auto it = list.begin(a); it != list.end(a); ++it) REQUIRE(*it > a);
-    pairs += list.end(a) - list.begin(a);
+    const auto listed = list.neighbor_vector(a);
+    CHECK(std::is_sorted(listed.begin(), listed.end()));
+    for (auto b : listed) REQUIRE(b > a);
+    pairs += listed.size();
   }
   CHECK(pairs == list.pair_count());
   CHECK(pairs > 2000);
+  }
+}
+
+TEST_CASE("neighbour lists code index gaps of 2^16 and more", "[neighbors]") {
+  // the lists store the gaps between sorted neighbour indices in 16-bit units, escaping the
+  // longer ones: here three clusters whose members' indices lie 70,000 and 2^32 / 40,000 apart
+  const std::size_t n = 140'003;
+  std::vector<Eigen::Vector2d> x(n);
+  std::vector<double> h(n, 1.0);
+  for (std::size_t i = 0; i < n; ++i)  // a sparse line far from the clusters
+    x[i] = Eigen::Vector2d(100.0 + 10.0 * static_cast<double>(i), 0.0);
+  const std::size_t cluster[] = {0, 1, 70'000, 70'001, 140'002, 65'535, 65'536};
+  for (std::size_t k = 0; k < std::size(cluster); ++k)
+    x[cluster[k]] = Eigen::Vector2d(0.1 * static_cast<double>(k), 0.05 * static_cast<double>(k % 2));
+  for (const auto storage : storages<2>) {
+  NeighborList<2> list;
+  list.set_storage(storage);
+  list.build(x, h, 1.0, 2.0, 0.2, 1.0);
+  const std::vector<std::uint32_t> of_0 = {1, 65'535, 65'536, 70'000, 70'001, 140'002};
+  CHECK(list.neighbor_vector(0) == of_0);
+  CHECK(list.near_neighbor_vector(0) == of_0);
+  const std::vector<std::uint32_t> of_1 = {65'535, 65'536, 70'000, 70'001, 140'002};
+  CHECK(list.neighbor_vector(1) == of_1);
+  const std::vector<std::uint32_t> of_65535 = {65'536, 70'000, 70'001, 140'002};
+  CHECK(list.neighbor_vector(65'535) == of_65535);
+  CHECK(list.neighbor_vector(140'002).empty());
+  CHECK(list.pair_count() == 21);
+  }
+
+  // the coding itself, with gaps just below, at and above 2^16 and near 2^32
+  const std::uint32_t sorted[] = {1, 65'536, 131'072, 131'073, 4'000'000'000u};
+  std::uint16_t units[16];
+  CHECK(NeighborList<2>::coded_units(0, sorted, 5) == 1 + 1 + 3 + 1 + 3);
+  CHECK(NeighborList<2>::encode_gaps(0, sorted, 5, units) == units + 9);
+  std::uint32_t back[5];
+  NeighborList<2>::decode_gaps(0, units, 5, back);
+  CHECK(std::equal(back, back + 5, sorted));
+
+  // the build sizes its buffers by a bound that needs no sorting: never below the coded size
+  std::mt19937 rng(3);
+  std::size_t below = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const std::uint32_t a = rng() % 300'000;
+    std::uniform_int_distribution<std::uint32_t> spread(1, trial % 2 ? 70'000 : 3'000'000);
+    std::vector<std::uint32_t> b(1 + rng() % 40);
+    for (auto& v : b) v = a + spread(rng);
+    std::sort(b.begin(), b.end());
+    b.erase(std::unique(b.begin(), b.end()), b.end());
+    below += NeighborList<2>::units_bound(a, b.size(), b.back()) <
+             NeighborList<2>::coded_units(a, b.data(), b.size());
+  }
+  CHECK(below == 0);
+}
+
+TEST_CASE("coded neighbour lists of a lattice take half the memory of indices", "[neighbors]") {
+  // a 3-D lattice in its natural order, as a run starts: nearly every gap fits one unit
+  const int side = 24;
+  std::vector<Eigen::Vector3d> x;
+  for (int k = 0; k < side; ++k)
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i) x.emplace_back(i, j, k);
+  std::vector<double> h(x.size(), 2.0);
+  NeighborList<3> indices, coded;
+  coded.set_storage(NeighborList<3>::Storage::Coded);
+  indices.build(x, h, 2.0, 2.0, 0.3, 2.0);
+  coded.build(x, h, 2.0, 2.0, 0.3, 2.0);
+  REQUIRE(coded.pair_count() == indices.pair_count());
+  std::size_t differ = 0;
+  for (std::size_t a = 0; a < x.size(); ++a)
+    differ += coded.neighbor_vector(a) != indices.neighbor_vector(a) ||
+              coded.near_neighbor_vector(a) != indices.near_neighbor_vector(a);
+  CHECK(differ == 0);
+  const double ratio = static_cast<double>(coded.bytes()) / static_cast<double>(indices.bytes());
+  CHECK(ratio > 0.45);
+  CHECK(ratio < 0.6);
 }

@@ -29,7 +29,7 @@
 // halves. Particles that lie near each other mostly have nearby indices (a lattice's order, kept
 // as a drop forms), so nearly every gap takes one unit: half the memory of the indices, which
 // are a 3-D run's largest buffer, for the time of decoding each list into a buffer before its
-// pass (docs/performance.md: 3-D runs 7 % slower, 2-D 1.5 %).
+// pass (docs/performance.md: 1-4 % slower).
 #pragma once
 
 #include "core/parallel.h"

@@ -565,12 +565,12 @@ def study_convergence(spec, runs, out, res, plt):
                      f"{p['D1_over_D0']:.3f}" if p["t1"] else "-",
                      " + ".join(f"{w:.0f}" for w in p["wall_seconds"] if w)])
     result = {"levels": pts}
-    if len(pts) >= 3:  # observed order from three levels (spacing ratios need not be 2)
+    if len(pts) >= 3:  # observed order from the three finest levels (spacing ratios need not be 2)
         for key in ("sigma", "t1"):
-            v = [p[key][0] if isinstance(p[key], list) else p[key] for p in pts]
+            v = [p[key][0] if isinstance(p[key], list) else p[key] for p in pts[-3:]]
             if None in v:
                 continue
-            h = [p["spacing"] for p in pts]
+            h = [p["spacing"] for p in pts[-3:]]
             # fit v = v_inf + C h^q through the three points (solve for q by bisection)
             def g(q):
                 return (v[0] - v[1]) / (v[1] - v[2]) - (h[0] ** q - h[1] ** q) / (h[1] ** q - h[2] ** q)
@@ -585,6 +585,10 @@ def study_convergence(spec, runs, out, res, plt):
                 result[key + "_extrapolated"] = v[2] - C * h[2] ** q
             else:
                 result[key + "_order"] = None
+    if len(pts) >= 4:  # sigma = sigma_inf - C h^q through every level, weighted by the errors
+        result["sigma_fit"] = power_law_fit([p["spacing"] for p in pts],
+                                            [p["sigma"][0] for p in pts],
+                                            [p["sigma"][1] for p in pts])
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
     sp = [p["spacing"] for p in pts]
     axes[0].errorbar(sp, [p["sigma"][0] for p in pts], yerr=[p["sigma"][1] for p in pts], fmt="o-", label="virial")
@@ -606,8 +610,40 @@ def study_convergence(spec, runs, out, res, plt):
     for key in ("sigma", "t1"):
         if result.get(key + "_order") is not None:
             md += (f"\n{key}: observed order {result[key + '_order']:.2f}, extrapolated to Δs → 0: "
-                   f"{result[key + '_extrapolated']:.4g}.\n")
+                   f"{result[key + '_extrapolated']:.4g} (the three finest levels).\n")
+    if "sigma_fit" in result:
+        f = result["sigma_fit"]
+        md += (f"\nsigma = sigma_inf - C Δs^q through all {len(pts)} levels, weighted: sigma_inf = "
+               f"{pm(f['limit'], f['limit_error'])}, q = {pm(f['order'], f['order_error'])}, "
+               f"χ² = {f['chi2']:.2f} for {f['dof']} degree(s) of freedom (errors: Monte Carlo over "
+               f"the levels' errors, 16th-84th percentiles {f['limit_range'][0]:.3f}-{f['limit_range'][1]:.3f} "
+               f"and {f['order_range'][0]:.2f}-{f['order_range'][1]:.2f}).\n")
     return result, md
+
+
+def power_law_fit(h, v, err, draws=2000, seed=1):
+    """v = v_inf - C h^q by weighted least squares: for each q on a grid, v_inf and C are linear;
+    the q of least chi^2 wins. Uncertainties by refitting Monte Carlo draws of v within err."""
+    h, v, err = np.asarray(h, float), np.asarray(v, float), np.asarray(err, float)
+    orders = np.arange(0.2, 8.0001, 0.01)
+
+    def fit(values):
+        best = None
+        for q in orders:
+            A = np.stack([np.ones_like(h), -h ** q], axis=1) / err[:, None]
+            coef, *_ = np.linalg.lstsq(A, values / err, rcond=None)
+            chi2 = float(np.sum((A @ coef - values / err) ** 2))
+            if best is None or chi2 < best[0]:
+                best = (chi2, float(coef[0]), float(q))
+        return best
+
+    chi2, limit, order = fit(v)
+    rng = np.random.default_rng(seed)
+    sims = np.array([fit(v + rng.normal(0.0, err))[1:] for _ in range(draws)])
+    lo, hi = np.percentile(sims, [16, 84], axis=0)
+    return {"limit": limit, "order": order, "chi2": chi2, "dof": len(h) - 3,
+            "limit_error": float(np.std(sims[:, 0])), "order_error": float(np.std(sims[:, 1])),
+            "limit_range": [float(lo[0]), float(hi[0])], "order_range": [float(lo[1]), float(hi[1])]}
 
 
 def study_drop3d(spec, runs, out, res, plt):

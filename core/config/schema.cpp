@@ -154,7 +154,7 @@ std::vector<Param> build_table() {
              "How the neighbour lists are stored: `indices`, 4 bytes a pair; `coded`, the gaps "
              "between sorted indices in 2 bytes (rarely 6), decoded before each pass: half the "
              "lists' memory (a 3-D run of 10^6 particles: 2.2 instead of 3.1 KB a particle) "
-             "for 1-4 % more time (docs/performance.md). The results are the same to the bit."),
+             "for 1-5 % more time (docs/performance.md). The results are the same to the bit."),
       // physics
       choice("physics.energy_form", "asymmetric", {"symmetric", "asymmetric"},
              "Work term of the energy equation: `symmetric` 1/2 sum (S_a/rho_a^2 + S_b/rho_b^2) "

@@ -123,26 +123,6 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
     auto is_near = [&](std::size_t a, std::uint32_t b) {
       return (x[a] - x[b]).squaredNorm() < near_reach_sq;
     };
-    // two passes (count, then sort and store) so that the buffers are sized before they are
-    // filled: no growth by doubling, no transient copies. The first pass bounds each coded
-    // list without sorting it (units_bound).
-    std::size_t size = 0, near_size = 0;
-    for (std::size_t a = lo; a < hi; ++a) {
-      std::uint32_t all = 0, near_ones = 0, last = 0, near_last = 0;
-      for_pairs(a, [&](std::uint32_t b) {
-        ++all;
-        last = std::max(last, b);
-        if (is_near(a, b)) {
-          ++near_ones;
-          near_last = std::max(near_last, b);
-        }
-      });
-      count_[a] = all;
-      near_count_[a] = near_ones;
-      size += coded ? units_bound(a, all, last) : all;
-      near_size += coded ? units_bound(a, near_ones, near_last) : near_ones;
-      listed += all;
-    }
     // the buffers of the other storage are freed; those of this one keep their capacity
     // unless it is short
     auto fit = [](auto& v, std::size_t wanted) {
@@ -152,52 +132,87 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
       }
       v.resize(wanted);
     };
+    auto free = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
     auto& indices = thread_indices_[t].value;
     auto& near_indices = thread_near_indices_[t].value;
     auto& units = thread_units_[t].value;
     auto& near_units = thread_near_units_[t].value;
-    auto free = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
-    if (coded) {
-      free(indices);
-      free(near_indices);
-      fit(units, size);
-      fit(near_units, near_size);
-    } else {
+    // The buffers are sized before they are filled (no growth by doubling, no transient
+    // copies): by a counting pass, and for the near sub-list by the pass that sorts.
+    if (!coded) {
       free(units);
       free(near_units);
-      fit(indices, size);
-      fit(near_indices, near_size);
-    }
-    std::uint32_t* next = indices.data();
-    std::uint32_t* near_next = near_indices.data();
-    std::uint16_t* next_unit = units.data();
-    std::uint16_t* near_next_unit = near_units.data();
-    // a's neighbours sorted, then the near ones among them, in this thread's scratch
-    std::vector<std::uint32_t>& sorted = thread_sorted_[t].value;
-    for (std::size_t a = lo; a < hi; ++a) {
-      sorted.clear();
-      for_pairs(a, [&](std::uint32_t b) { sorted.push_back(b); });
-      std::sort(sorted.begin(), sorted.end());
-      const std::size_t all = sorted.size();
-      for (std::size_t k = 0; k < all; ++k)
-        if (is_near(a, sorted[k])) sorted.push_back(sorted[k]);
-      const std::size_t near_ones = sorted.size() - all;
-      if (!coded) {
-        begin_[a] = next;
-        next = std::copy(sorted.data(), sorted.data() + all, next);
-        near_begin_[a] = near_next;
-        near_next = std::copy(sorted.data() + all, sorted.data() + all + near_ones, near_next);
-        continue;
+      std::size_t size = 0;
+      for (std::size_t a = lo; a < hi; ++a) {
+        std::uint32_t all = 0;
+        for_pairs(a, [&](std::uint32_t) { ++all; });
+        count_[a] = all;
+        size += all;
       }
-      begin_[a] = next_unit;
-      const std::uint16_t* start = next_unit;
-      next_unit = encode_gaps(a, sorted.data(), all, next_unit);
-      if (static_cast<std::size_t>(next_unit - start) != all) count_[a] |= escaped_bit;
-      near_begin_[a] = near_next_unit;
-      start = near_next_unit;
-      near_next_unit = encode_gaps(a, sorted.data() + all, near_ones, near_next_unit);
-      if (static_cast<std::size_t>(near_next_unit - start) != near_ones)
-        near_count_[a] |= escaped_bit;
+      listed += size;
+      fit(indices, size);
+      std::uint32_t* next = indices.data();
+      std::size_t near_size = 0;
+      for (std::size_t a = lo; a < hi; ++a) {
+        begin_[a] = next;
+        for_pairs(a, [&](std::uint32_t b) { *next++ = b; });
+        std::sort(next - count_[a], next);
+        near_count_[a] = static_cast<std::uint32_t>(
+            std::count_if(next - count_[a], next, [&](std::uint32_t b) { return is_near(a, b); }));
+        near_size += near_count_[a];
+      }
+      fit(near_indices, near_size);
+      std::uint32_t* near_next = near_indices.data();
+      for (std::size_t a = lo; a < hi; ++a) {
+        near_begin_[a] = near_next;
+        const auto* first = static_cast<const std::uint32_t*>(begin_[a]);
+        near_next = std::copy_if(first, first + count_[a], near_next,
+                                 [&](std::uint32_t b) { return is_near(a, b); });
+      }
+    } else {
+      // coded: the first pass bounds each list without sorting it (units_bound)
+      free(indices);
+      free(near_indices);
+      std::size_t size = 0, near_size = 0;
+      for (std::size_t a = lo; a < hi; ++a) {
+        std::uint32_t all = 0, near_ones = 0, last = 0, near_last = 0;
+        for_pairs(a, [&](std::uint32_t b) {
+          ++all;
+          last = std::max(last, b);
+          if (is_near(a, b)) {
+            ++near_ones;
+            near_last = std::max(near_last, b);
+          }
+        });
+        count_[a] = all;
+        near_count_[a] = near_ones;
+        size += units_bound(a, all, last);
+        near_size += units_bound(a, near_ones, near_last);
+        listed += all;
+      }
+      fit(units, size);
+      fit(near_units, near_size);
+      std::uint16_t* next = units.data();
+      std::uint16_t* near_next = near_units.data();
+      // a's neighbours sorted, then the near ones among them, in this thread's scratch
+      std::vector<std::uint32_t>& sorted = thread_sorted_[t].value;
+      for (std::size_t a = lo; a < hi; ++a) {
+        sorted.clear();
+        for_pairs(a, [&](std::uint32_t b) { sorted.push_back(b); });
+        std::sort(sorted.begin(), sorted.end());
+        const std::size_t all = sorted.size();
+        for (std::size_t k = 0; k < all; ++k)
+          if (is_near(a, sorted[k])) sorted.push_back(sorted[k]);
+        const std::size_t near_ones = sorted.size() - all;
+        begin_[a] = next;
+        const std::uint16_t* start = next;
+        next = encode_gaps(a, sorted.data(), all, next);
+        if (static_cast<std::size_t>(next - start) != all) count_[a] |= escaped_bit;
+        near_begin_[a] = near_next;
+        start = near_next;
+        near_next = encode_gaps(a, sorted.data() + all, near_ones, near_next);
+        if (static_cast<std::size_t>(near_next - start) != near_ones) near_count_[a] |= escaped_bit;
+      }
     }
   }
   pairs_ = listed;

@@ -29,7 +29,7 @@
 // halves. Particles that lie near each other mostly have nearby indices (a lattice's order, kept
 // as a drop forms), so nearly every gap takes one unit: half the memory of the indices, which
 // are a 3-D run's largest buffer, for the time of decoding each list into a buffer before its
-// pass (docs/performance.md: 1-4 % slower).
+// pass (docs/performance.md: 1-5 % slower).
 #pragma once
 
 #include "core/parallel.h"
@@ -136,12 +136,17 @@ class NeighborList {
   const std::uint32_t* indices_of(std::size_t a, const void* begin, std::uint32_t count,
                                   std::uint32_t* buffer) const {
     if (built_storage_ == Storage::Indices) return static_cast<const std::uint32_t*>(begin);
-    const auto* units = static_cast<const std::uint16_t*>(begin);
+    decode_units(a, static_cast<const std::uint16_t*>(begin), count, buffer);
+    return buffer;
+  }
+  /// Out of line: inlined into every pass, the decoding loops made GCC stop inlining the
+  /// passes' own code (grad_h ran 37 % slower).
+  [[gnu::noinline]] static void decode_units(std::size_t a, const std::uint16_t* units,
+                                             std::uint32_t count, std::uint32_t* buffer) {
     if (count & escaped_bit)
       decode_gaps(a, units, count & ~escaped_bit, buffer);
     else
       decode_short_gaps(a, units, count, buffer);
-    return buffer;
   }
   std::vector<std::uint64_t> cumulative_;  // pairs listed before particle a
   std::size_t pairs_ = 0;

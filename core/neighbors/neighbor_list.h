@@ -114,12 +114,16 @@ class NeighborList {
   static void decode_short_gaps(std::size_t a, const std::uint16_t* __restrict in, std::size_t n,
                                 std::uint32_t* __restrict out) {
     std::uint32_t b = static_cast<std::uint32_t>(a);
+#if defined(__clang__)  // clang 14 rejects an inscan reduction on omp simd
+    for (std::size_t k = 0; k < n; ++k) out[k] = b += in[k];
+#else
 #pragma omp simd reduction(inscan, + : b)
     for (std::size_t k = 0; k < n; ++k) {
       b += in[k];
 #pragma omp scan inclusive(b)
       out[k] = b;
     }
+#endif
   }
 
  private:

@@ -161,12 +161,21 @@ struct ListedPair {
 };
 using PairLists = std::vector<PerThread<UninitialisedVector<ListedPair>>>;
 using ScalarLists = std::vector<PerThread<UninitialisedVector<double>>>;
+/// Per thread, one bit for each listed pair of its first particles, set for the pairs within
+/// h_ab; each particle's bits start on a 64-bit word (`kernel.pair_records: marked`).
+using PairMarks = std::vector<PerThread<UninitialisedVector<std::uint64_t>>>;
 
 /// Where a neighbour pass records its pairs within h0 (pilot pass) or h_ab (otherwise): the
 /// pairs with F, and, when `h_derivatives` is given, dW/dh of each in the same order.
 struct PairRecord {
   PairLists* pairs = nullptr;
   ScalarLists* h_derivatives = nullptr;
+};
+/// Or, in a pass that is not a pilot pass, only marks for the pairs within h_ab. A type of its
+/// own, so that a pass that stores pairs is compiled without the marks' code (with it, GCC
+/// allocated the registers of grad_h's density pass worse: 38 % slower).
+struct PairMarkRecord {
+  PairMarks* marks = nullptr;
 };
 
 namespace detail {
@@ -230,6 +239,26 @@ inline T* extend(UninitialisedVector<T>& v, std::size_t n) {
   return v.data() + old;
 }
 
+/// How a neighbour pass that is not a pilot pass records its pairs within h_ab.
+enum class Recording { pairs, pairs_and_dWdh, marks };
+inline PairLists* recorded_pairs(const PairRecord& r) { return r.pairs; }
+inline PairLists* recorded_pairs(const PairMarkRecord&) { return nullptr; }
+inline ScalarLists* recorded_h_derivatives(const PairRecord& r) { return r.h_derivatives; }
+inline ScalarLists* recorded_h_derivatives(const PairMarkRecord&) { return nullptr; }
+inline PairMarks* recorded_marks(const PairRecord&) { return nullptr; }
+inline PairMarks* recorded_marks(const PairMarkRecord& r) { return r.marks; }
+
+/// Appends one particle's marks: bit k of its words set where within[k]. Out of line: inlined,
+/// it made GCC outline the density pass's body from its parallel region (+54 % time).
+[[gnu::noinline]] inline void append_marks(UninitialisedVector<std::uint64_t>& marks,
+                                           const std::int64_t* within, std::size_t count) {
+  const std::size_t n_words = (count + 63) / 64;
+  std::uint64_t* words = extend(marks, n_words);
+  for (std::size_t w = 0; w < n_words; ++w) words[w] = 0;
+  for (std::size_t k = 0; k < count; ++k)
+    words[k / 64] |= static_cast<std::uint64_t>(within[k]) << (k % 64);
+}
+
 template <class Lists>
 void prepare(Lists* lists, int threads) {
   if (!lists) return;
@@ -252,16 +281,16 @@ struct PairGeometry {
 /// What a neighbour pass reports besides its sums.
 struct PassCounts {
   std::size_t pairs_in_range = 0;  // pairs within the pass's outer range
-  std::size_t pairs_recorded = 0;  // pairs written to the record
+  std::size_t pairs_recorded = 0;  // pairs written to the record or marked
 };
 
 /// One pass over the neighbour list. With Pilot terms it visits the pairs within h0 and gives
 /// them the kernel at h0; otherwise the pairs within H_ab or h_ab, giving the Cohesive terms
 /// the kernel at H_ab and, for the pairs within h_ab, the Smoothing terms the kernel at h_ab.
 /// `record` receives the pairs within h0 (pilot) or h_ab (otherwise), per thread.
-template <class Kernel, class Out, int D, class Finish, class... Terms>
+template <class Kernel, class Out, int D, class Record, class Finish, class... Terms>
 PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
-                         const PairGeometry<D>& geo, PairRecord record, Finish&& finish,
+                         const PairGeometry<D>& geo, Record record, Finish&& finish,
                          const Terms&... terms) {
   using detail::gradient_in_range;
   using detail::h_derivative_in_range;
@@ -273,17 +302,27 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
   const auto& x = geo.x;
   const auto& h = geo.h;
   const int max_threads = omp_get_max_threads();
-  detail::prepare(record.pairs, max_threads);
-  detail::prepare(record.h_derivatives, max_threads);
-  std::size_t in_range = 0;
+  constexpr bool marking = std::is_same_v<Record, PairMarkRecord>;
+  static_assert(marking || std::is_same_v<Record, PairRecord>, "a PairRecord or PairMarkRecord");
+  static_assert(!(pilot && marking), "marks are kept for the pairs within h_ab");
+  PairLists* const record_pairs = detail::recorded_pairs(record);
+  ScalarLists* const record_h_derivatives = detail::recorded_h_derivatives(record);
+  PairMarks* const record_marks = detail::recorded_marks(record);
+  detail::prepare(record_pairs, max_threads);
+  detail::prepare(record_h_derivatives, max_threads);
+  detail::prepare(record_marks, max_threads);
+  std::size_t in_range = 0, recorded_pairs = 0;
   acc.accumulate<Out>(
       n,
       [&](int t, int nt, Out* out) {
-        UninitialisedVector<ListedPair>* shorts = record.pairs ? &(*record.pairs)[t].value : nullptr;
+        UninitialisedVector<ListedPair>* shorts = record_pairs ? &(*record_pairs)[t].value : nullptr;
         UninitialisedVector<double>* dwdh =
-            record.h_derivatives ? &(*record.h_derivatives)[t].value : nullptr;
-        std::size_t mine = 0;
+            record_h_derivatives ? &(*record_h_derivatives)[t].value : nullptr;
+        UninitialisedVector<std::uint64_t>* marks =
+            record_marks ? &(*record_marks)[t].value : nullptr;
+        std::size_t mine = 0, mine_recorded = 0;
         const ThreadRange range = list.balanced_range(t, nt);
+        if (marks) marks->reserve(list.pairs_in(range.lo, range.hi) / 64 + (range.hi - range.lo));
         // the first pass sizes the record from the list (pairs within h_ab are about 1/c^d of
         // those listed), so that it does not grow by doubling and then get trimmed: the two
         // copies side by side were the peak of a 3-D run's memory
@@ -386,12 +425,16 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
           const CohesiveRange& range_H = geo.cohesive;
           constexpr bool cohesive_dWdh = h_derivative_in_range<PairRange::Cohesive, Terms...>;
           const double* hs = h.data();
-          auto visit = [&](auto fixed_H, auto recording_dWdh) {
+          // how the pairs within h_ab are recorded is decided once per pass (a runtime branch
+          // or call in the pair loop for marks made GCC allocate the loop's registers worse:
+          // grad_h 38 % slower)
+          auto visit = [&](auto fixed_H, auto recording) {
             constexpr bool fixed = decltype(fixed_H)::value;
-            constexpr bool rec_dWdh = decltype(recording_dWdh)::value;  // decided once per pass
+            constexpr bool rec_dWdh = decltype(recording)::value == detail::Recording::pairs_and_dWdh;
+            constexpr bool rec_marks = decltype(recording)::value == detail::Recording::marks;
             constexpr bool smoothing_dWdh =
                 h_derivative_in_range<PairRange::Smoothing, Terms...> || rec_dWdh;
-            const bool short_pairs = smoothing || shorts;
+            const bool short_pairs = smoothing || shorts || rec_marks;
             const double c = cohesive ? range_H.c : 1.0;
             const double L = fixed ? range_H.length : 0.0;
             const double inv_L = fixed ? 1.0 / range_H.length : 0.0;
@@ -454,6 +497,10 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 ks_h[n_h] = static_cast<std::uint32_t>(k);
                 n_h += within_h[k];
               }
+              if constexpr (rec_marks) {
+                detail::append_marks(*marks, within_h, count);
+                mine_recorded += n_h;
+              }
               s.a = static_cast<std::uint32_t>(a);
               s.ma = ms[a];
               // a's own pairs' sum, in registers (out[b] cannot alias it)
@@ -496,21 +543,32 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
               detail::add_into(out[a], out_a);
             }
           };
+          using detail::Recording;
+          auto visit_recording = [&](auto fixed_H) {
+            if constexpr (marking)
+              visit(fixed_H, std::integral_constant<Recording, Recording::marks>{});
+            else if (dwdh)
+              visit(fixed_H, std::integral_constant<Recording, Recording::pairs_and_dWdh>{});
+            else
+              visit(fixed_H, std::integral_constant<Recording, Recording::pairs>{});
+          };
           if (range_H.fixed())
-            dwdh ? visit(std::true_type{}, std::true_type{}) : visit(std::true_type{}, std::false_type{});
+            visit_recording(std::true_type{});
           else
-            dwdh ? visit(std::false_type{}, std::true_type{}) : visit(std::false_type{}, std::false_type{});
+            visit_recording(std::false_type{});
         }
         if (shorts) trim_capacity(*shorts);
         if (dwdh) trim_capacity(*dwdh);
+        if (shorts) mine_recorded = shorts->size();
 #pragma omp atomic
         in_range += mine;
+#pragma omp atomic
+        recorded_pairs += mine_recorded;
       },
       finish);
   PassCounts counts;
   counts.pairs_in_range = in_range;
-  if (record.pairs)
-    for (const auto& pairs : *record.pairs) counts.pairs_recorded += pairs.value.size();
+  counts.pairs_recorded = recorded_pairs;
   return counts;
 }
 
@@ -557,6 +615,80 @@ void listed_pair_pass(PairAccumulator& acc, ListedPairs listed,
           detail::apply_terms<R>(s, out_a, out[lp.b], terms...);
         }
         if (!pairs.empty()) detail::add_into(out[current], out_a);
+      },
+      finish);
+}
+
+
+/// One pass over the pairs within h_ab that a neighbour pass marked (PairMarks): for each first
+/// particle, its marked pairs' distance and kernel at h_ab computed again in one vectorised
+/// loop, exactly as the neighbour pass computed them, then every term (all of range
+/// Smoothing) over them in index order; dW/dh too when `h_derivatives`. The same pairs, the
+/// same F and the same order as listed_pair_pass over stored pairs, so the same sums to the
+/// bit, without 16 bytes a pair kept between the passes.
+template <class Kernel, class Out, int D, class Finish, class... Terms>
+void marked_pair_pass(PairAccumulator& acc, const NeighborList<D>& list,
+                      const PairGeometry<D>& geo, const PairMarks& marks, bool h_derivatives,
+                      Finish&& finish, const Terms&... terms) {
+  static_assert(((Terms::range == PairRange::Smoothing) && ...),
+                "marks are kept for the pairs within h_ab");
+  acc.accumulate<Out>(
+      geo.x.size(),
+      [&](int t, int nt, Out* out) {
+        const ThreadRange range = list.balanced_range(t, nt);
+        const std::uint64_t* words = marks[t].value.data();
+        const double* xs = reinterpret_cast<const double*>(geo.x.data());
+        const double* hs = geo.h.data();
+        const double* ms = geo.m.data();
+        const bool fixed = geo.cohesive.fixed();
+        const double c = geo.cohesive.c;
+        PairBlock& block = acc.block(t);
+        PairSample<D> s;
+        s.r = s.w = s.dWdh = 0.0;
+        for (std::size_t a = range.lo; a < range.hi; ++a) {
+          const std::size_t count = list.count(a);
+          block.fit(count, D);
+          const std::uint32_t* __restrict nb = list.neighbors(a, block.neighbors());
+          std::uint32_t* __restrict ks = block.indices(0);
+          std::size_t n_h = 0;
+          const std::size_t n_words = (count + 63) / 64;
+          for (std::size_t w = 0; w < n_words; ++w)
+            for (std::uint64_t bits = words[w]; bits; bits &= bits - 1)
+              ks[n_h++] = static_cast<std::uint32_t>(64 * w + __builtin_ctzll(bits));
+          words += n_words;
+          double* __restrict dx = block.column(0);  // D columns: dx[d * cap + j]
+          double* __restrict Fs = block.column(D);
+          double* __restrict dWs = block.column(D + 1);
+          const std::size_t cap = block.capacity();
+          const double ha = hs[a];
+          double xa[D];
+          for (int d = 0; d < D; ++d) xa[d] = xs[a * D + d];
+          // the arithmetic of neighbor_pass's kernel loop, so that F is the same to the bit
+#pragma omp simd
+          for (std::size_t j = 0; j < n_h; ++j) {
+            const std::size_t b = nb[ks[j]];
+            const double r2 = detail::offset_and_distance2<D>(xa, xs + b * D, dx + j, cap);
+            const double hab = 0.5 * (ha + hs[b]);
+            const double inv_h = fixed ? 1.0 / hab : c * (1.0 / (c * hab));
+            const double r = std::sqrt(r2);
+            const auto kh = Kernel::value_and_factor_inv(r, inv_h);
+            Fs[j] = kh.factor;
+            dWs[j] = h_derivatives ? h_derivative_from_scaling<D>(kh.value, kh.factor, r2, inv_h)
+                                   : 0.0;
+          }
+          s.a = static_cast<std::uint32_t>(a);
+          s.ma = ms[a];
+          Out out_a{};  // a's own pairs' sum, in registers (out[b] cannot alias it)
+          for (std::size_t j = 0; j < n_h; ++j) {
+            s.b = nb[ks[j]];
+            s.mb = ms[s.b];
+            for (int d = 0; d < D; ++d) s.dx[d] = dx[d * cap + j];
+            s.F = Fs[j];
+            s.dWdh = dWs[j];
+            detail::apply_terms<PairRange::Smoothing>(s, out_a, out[s.b], terms...);
+          }
+          detail::add_into(out[a], out_a);
+        }
       },
       finish);
 }

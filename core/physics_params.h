@@ -38,6 +38,7 @@ struct PhysicsParams {
   double cohesion_length{};      // absolute H for every pair; 0: H_ab = cohesion_range h_ab
   double neighbor_skin{};        // absolute length
   bool coded_neighbor_list{};    // kernel.neighbor_list: coded (core/neighbors/neighbor_list.h)
+  bool marked_pair_records{};    // kernel.pair_records: marked (core/pair_loop.h)
   EnergyForm energy_form{};
   SecondDerivatives second_derivatives{};
   Integrator integrator{};

@@ -188,8 +188,8 @@ class PairPhysics final : public RightHandSide<D> {
       // cache lines (grad_h runs 4 % faster)
       using Out =
           PaddedPassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>, CohesiveRangeSensitivitySum>;
-      counts = neighbor_pass<Kernel, Out>(
-          this->pairs_, this->list_, geometry, PairRecord{&this->short_pairs_, &short_dwdh_},
+      counts = short_pair_recording_pass<Out>(
+          geometry, true,
           [&](std::size_t a, const Out& s) {
             finish_densities(a, s);
             // self term: d/dt of m_a W(0, c h_a) and its dH
@@ -204,10 +204,8 @@ class PairPhysics final : public RightHandSide<D> {
       using Out = PassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>>;
       const bool grad_h = grad_h_active();  // with a fixed H: dW/dh for the pressure only
       if (grad_h) omega_.assign(p.size(), 0.0);
-      counts = neighbor_pass<Kernel, Out>(
-          this->pairs_, this->list_, geometry,
-          PairRecord{&this->short_pairs_, grad_h ? &short_dwdh_ : nullptr}, finish_densities,
-          cohesive_density, cohesion, density);
+      counts = short_pair_recording_pass<Out>(geometry, grad_h, finish_densities,
+                                              cohesive_density, cohesion, density);
     }
     this->pairs_h_ = counts.pairs_recorded;
     this->pairs_H_ = counts.pairs_in_range;
@@ -256,8 +254,8 @@ class PairPhysics final : public RightHandSide<D> {
       const double attraction = eos_.attraction();
       using Out =
           PassOutputs<VelocityGradientSum<D>, TemperatureGradientSum<D>, PressureSensitivitySum>;
-      listed_pair_pass<PairRange::Smoothing, Out>(
-          this->pairs_, ListedPairs{this->short_pairs_, &short_dwdh_}, p.x, p.m,
+      short_pair_pass<Out>(
+          p, true,
           [&](std::size_t a, const Out& s) {
             finish_gradients(a, s);
             const PressureSensitivitySum& ps = s;
@@ -270,9 +268,7 @@ class PairPhysics final : public RightHandSide<D> {
           velocity_gradient, temperature_gradient, sensitivity);
     } else {
       using Out = PassOutputs<VelocityGradientSum<D>, TemperatureGradientSum<D>>;
-      listed_pair_pass<PairRange::Smoothing, Out>(this->pairs_, ListedPairs{this->short_pairs_},
-                                                  p.x, p.m, finish_gradients, velocity_gradient,
-                                                  temperature_gradient);
+      short_pair_pass<Out>(p, false, finish_gradients, velocity_gradient, temperature_gradient);
     }
   }
 
@@ -281,8 +277,8 @@ class PairPhysics final : public RightHandSide<D> {
     const StressMomentumFlux<D> stress{v.data(), p.stress_over_rho2.data(), symmetric};
     const HeatFlux<D> heat{p.heat_over_rho2.data()};
     using Out = PassOutputs<Rates<D>>;
-    listed_pair_pass<PairRange::Smoothing, Out>(
-        this->pairs_, ListedPairs{this->short_pairs_}, p.x, p.m,
+    short_pair_pass<Out>(
+        p, false,
         [&](std::size_t a, const Out& s) {
           const Rates<D>& r = s;
           for (int d = 0; d < D; ++d) p.acc[a][d] += r.acc[d];
@@ -323,8 +319,8 @@ class PairPhysics final : public RightHandSide<D> {
       const PressureSensitivity<D> sensitivity{P_.data(), h_dot_.data(), symmetric};
       const double attraction = eos_.attraction();
       using Out = PassOutputs<Rates<D>, PressureSensitivitySum>;
-      listed_pair_pass<PairRange::Smoothing, Out>(
-          this->pairs_, ListedPairs{this->short_pairs_, &short_dwdh_}, p.x, p.m,
+      short_pair_pass<Out>(
+          p, true,
           [&](std::size_t a, const Out& s) {
             add_rates(a, s);
             const PressureSensitivitySum& ps = s;
@@ -336,10 +332,40 @@ class PairPhysics final : public RightHandSide<D> {
           pressure, viscosity, conduction, sensitivity);
     } else {
       using Out = PassOutputs<Rates<D>>;
-      listed_pair_pass<PairRange::Smoothing, Out>(
-          this->pairs_, ListedPairs{this->short_pairs_}, p.x, p.m,
-          [&](std::size_t a, const Out& s) { add_rates(a, s); }, pressure, viscosity,
+      short_pair_pass<Out>(
+          p, false, [&](std::size_t a, const Out& s) { add_rates(a, s); }, pressure, viscosity,
           conduction);
+    }
+  }
+
+  /// The density pass's neighbour pass, leaving its pairs within h_ab for the passes after it:
+  /// stored (with dW/dh when h_derivatives) or marked (`kernel.pair_records`).
+  template <class Out, class Finish, class... Terms>
+  PassCounts short_pair_recording_pass(const PairGeometry<D>& geometry, bool h_derivatives,
+                                       Finish&& finish, const Terms&... terms) {
+    if (this->params_.marked_pair_records)
+      return neighbor_pass<Kernel, Out>(this->pairs_, this->list_, geometry,
+                                        PairMarkRecord{&short_marks_}, finish, terms...);
+    return neighbor_pass<Kernel, Out>(
+        this->pairs_, this->list_, geometry,
+        PairRecord{&this->short_pairs_, h_derivatives ? &short_dwdh_ : nullptr}, finish,
+        terms...);
+  }
+
+  /// A pass of Smoothing terms over the pairs the density pass left, stored or marked, with
+  /// dW/dh when h_derivatives (then the density pass recorded them with h_derivatives).
+  template <class Out, class Finish, class... Terms>
+  void short_pair_pass(const Particles<D>& p, bool h_derivatives, Finish&& finish,
+                       const Terms&... terms) {
+    if (this->params_.marked_pair_records) {
+      const PairGeometry<D> geometry{p.x, p.h, this->params_.h0, this->params_.cohesive_range(),
+                                     p.m};
+      marked_pair_pass<Kernel, Out>(this->pairs_, this->list_, geometry, short_marks_,
+                                    h_derivatives, std::forward<Finish>(finish), terms...);
+    } else {
+      listed_pair_pass<PairRange::Smoothing, Out>(
+          this->pairs_, ListedPairs{this->short_pairs_, h_derivatives ? &short_dwdh_ : nullptr},
+          p.x, p.m, std::forward<Finish>(finish), terms...);
     }
   }
 
@@ -368,6 +394,7 @@ class PairPhysics final : public RightHandSide<D> {
   // grad-h state of the current evaluation
   PairLists pilot_pairs_;   // pairs within h0 with F(r, h0)
   ScalarLists short_dwdh_;  // dW/dh of the short pairs
+  PairMarks short_marks_;   // or only marks for them (kernel.pair_records: marked)
   std::vector<double> rho_hat_dot_, h_dot_, omega_, P_, lambda_h_, psi_;
 };
 

@@ -63,6 +63,7 @@ RunConfig RunConfig::read(const config::json& document) {
   ph.cohesion_length = k["cohesion_length"];
   ph.neighbor_skin = k["neighbor_skin"].get<double>() * c.initial.spacing;
   ph.coded_neighbor_list = k["neighbor_list"] == "coded";
+  ph.marked_pair_records = k["pair_records"] == "marked";
   ph.energy_form =
       j["physics"]["energy_form"] == "asymmetric" ? EnergyForm::Asymmetric : EnergyForm::Symmetric;
   ph.second_derivatives = j["physics"]["second_derivatives"] == "one_pass"

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -14,16 +15,59 @@ namespace sphdrop::io {
 
 namespace {
 
-void write_values(std::ostream& os, const std::vector<double>& v, bool integer) {
+/// Writes value(i) for i < count, six to a line.
+template <class Value>
+void write_values(std::ostream& os, std::size_t count, bool integer, Value&& value) {
   char buf[40];
-  for (size_t i = 0; i < v.size(); ++i) {
+  for (size_t i = 0; i < count; ++i) {
     if (integer)
-      std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v[i]));
+      std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(value(i)));
     else
-      std::snprintf(buf, sizeof buf, "%.17g", v[i]);
+      std::snprintf(buf, sizeof buf, "%.17g", value(i));
     os << buf << ((i + 1) % 6 == 0 ? '\n' : ' ');
   }
   os << '\n';
+}
+
+/// A point-data array as the writer sees it: value(i) for i < n * components, interleaved.
+struct ArraySource {
+  const std::string& name;
+  int components;
+  bool integer;
+  std::function<double(std::size_t)> value;
+};
+
+/// The document: n points, `arrays`, and point(i) for the 3 n coordinates (z = 0 in 2-D).
+void write_document(std::ostream& os, long step, double time, int dimension, std::size_t n,
+                    const std::vector<ArraySource>& arrays,
+                    const std::function<double(std::size_t)>& point) {
+  os << "<?xml version=\"1.0\"?>\n"
+     << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+        "header_type=\"UInt64\">\n<PolyData>\n<FieldData>\n"
+     << "<DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", time);
+  os << buf << "</DataArray>\n"
+     << "<DataArray type=\"Int64\" Name=\"step\" NumberOfTuples=\"1\" format=\"ascii\">" << step
+     << "</DataArray>\n"
+     << "<DataArray type=\"Int64\" Name=\"dimension\" NumberOfTuples=\"1\" format=\"ascii\">"
+     << dimension << "</DataArray>\n</FieldData>\n"
+     << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n << "\">\n<PointData>\n";
+  for (const auto& a : arrays) {
+    os << "<DataArray type=\"" << (a.integer ? "Int64" : "Float64") << "\" Name=\"" << a.name
+       << "\" NumberOfComponents=\"" << a.components << "\" format=\"ascii\">\n";
+    write_values(os, n * static_cast<std::size_t>(a.components), a.integer, a.value);
+    os << "</DataArray>\n";
+  }
+  os << "</PointData>\n<Points>\n"
+     << "<DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  write_values(os, 3 * n, false, point);
+  os << "</DataArray>\n</Points>\n<Verts>\n"
+     << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (size_t i = 0; i < n; ++i) os << i << ((i + 1) % 12 == 0 ? '\n' : ' ');
+  os << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (size_t i = 0; i < n; ++i) os << i + 1 << ((i + 1) % 12 == 0 ? '\n' : ' ');
+  os << "\n</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
 }
 
 std::string attribute(const std::string& tag, const std::string& name) {
@@ -40,35 +84,35 @@ void write_vtp(const std::filesystem::path& path, const Snapshot& s) {
 }
 
 void write_vtp_text(std::ostream& os, const Snapshot& s) {
-  const size_t n = s.points.size() / 3;
-  os << "<?xml version=\"1.0\"?>\n"
-     << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-        "header_type=\"UInt64\">\n<PolyData>\n<FieldData>\n"
-     << "<DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", s.time);
-  os << buf << "</DataArray>\n"
-     << "<DataArray type=\"Int64\" Name=\"step\" NumberOfTuples=\"1\" format=\"ascii\">" << s.step
-     << "</DataArray>\n"
-     << "<DataArray type=\"Int64\" Name=\"dimension\" NumberOfTuples=\"1\" format=\"ascii\">"
-     << s.dimension << "</DataArray>\n</FieldData>\n"
-     << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n << "\">\n<PointData>\n";
-  for (const auto& a : s.arrays) {
-    os << "<DataArray type=\"" << (a.integer ? "Int64" : "Float64") << "\" Name=\"" << a.name
-       << "\" NumberOfComponents=\"" << a.components << "\" format=\"ascii\">\n";
-    write_values(os, a.values, a.integer);
-    os << "</DataArray>\n";
-  }
-  os << "</PointData>\n<Points>\n"
-     << "<DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  write_values(os, s.points, false);
-  os << "</DataArray>\n</Points>\n<Verts>\n"
-     << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (size_t i = 0; i < n; ++i) os << i << ((i + 1) % 12 == 0 ? '\n' : ' ');
-  os << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (size_t i = 0; i < n; ++i) os << i + 1 << ((i + 1) % 12 == 0 ? '\n' : ' ');
-  os << "\n</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  std::vector<ArraySource> arrays;
+  for (const auto& a : s.arrays)
+    arrays.push_back({a.name, a.components, a.integer, [&a](std::size_t i) { return a.values[i]; }});
+  write_document(os, s.step, s.time, s.dimension, s.points.size() / 3, arrays,
+                 [&s](std::size_t i) { return s.points[i]; });
 }
+
+template <int D>
+void write_vtp(const std::filesystem::path& path, long step, double time, const Particles<D>& p) {
+  std::vector<ArraySource> arrays;
+  for (const ParticleField& field : particle_fields()) {
+    if (!field.in_snapshots) continue;
+    const FieldGetter<D> get = field.getter<D>();
+    const std::size_t k = static_cast<std::size_t>(field.components);
+    arrays.push_back({field.name, field.components, field.integer, [&p, get, k](std::size_t i) {
+                        double value[3] = {0.0, 0.0, 0.0};
+                        get(p, i / k, value);
+                        return value[i % k];
+                      }});
+  }
+  write_file_atomically(path, [&](std::ostream& os) {
+    write_document(os, step, time, D, p.size(), arrays, [&p](std::size_t i) {
+      const int d = static_cast<int>(i % 3);
+      return d < D ? p.x[i / 3][d] : 0.0;
+    });
+  });
+}
+template void write_vtp<2>(const std::filesystem::path&, long, double, const Particles<2>&);
+template void write_vtp<3>(const std::filesystem::path&, long, double, const Particles<3>&);
 
 Snapshot read_vtp(const std::filesystem::path& path) {
   std::ifstream in(path);

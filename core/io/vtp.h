@@ -2,6 +2,7 @@
 // by ParaView, VisIt, VTK, pyvista and meshio. ASCII encoding, full double precision.
 #pragma once
 
+#include "core/particles.h"
 #include "core/run/frame_data.h"
 
 #include <filesystem>
@@ -29,6 +30,11 @@ struct Snapshot {
 
 /// Writes atomically (temporary file, then rename).
 void write_vtp(const std::filesystem::path& path, const Snapshot& snapshot);
+/// The snapshot of particles p, written atomically and streamed from p: the same file as
+/// write_vtp of a Snapshot holding their fields, without copying them (at the end of a 3-D
+/// run's time loop the copies were its peak of memory, 112 B a particle).
+template <int D>
+void write_vtp(const std::filesystem::path& path, long step, double time, const Particles<D>& p);
 /// The VTP text of a snapshot, streamed (write_vtp writes it atomically to a file).
 void write_vtp_text(std::ostream& os, const Snapshot& snapshot);
 

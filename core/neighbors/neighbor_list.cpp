@@ -140,8 +140,8 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
     // The buffers are sized before they are filled (no growth by doubling, no transient
     // copies): by a counting pass, and for the near sub-list by the pass that sorts.
     if (!coded) {
-      free(units);
-      free(near_units);
+      units.clear();
+      near_units.clear();
       std::size_t size = 0;
       for (std::size_t a = lo; a < hi; ++a) {
         std::uint32_t all = 0;
@@ -170,31 +170,11 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
                                  [&](std::uint32_t b) { return is_near(a, b); });
       }
     } else {
-      // coded: the first pass bounds each list without sorting it (units_bound)
+      // coded: one pass; each list is sorted and coded into this thread's blocks (UnitArena)
       free(indices);
       free(near_indices);
-      std::size_t size = 0, near_size = 0;
-      for (std::size_t a = lo; a < hi; ++a) {
-        std::uint32_t all = 0, near_ones = 0, last = 0, near_last = 0;
-        for_pairs(a, [&](std::uint32_t b) {
-          ++all;
-          last = std::max(last, b);
-          if (is_near(a, b)) {
-            ++near_ones;
-            near_last = std::max(near_last, b);
-          }
-        });
-        count_[a] = all;
-        near_count_[a] = near_ones;
-        size += units_bound(a, all, last);
-        near_size += units_bound(a, near_ones, near_last);
-        listed += all;
-      }
-      fit(units, size);
-      fit(near_units, near_size);
-      std::uint16_t* next = units.data();
-      std::uint16_t* near_next = near_units.data();
-      // a's neighbours sorted, then the near ones among them, in this thread's scratch
+      units.restart();
+      near_units.restart();
       std::vector<std::uint32_t>& sorted = thread_sorted_[t].value;
       for (std::size_t a = lo; a < hi; ++a) {
         sorted.clear();
@@ -204,15 +184,23 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
         for (std::size_t k = 0; k < all; ++k)
           if (is_near(a, sorted[k])) sorted.push_back(sorted[k]);
         const std::size_t near_ones = sorted.size() - all;
-        begin_[a] = next;
-        const std::uint16_t* start = next;
-        next = encode_gaps(a, sorted.data(), all, next);
-        if (static_cast<std::size_t>(next - start) != all) count_[a] |= escaped_bit;
-        near_begin_[a] = near_next;
-        start = near_next;
-        near_next = encode_gaps(a, sorted.data() + all, near_ones, near_next);
-        if (static_cast<std::size_t>(near_next - start) != near_ones) near_count_[a] |= escaped_bit;
+        listed += all;
+        count_[a] = static_cast<std::uint32_t>(all);
+        near_count_[a] = static_cast<std::uint32_t>(near_ones);
+        auto code = [&](UnitArena& arena, const std::uint32_t* b, std::size_t count,
+                        std::uint32_t& counted) -> const void* {
+          if (count == 0) return nullptr;
+          std::uint16_t* start = arena.room(3 * count);  // at most 3 units a neighbour
+          const Coded coded_list = encode_gaps(a, b, count, start);
+          arena.commit(static_cast<std::size_t>(coded_list.end - start));
+          if (coded_list.runs_or_escapes) counted |= irregular_bit;
+          return start;
+        };
+        begin_[a] = code(units, sorted.data(), all, count_[a]);
+        near_begin_[a] = code(near_units, sorted.data() + all, near_ones, near_count_[a]);
       }
+      units.release_unused();
+      near_units.release_unused();
     }
   }
   pairs_ = listed;
@@ -221,41 +209,62 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
   for (std::size_t a = 0; a < n; ++a) cumulative_[a + 1] = cumulative_[a] + count(a);
 }
 
+namespace {
+/// The gap units of one neighbour (1, or 3 when escaped).
+inline std::size_t gap_units(std::uint32_t gap, std::uint16_t max_gap) { return gap <= max_gap ? 1 : 3; }
+/// How many of b[k, n) follow b[k - 1] without a gap.
+inline std::size_t run_after(const std::uint32_t* b, std::size_t k, std::size_t n) {
+  std::size_t m = 0;
+  while (k + m < n && b[k + m] == b[k - 1] + m + 1) ++m;
+  return m;
+}
+}  // namespace
+
 template <int D>
 std::size_t NeighborList<D>::coded_units(std::size_t a, const std::uint32_t* b, std::size_t n) {
   std::size_t units = 0;
   std::uint32_t previous = static_cast<std::uint32_t>(a);
-  for (std::size_t k = 0; k < n; ++k) {
-    units += b[k] - previous < (1u << 16) ? 1 : 3;
-    previous = b[k];
+  for (std::size_t k = 0; k < n;) {
+    units += gap_units(b[k] - previous, kMaxGap);
+    previous = b[k++];
+    const std::size_t run = run_after(b, k, n);
+    if (run >= 2) {  // a run of one is a gap of one
+      units += (run + kMaxRun - 1) / kMaxRun;
+      k += run;
+      previous = b[k - 1];
+    }
   }
   return units;
 }
 
 template <int D>
-std::size_t NeighborList<D>::units_bound(std::size_t a, std::size_t n, std::uint32_t last) {
-  // a gap of 2^16 or more contains a multiple of 2^16, and the gaps of a's list are disjoint
-  // intervals of (a, last]: there are at most as many escaped gaps as such multiples
-  const std::size_t crossings = (last >> 16) - (static_cast<std::uint32_t>(a) >> 16);
-  return n + 2 * std::min(n, n ? crossings : 0);
-}
-
-template <int D>
-std::uint16_t* NeighborList<D>::encode_gaps(std::size_t a, const std::uint32_t* b, std::size_t n,
-                                            std::uint16_t* out) {
+typename NeighborList<D>::Coded NeighborList<D>::encode_gaps(std::size_t a, const std::uint32_t* b,
+                                                             std::size_t n, std::uint16_t* out) {
+  bool irregular = false;
   std::uint32_t previous = static_cast<std::uint32_t>(a);
-  for (std::size_t k = 0; k < n; ++k) {
+  for (std::size_t k = 0; k < n;) {
     const std::uint32_t gap = b[k] - previous;  // >= 1: sorted, distinct, above a
-    if (gap < (1u << 16)) {
+    if (gap <= kMaxGap) {
       *out++ = static_cast<std::uint16_t>(gap);
     } else {
       *out++ = 0;
       *out++ = static_cast<std::uint16_t>(gap >> 16);
       *out++ = static_cast<std::uint16_t>(gap & 0xFFFFu);
+      irregular = true;
     }
-    previous = b[k];
+    previous = b[k++];
+    std::size_t run = run_after(b, k, n);
+    if (run < 2) continue;
+    irregular = true;
+    k += run;
+    previous = b[k - 1];
+    while (run > 0) {
+      const std::size_t piece = std::min<std::size_t>(run, kMaxRun);
+      *out++ = static_cast<std::uint16_t>(kRunBit | piece);
+      run -= piece;
+    }
   }
-  return out;
+  return {out, irregular};
 }
 
 template <int D>
@@ -280,8 +289,8 @@ std::size_t NeighborList<D>::bytes() const {
   };
   add(thread_indices_);
   add(thread_near_indices_);
-  add(thread_units_);
-  add(thread_near_units_);
+  for (const auto& arena : thread_units_) total += arena.value.bytes();
+  for (const auto& arena : thread_near_units_) total += arena.value.bytes();
   return total;
 }
 

@@ -23,15 +23,17 @@
 // `near` while the displacement part of the condition above holds, and lets the pilot pass
 // visit its ~h0^d share of the pairs instead of all of them (a quarter in 2-D with H = 2h).
 //
-// Both lists hold 32-bit indices, or, with Storage::Coded (`kernel.neighbor_list: coded`), the
-// gaps between them: a's sorted neighbours b_1 < b_2 < ... as b_1 - a, b_2 - b_1, ..., each one
-// 16-bit unit when it is below 2^16 and otherwise a zero unit followed by the gap's high and low
-// halves. Particles that lie near each other mostly have nearby indices (a lattice's order, kept
-// as a drop forms), so nearly every gap takes one unit: half the memory of the indices, which
-// are a 3-D run's largest buffer, for the time of decoding each list into a buffer before its
-// pass (docs/performance.md: 1-5 % slower).
+// Both lists hold 32-bit indices, or, with Storage::Coded (`kernel.neighbor_list: coded`),
+// 16-bit units that code a's sorted neighbours b_1 < b_2 < ... by their gaps b_1 - a,
+// b_2 - b_1, ...: a gap below 2^15 is one unit; a larger one is a zero unit followed by the
+// gap's high and low halves; and a unit with its top bit set, 2^15 + L, stands for the L
+// indices that follow the last one without a gap (a run). Particles that lie near each other
+// mostly have nearby indices (a lattice's order, kept as a drop forms), and a lattice's rows are
+// runs: a 3-D particle's ~340 listed neighbours lie in some 50 rows, so its list takes about a
+// hundred units instead of 340 indices. Each list is decoded into a buffer before its pass.
 #pragma once
 
+#include "core/neighbors/unit_arena.h"
 #include "core/parallel.h"
 
 #include <Eigen/Core>
@@ -61,14 +63,14 @@ class NeighborList {
   bool still_valid(const std::vector<Vec>& x, const std::vector<double>* h) const;
 
   /// The number of a's listed neighbours (each b > a).
-  std::size_t count(std::size_t a) const { return count_[a] & ~escaped_bit; }
+  std::size_t count(std::size_t a) const { return count_[a] & ~irregular_bit; }
   /// a's neighbours, sorted by index: the stored indices, or, when the list is coded, the
   /// buffer (room for count(a)) they are decoded into.
   const std::uint32_t* neighbors(std::size_t a, std::uint32_t* buffer) const {
     return indices_of(a, begin_[a], count_[a], buffer);
   }
   /// The near sub-list of a (see above), sorted by index: its size, and its indices the same way.
-  std::size_t near_count(std::size_t a) const { return near_count_[a] & ~escaped_bit; }
+  std::size_t near_count(std::size_t a) const { return near_count_[a] & ~irregular_bit; }
   const std::uint32_t* near_neighbors(std::size_t a, std::uint32_t* buffer) const {
     return indices_of(a, near_begin_[a], near_count_[a], buffer);
   }
@@ -89,28 +91,39 @@ class NeighborList {
   long builds() const { return builds_; }
   bool empty() const { return begin_.empty(); }
 
+  /// The coding's units (see above): a gap below 2^15, an escape before a longer gap, a run.
+  static constexpr std::uint16_t kRunBit = 0x8000, kMaxGap = 0x7FFF, kMaxRun = 0x7FFF;
   /// The 16-bit units that code the sorted neighbours b[0, n) of a (see above).
   static std::size_t coded_units(std::size_t a, const std::uint32_t* b, std::size_t n);
-  /// An upper bound of coded_units for n neighbours of a, the largest of them `last`, that
-  /// needs no sorting.
-  static std::size_t units_bound(std::size_t a, std::size_t n, std::uint32_t last);
-  /// Codes them into out (coded_units of them); returns the end.
-  static std::uint16_t* encode_gaps(std::size_t a, const std::uint32_t* b, std::size_t n,
-                                    std::uint16_t* out);
+  /// Codes them into out (coded_units of them); returns the end, and whether the list has a
+  /// run or an escaped gap (otherwise decode_short_gaps decodes it).
+  struct Coded {
+    std::uint16_t* end;
+    bool runs_or_escapes;
+  };
+  static Coded encode_gaps(std::size_t a, const std::uint32_t* b, std::size_t n,
+                           std::uint16_t* out);
   static void decode_gaps(std::size_t a, const std::uint16_t* in, std::size_t n,
                           std::uint32_t* out) {
     std::uint32_t b = static_cast<std::uint32_t>(a);
-    for (std::size_t k = 0; k < n; ++k) {
-      std::uint32_t gap = *in++;
-      if (gap == 0) {  // an escaped gap of 2^16 or more
+    for (std::size_t k = 0; k < n;) {
+      const std::uint32_t unit = *in++;
+      if (unit & kRunBit) {
+        const std::uint32_t run = unit & kMaxRun;
+        for (std::uint32_t i = 1; i <= run; ++i) out[k++] = b + i;
+        b += run;
+        continue;
+      }
+      std::uint32_t gap = unit;
+      if (gap == 0) {  // an escaped gap of 2^15 or more
         gap = (static_cast<std::uint32_t>(in[0]) << 16) | in[1];
         in += 2;
       }
       b += gap;
-      out[k] = b;
+      out[k++] = b;
     }
   }
-  /// The same for a list without escaped gaps: a prefix sum.
+  /// The same for a list without runs or escaped gaps: a prefix sum.
   static void decode_short_gaps(std::size_t a, const std::uint16_t* __restrict in, std::size_t n,
                                 std::uint32_t* __restrict out) {
     std::uint32_t b = static_cast<std::uint32_t>(a);
@@ -131,11 +144,11 @@ class NeighborList {
   // each thread's particles' lists live in that thread's buffer (no copy into one array): the
   // indices, or the coded gaps
   std::vector<PerThread<std::vector<std::uint32_t>>> thread_indices_, thread_near_indices_;
-  std::vector<PerThread<std::vector<std::uint16_t>>> thread_units_, thread_near_units_;
+  std::vector<PerThread<UnitArena>> thread_units_, thread_near_units_;
   std::vector<PerThread<std::vector<std::uint32_t>>> thread_sorted_;  // one particle's, while building
   std::vector<const void*> begin_, near_begin_;  // into the indices or the units
-  // the counts, with escaped_bit set where a list has an escaped gap
-  static constexpr std::uint32_t escaped_bit = 1u << 31;
+  // the counts, with irregular_bit set where a coded list has a run or an escaped gap
+  static constexpr std::uint32_t irregular_bit = 1u << 31;
   std::vector<std::uint32_t> count_, near_count_;
   const std::uint32_t* indices_of(std::size_t a, const void* begin, std::uint32_t count,
                                   std::uint32_t* buffer) const {
@@ -147,8 +160,8 @@ class NeighborList {
   /// passes' own code (grad_h ran 37 % slower).
   [[gnu::noinline]] static void decode_units(std::size_t a, const std::uint16_t* units,
                                              std::uint32_t count, std::uint32_t* buffer) {
-    if (count & escaped_bit)
-      decode_gaps(a, units, count & ~escaped_bit, buffer);
+    if (count & irregular_bit)
+      decode_gaps(a, units, count & ~irregular_bit, buffer);
     else
       decode_short_gaps(a, units, count, buffer);
   }

@@ -96,23 +96,6 @@ bool disk_full(const fs::path& dir) {
 }
 
 template <int D>
-io::Snapshot make_snapshot(const Simulation<D>& sim) {
-  const auto& p = sim.particles();
-  const std::size_t n = p.size();
-  io::Snapshot s;
-  s.step = sim.step_count();
-  s.time = sim.time();
-  s.dimension = D;
-  s.points.assign(3 * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int d = 0; d < D; ++d) s.points[3 * i + d] = p.x[i][d];
-  for (const io::ParticleField& field : io::particle_fields())
-    if (field.in_snapshots)
-      s.arrays.push_back({field.name, field.components, io::field_values(field, p), field.integer});
-  return s;
-}
-
-template <int D>
 FrameData make_frame(const Simulation<D>& sim) {
   const auto& p = sim.particles();
   const std::size_t n = p.size();
@@ -399,7 +382,7 @@ class Runner {
     last_snapshot_ = s;
     char name[64];
     std::snprintf(name, sizeof name, "particles/particles_%08ld.vtp", s);
-    writing(name, [&] { io::write_vtp(out_ / name, make_snapshot(*sim_)); });
+    writing(name, [&] { io::write_vtp(out_ / name, sim_->step_count(), sim_->time(), sim_->particles()); });
     record(name);
     pvd_.push_back({sim_->time(), name});
     writing("particles.pvd", [&] { io::write_pvd(out_ / "particles.pvd", pvd_); });

@@ -167,33 +167,50 @@ TEST_CASE("neighbour lists code index gaps of 2^16 and more", "[neighbors]") {
   CHECK(list.pair_count() == 21);
   }
 
-  // the coding itself, with gaps just below, at and above 2^16 and near 2^32
-  const std::uint32_t sorted[] = {1, 65'536, 131'072, 131'073, 4'000'000'000u};
-  std::uint16_t units[16];
-  CHECK(NeighborList<2>::coded_units(0, sorted, 5) == 1 + 1 + 3 + 1 + 3);
-  CHECK(NeighborList<2>::encode_gaps(0, sorted, 5, units) == units + 9);
-  std::uint32_t back[5];
-  NeighborList<2>::decode_gaps(0, units, 5, back);
-  CHECK(std::equal(back, back + 5, sorted));
-
-  // the build sizes its buffers by a bound that needs no sorting: never below the coded size
-  std::mt19937 rng(3);
-  std::size_t below = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
-    const std::uint32_t a = rng() % 300'000;
-    std::uniform_int_distribution<std::uint32_t> spread(1, trial % 2 ? 70'000 : 3'000'000);
-    std::vector<std::uint32_t> b(1 + rng() % 40);
-    for (auto& v : b) v = a + spread(rng);
-    std::sort(b.begin(), b.end());
-    b.erase(std::unique(b.begin(), b.end()), b.end());
-    below += NeighborList<2>::units_bound(a, b.size(), b.back()) <
-             NeighborList<2>::coded_units(a, b.data(), b.size());
+  // the coding itself, with gaps just below, at and above 2^15 and 2^16 and near 2^32
+  using List = NeighborList<2>;
+  auto round_trip = [](std::size_t a, const std::vector<std::uint32_t>& sorted) {
+    std::vector<std::uint16_t> units(3 * sorted.size() + 1);
+    const List::Coded coded = List::encode_gaps(a, sorted.data(), sorted.size(), units.data());
+    std::vector<std::uint32_t> back(sorted.size());
+    if (coded.runs_or_escapes)
+      List::decode_gaps(a, units.data(), sorted.size(), back.data());
+    else
+      List::decode_short_gaps(a, units.data(), sorted.size(), back.data());
+    CHECK(back == sorted);
+    CHECK(static_cast<std::size_t>(coded.end - units.data()) ==
+          List::coded_units(a, sorted.data(), sorted.size()));
+    return coded;
+  };
+  {
+    const std::vector<std::uint32_t> sorted = {1, 32'768, 65'536, 98'303, 131'072, 131'073,
+                                               4'000'000'000u};
+    // gaps 1 and 32,767: a unit each; 32,768: escaped; 32,767: one; 32,769: escaped; a run of
+    // one is a gap of one; escaped
+    CHECK(List::coded_units(0, sorted.data(), sorted.size()) == 1 + 1 + 3 + 1 + 3 + 1 + 3);
+    CHECK(round_trip(0, sorted).runs_or_escapes);
   }
-  CHECK(below == 0);
+  {
+    // runs: 5 then 6..8 (a run of three), 10, 11 (a run of one is a gap), 20 then 21..22
+    const std::vector<std::uint32_t> sorted = {5, 6, 7, 8, 10, 11, 20, 21, 22};
+    CHECK(List::coded_units(4, sorted.data(), sorted.size()) == 2 + 1 + 1 + 2);
+    CHECK(round_trip(4, sorted).runs_or_escapes);
+    // no run and no escape: the prefix sum decodes it
+    const std::vector<std::uint32_t> plain = {5, 7, 9, 40, 32'807};
+    CHECK(List::coded_units(4, plain.data(), plain.size()) == 5);
+    CHECK_FALSE(round_trip(4, plain).runs_or_escapes);
+  }
+  {
+    // a run longer than one unit can hold: 1 + ceil(69,999 / 32,767) units
+    std::vector<std::uint32_t> sorted(70'000);
+    for (std::size_t k = 0; k < sorted.size(); ++k) sorted[k] = static_cast<std::uint32_t>(10 + k);
+    CHECK(List::coded_units(3, sorted.data(), sorted.size()) == 1 + 3);
+    round_trip(3, sorted);
+  }
 }
 
-TEST_CASE("coded neighbour lists of a lattice take half the memory of indices", "[neighbors]") {
-  // a 3-D lattice in its natural order, as a run starts: nearly every gap fits one unit
+TEST_CASE("coded neighbour lists of a lattice take a fifth of the memory of indices", "[neighbors]") {
+  // a 3-D lattice in its natural order, as a run starts: its rows are runs of indices
   const int side = 24;
   std::vector<Eigen::Vector3d> x;
   for (int k = 0; k < side; ++k)
@@ -211,6 +228,16 @@ TEST_CASE("coded neighbour lists of a lattice take half the memory of indices", 
               coded.near_neighbor_vector(a) != indices.near_neighbor_vector(a);
   CHECK(differ == 0);
   const double ratio = static_cast<double>(coded.bytes()) / static_cast<double>(indices.bytes());
-  CHECK(ratio > 0.45);
-  CHECK(ratio < 0.6);
+  CAPTURE(ratio);
+  // a 3-D lattice's ~140 neighbours lie in some 20 rows: a fifth of the bytes of indices
+  CHECK(ratio > 0.15);
+  CHECK(ratio < 0.25);
+  // and the blocks hold little more than the units the lists take
+  std::size_t coded_bytes = 0;
+  for (std::size_t a = 0; a < x.size(); ++a) {
+    const auto b = coded.neighbor_vector(a), near = coded.near_neighbor_vector(a);
+    coded_bytes += 2 * (NeighborList<3>::coded_units(a, b.data(), b.size()) +
+                        NeighborList<3>::coded_units(a, near.data(), near.size()));
+  }
+  CHECK(static_cast<double>(coded.bytes()) < 1.1 * static_cast<double>(coded_bytes));
 }

@@ -254,9 +254,13 @@ inline PairMarks* recorded_marks(const PairMarkRecord& r) { return r.marks; }
                                            const std::int64_t* within, std::size_t count) {
   const std::size_t n_words = (count + 63) / 64;
   std::uint64_t* words = extend(marks, n_words);
-  for (std::size_t w = 0; w < n_words; ++w) words[w] = 0;
-  for (std::size_t k = 0; k < count; ++k)
-    words[k / 64] |= static_cast<std::uint64_t>(within[k]) << (k % 64);
+  for (std::size_t w = 0; w < n_words; ++w) {
+    const std::int64_t* flags = within + 64 * w;
+    const std::size_t m = std::min<std::size_t>(64, count - 64 * w);
+    std::uint64_t bits = 0;  // in a register: a vectorised reduction
+    for (std::size_t j = 0; j < m; ++j) bits |= static_cast<std::uint64_t>(flags[j]) << j;
+    words[w] = bits;
+  }
 }
 
 template <class Lists>

@@ -111,12 +111,24 @@ echo
 if [ "$mem" = 1 ]; then
   side=100; [ "$quick" = 1 ] && side=20
   n=$((side * side * side))
-  /usr/bin/time -f "%M" -o "$work/rss" "$bin" run - --out "$work/m" --quiet --threads 2 "${model[@]}" \
-    "${files_off[@]}" --set dimension=3 --set "initial.lattice=[$side,$side,$side]" \
-    --set initial.spacing=0.85 --set fluid.dof=3 --set time.steps=2 >"$work/log" 2>&1 || true
-  kb=$(tail -1 "$work/rss")
-  echo "3-D, $n particles, 2 steps: peak resident $(python3 -c "print(f'{$kb / 1024:.0f} MiB, {$kb * 1024 / $n:.0f} bytes per particle')")"
-  rm -rf "$work/m"
+  memory() {  # THREADS LABEL ARGS... -> one line: the peak resident memory of 2 steps
+    local threads=$1 label=$2; shift 2
+    if /usr/bin/time -f "%M" -o "$work/rss" "$bin" run - --out "$work/m" --quiet --threads "$threads" \
+        "${model[@]}" "${files_off[@]}" --set dimension=3 --set "initial.lattice=[$side,$side,$side]" \
+        --set initial.spacing=0.85 --set fluid.dof=3 --set time.steps=2 "$@" >"$work/log" 2>&1; then
+      local kb; kb=$(tail -1 "$work/rss")
+      echo "3-D, $n particles, 2 steps, $threads threads, $label: peak resident $(python3 -c "print(f'{$kb / 1024:.0f} MiB, {$kb * 1024 / $n:.0f} bytes per particle')")"
+    else
+      echo "3-D, $n particles, $threads threads, $label: n/a ($(tail -1 "$work/log"))"
+    fi
+    rm -rf "$work/m"
+  }
+  memory 2 defaults
+  # the memory-saving storage (kernel.neighbor_list, kernel.pair_records; binaries before
+  # 2026-12-24 do not have them)
+  for t in 1 2; do
+    memory "$t" "coded lists, marked pairs" --set kernel.neighbor_list=coded --set kernel.pair_records=marked
+  done
   echo
 fi
 

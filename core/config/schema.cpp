@@ -152,15 +152,17 @@ std::vector<Param> build_table() {
              "rebuilt when any particle's motion or kernel growth uses up half of it."),
       choice("kernel.neighbor_list", "indices", {"indices", "coded"},
              "How the neighbour lists are stored: `indices`, 4 bytes a pair; `coded`, the gaps "
-             "between sorted indices in 2 bytes (rarely 6), decoded before each pass: half the "
-             "lists' memory (a 3-D run of 10^6 particles: 2.2 instead of 3.1 KB a particle) "
-             "for 1-5 % more time (docs/performance.md). The results are the same to the bit."),
+             "between sorted indices in 2 bytes, a run of consecutive indices (a lattice's "
+             "row) in 2 bytes: about a fifth of the lists' memory at a lattice's start, decoded "
+             "before each pass (2-D 3 % slower, 3-D as fast: docs/performance.md). The results "
+             "are the same to the bit."),
       choice("kernel.pair_records", "stored", {"stored", "marked"},
              "How the density pass hands its pairs within h_ab to the gradient and stress "
              "passes: `stored`, each pair's indices and kernel factor (16 bytes a pair); "
              "`marked`, one bit per listed pair, the later passes computing the distance and "
-             "the kernel again: about 0.7 KB less a particle in 3-D, for more time "
-             "(docs/performance.md). The results are the same to the bit."),
+             "the kernel again (about 0.7 KB less a particle in 3-D; 3-D 12 %, 2-D 17 % "
+             "slower). With `kernel.neighbor_list: coded` a 3-D run of 10^6 particles takes "
+             "under 1 KB a particle (docs/performance.md). The results are the same to the bit."),
       // physics
       choice("physics.energy_form", "asymmetric", {"symmetric", "asymmetric"},
              "Work term of the energy equation: `symmetric` 1/2 sum (S_a/rho_a^2 + S_b/rho_b^2) "

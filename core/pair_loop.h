@@ -35,6 +35,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <new>
 #include <type_traits>
 #include <vector>
@@ -84,11 +85,14 @@ class PairAccumulator {
   PairBlock& block(int t) { return blocks_[t].value; }
 
   /// In one parallel region: calls body(t, nt, out) on every thread, where out is that
-  /// thread's array of n zeroed Out (particle a's at out[a]; the array starts on a 64-byte
-  /// boundary); then, after a barrier,
-  /// finish(a, sum) for every particle with its Out summed over threads in thread order.
+  /// thread's array of n Out (particle a's at out[a]; the array starts on a 64-byte
+  /// boundary), zeroed where the thread writes (all of it, unless `windows` are given for nt
+  /// threads: then [lo[t], end[t]), and the body must write nowhere else); then, after a barrier,
+  /// finish(a, sum) for every particle with its Out summed in thread order over the threads
+  /// whose window holds it. The scratch outside the windows is never touched, so its memory
+  /// pages are never made resident (a 3-D run of 10^6 particles on 2 threads: 140 B a particle).
   template <class Out, class Body, class Finish>
-  void accumulate(std::size_t n, Body&& body, Finish&& finish) {
+  void accumulate(std::size_t n, Body&& body, Finish&& finish, WriteWindows windows = {}) {
     static_assert(std::is_trivially_copyable_v<Out> && sizeof(Out) % sizeof(double) == 0 &&
                       alignof(Out) % alignof(double) == 0,
                   "a pass output is a struct of doubles");
@@ -97,40 +101,58 @@ class PairAccumulator {
     if (static_cast<int>(scratch_.size()) < max_threads) scratch_.resize(max_threads);
     if (static_cast<int>(blocks_.size()) < max_threads) blocks_.resize(max_threads);
     if (static_cast<int>(bases_.size()) < max_threads) bases_.resize(max_threads);
+    if (static_cast<int>(lo_.size()) < max_threads) lo_.resize(max_threads);
+    if (static_cast<int>(end_.size()) < max_threads) end_.resize(max_threads);
     const std::size_t len = n * width;
 #pragma omp parallel num_threads(max_threads)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-      std::vector<double>& mine = scratch_[t].value;
-      if (mine.size() < len + 8) mine.resize(len + 8);  // grows once, on the first evaluation
+      UninitialisedVector<double>& mine = scratch_[t].value;
+      if (mine.size() < len + 8) mine.resize(len + 8);  // grows once; pages untouched until used
       bases_[t] = aligned(mine);
-      Out* out = ::new (static_cast<void*>(bases_[t])) Out[n]();  // zeroed
+      const bool windowed = windows.threads == nt;
+      lo_[t] = windowed ? std::min(windows.lo[t], n) : 0;
+      end_[t] = windowed ? std::min(windows.end[t], n) : n;
+      std::memset(static_cast<void*>(bases_[t] + lo_[t] * width), 0,
+                  (end_[t] - std::min(lo_[t], end_[t])) * sizeof(Out));
+      Out* out = std::launder(reinterpret_cast<Out*>(bases_[t]));
       body(t, nt, out);
 #pragma omp barrier
-      const ThreadRange range(n, t, nt);
-      const double* const* base = bases_.data();
-      Out sum;
-      double* sums = reinterpret_cast<double*>(&sum);
-      for (std::size_t a = range.lo; a < range.hi; ++a) {
-        const std::size_t at = a * width;
-        for (std::size_t w = 0; w < width; ++w) {
-          double s = base[0][at + w];
-          for (int k = 1; k < nt; ++k) s += base[k][at + w];
-          sums[w] = s;
-        }
-        finish(a, static_cast<const Out&>(sum));
-      }
+      reduce<Out>(ThreadRange(n, t, nt), nt, finish);
     }
   }
 
  private:
+  /// finish(a, sum) for a in `range`, with a's Out summed over the threads whose window holds
+  /// it. Out of line: in the parallel region with the pair loop it changed GCC's code for the
+  /// loop (grad_h 34 % slower).
+  template <class Out, class Finish>
+  [[gnu::noinline]] void reduce(ThreadRange range, int nt, Finish& finish) const {
+    constexpr std::size_t width = sizeof(Out) / sizeof(double);
+    const double* const* base = bases_.data();
+    const std::size_t* lo = lo_.data();
+    const std::size_t* end = end_.data();
+    Out sum;
+    double* sums = reinterpret_cast<double*>(&sum);
+    for (std::size_t a = range.lo; a < range.hi; ++a) {
+      const std::size_t at = a * width;
+      for (std::size_t w = 0; w < width; ++w) sums[w] = 0.0;
+      for (int k = 0; k < nt; ++k) {
+        if (a < lo[k] || a >= end[k]) continue;
+        for (std::size_t w = 0; w < width; ++w) sums[w] += base[k][at + w];
+      }
+      finish(a, static_cast<const Out&>(sum));
+    }
+  }
+
   /// The first 64-byte boundary in a scratch buffer (8 doubles are kept spare for it).
-  static double* aligned(std::vector<double>& v) {
+  static double* aligned(UninitialisedVector<double>& v) {
     const auto p = reinterpret_cast<std::uintptr_t>(v.data());
     return reinterpret_cast<double*>((p + 63) & ~static_cast<std::uintptr_t>(63));
   }
-  std::vector<PerThread<std::vector<double>>> scratch_;
+  std::vector<PerThread<UninitialisedVector<double>>> scratch_;
   std::vector<double*> bases_;  // each thread's aligned scratch of the current pass
+  std::vector<std::size_t> lo_, end_;  // and the particles it holds (zeroed, summed)
   std::vector<PerThread<PairBlock>> blocks_;
 };
 
@@ -569,7 +591,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
 #pragma omp atomic
         recorded_pairs += mine_recorded;
       },
-      finish);
+      finish, list.write_windows());
   PassCounts counts;
   counts.pairs_in_range = in_range;
   counts.pairs_recorded = recorded_pairs;
@@ -580,6 +602,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
 struct ListedPairs {
   const PairLists& pairs;
   const ScalarLists* h_derivatives = nullptr;  // when the pass recorded them
+  WriteWindows windows{};  // of the list the pass walked, if it has not been rebuilt since
 };
 
 /// One pass over pairs recorded by neighbor_pass: every term (all of the recorded range R)
@@ -620,7 +643,7 @@ void listed_pair_pass(PairAccumulator& acc, ListedPairs listed,
         }
         if (!pairs.empty()) detail::add_into(out[current], out_a);
       },
-      finish);
+      finish, listed.windows);
 }
 
 
@@ -694,7 +717,7 @@ void marked_pair_pass(PairAccumulator& acc, const NeighborList<D>& list,
           detail::add_into(out[a], out_a);
         }
       },
-      finish);
+      finish, list.write_windows());
 }
 
 }  // namespace sphdrop

@@ -15,6 +15,14 @@ struct ThreadRange {
   ThreadRange(std::size_t n, int t, int nt) : lo(n * t / nt), hi(n * (t + 1) / nt) {}
 };
 
+/// For each of `threads` threads, the items [lo[t], end[t]) it writes to in a pass (a neighbour
+/// list's write_windows()); threads = 0: unknown, every thread may write to every item.
+struct WriteWindows {
+  int threads = 0;
+  const std::size_t* lo = nullptr;
+  const std::size_t* end = nullptr;
+};
+
 /// A per-thread object on its own cache line. Containers that threads fill concurrently must
 /// not share the line holding their end pointers: with the vectors' headers side by side, every
 /// push_back of one thread invalidates the other's line (measured: 30 % of the run time).

@@ -364,7 +364,9 @@ class PairPhysics final : public RightHandSide<D> {
                                     h_derivatives, std::forward<Finish>(finish), terms...);
     } else {
       listed_pair_pass<PairRange::Smoothing, Out>(
-          this->pairs_, ListedPairs{this->short_pairs_, h_derivatives ? &short_dwdh_ : nullptr},
+          this->pairs_,
+          ListedPairs{this->short_pairs_, h_derivatives ? &short_dwdh_ : nullptr,
+                      this->list_.write_windows()},
           p.x, p.m, std::forward<Finish>(finish), terms...);
     }
   }
@@ -381,7 +383,7 @@ class PairPhysics final : public RightHandSide<D> {
     const GradHForce<D> force{psi_.data()};
     using Out = PassOutputs<GradHForceSum<D>>;
     listed_pair_pass<PairRange::Pilot, Out>(
-        this->pairs_, ListedPairs{pilot_pairs_}, p.x, p.m,
+        this->pairs_, ListedPairs{pilot_pairs_}, p.x, p.m,  // no windows: the list may be newer
         [&](std::size_t a, const Out& sum) {
           const double inv_m = 1.0 / p.m[a];
           for (int d = 0; d < D; ++d) p.acc[a][d] += sum.force[d] * inv_m;

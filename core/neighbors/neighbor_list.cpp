@@ -79,6 +79,7 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
   count_.resize(n);
   near_begin_.resize(n);
   near_count_.resize(n);
+  reach_end_.resize(n);
   const double near_reach_sq = near > 0.0 ? (near + skin) * (near + skin) : 0.0;
   constexpr int stencil = D == 2 ? 9 : 27;
   std::size_t listed = 0;
@@ -157,6 +158,7 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
         begin_[a] = next;
         for_pairs(a, [&](std::uint32_t b) { *next++ = b; });
         std::sort(next - count_[a], next);
+        reach_end_[a] = count_[a] ? next[-1] + 1 : static_cast<std::uint32_t>(a + 1);
         near_count_[a] = static_cast<std::uint32_t>(
             std::count_if(next - count_[a], next, [&](std::uint32_t b) { return is_near(a, b); }));
         near_size += near_count_[a];
@@ -181,6 +183,7 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
         for_pairs(a, [&](std::uint32_t b) { sorted.push_back(b); });
         std::sort(sorted.begin(), sorted.end());
         const std::size_t all = sorted.size();
+        reach_end_[a] = all ? sorted[all - 1] + 1 : static_cast<std::uint32_t>(a + 1);
         for (std::size_t k = 0; k < all; ++k)
           if (is_near(a, sorted[k])) sorted.push_back(sorted[k]);
         const std::size_t near_ones = sorted.size() - all;
@@ -207,6 +210,17 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
   cumulative_.resize(n + 1);
   cumulative_[0] = 0;
   for (std::size_t a = 0; a < n; ++a) cumulative_[a + 1] = cumulative_[a] + count(a);
+  // the particles each thread's share of first particles writes to, for max_threads threads
+  window_threads_ = max_threads;
+  window_lo_.resize(max_threads);
+  window_end_.resize(max_threads);
+  for (int t = 0; t < max_threads; ++t) {
+    const ThreadRange r = balanced_range(t, max_threads);
+    std::size_t end = r.hi;
+    for (std::size_t a = r.lo; a < r.hi; ++a) end = std::max<std::size_t>(end, reach_end_[a]);
+    window_lo_[t] = r.lo;
+    window_end_[t] = end;
+  }
 }
 
 namespace {

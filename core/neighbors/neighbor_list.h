@@ -88,6 +88,12 @@ class NeighborList {
   std::size_t pairs_in(std::size_t lo, std::size_t hi) const {
     return static_cast<std::size_t>(cumulative_[hi] - cumulative_[lo]);
   }
+  /// The particles [lo, end) that thread t of nt, taking the first particles balanced_range(t,
+  /// nt), writes to in a pass over its pairs: those and all their listed neighbours (see
+  /// PairAccumulator: a thread's scratch outside them is neither zeroed nor summed).
+  WriteWindows write_windows() const {
+    return {window_threads_, window_lo_.data(), window_end_.data()};
+  }
   long builds() const { return builds_; }
   bool empty() const { return begin_.empty(); }
 
@@ -166,6 +172,9 @@ class NeighborList {
       decode_short_gaps(a, units, count, buffer);
   }
   std::vector<std::uint64_t> cumulative_;  // pairs listed before particle a
+  std::vector<std::uint32_t> reach_end_;   // one past a's last listed neighbour (a + 1 if none)
+  int window_threads_ = 0;                 // write_windows() for this many threads
+  std::vector<std::size_t> window_lo_, window_end_;
   std::size_t pairs_ = 0;
   std::vector<Vec> x_build_;
   std::vector<double> h_build_;

@@ -2,6 +2,7 @@
 // h_ab stored or only marked (kernel.pair_records), neighbour lists as indices or coded
 // (kernel.neighbor_list), each combination giving the same state to the bit after a run of
 // every model variant that has a pass of its own, in 2-D and 3-D, on one and two threads.
+#include "core/pair_loop.h"
 #include "core/simulation.h"
 #include "physics/lattice_fixture.h"
 
@@ -108,4 +109,45 @@ TEST_CASE("marks count the pairs within h_ab that stored records hold", "[pair_l
   CHECK(stored->pairs_within_h() > 5 * 196);
   CHECK(stored->pairs_within_h() < 20 * 196);
   CHECK(marked->pairs_within_h() == stored->pairs_within_h());
+}
+
+TEST_CASE("a thread's scratch outside its write window is neither zeroed nor summed",
+          "[pair_loop][windows]") {
+  struct Sum {
+    double value;
+  };
+  const std::size_t n = 1000;
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(2);
+  PairAccumulator acc;
+  std::vector<double> result(n);
+  auto keep = [&](std::size_t a, const Sum& s) { result[a] = s.value; };
+  // a first pass writes 1e6 everywhere, leaving it in both threads' scratch
+  acc.accumulate<Sum>(
+      n, [&](int, int, Sum* out) { for (std::size_t a = 0; a < n; ++a) out[a].value = 1e6; },
+      keep);
+  REQUIRE(result[500] == 2e6);
+  // then thread t adds t + 1 to the particles of its window only: thread 0 [0, 600), thread 1
+  // [400, 1000); what the first pass left outside them must not be seen
+  const std::size_t lo[2] = {0, 400}, end[2] = {600, 1000};
+  acc.accumulate<Sum>(
+      n,
+      [&](int t, int nt, Sum* out) {
+        REQUIRE(nt == 2);
+        for (std::size_t a = lo[t]; a < end[t]; ++a) out[a].value += t + 1;
+      },
+      keep, WriteWindows{2, lo, end});
+  CHECK(result[0] == 1.0);
+  CHECK(result[399] == 1.0);
+  CHECK(result[400] == 3.0);
+  CHECK(result[599] == 3.0);
+  CHECK(result[600] == 2.0);
+  CHECK(result[999] == 2.0);
+  // windows for another thread count are ignored: every thread's whole scratch is zeroed, summed
+  acc.accumulate<Sum>(
+      n, [&](int t, int, Sum* out) { out[10 * t].value += 5.0; }, keep, WriteWindows{3, lo, end});
+  CHECK(result[0] == 5.0);
+  CHECK(result[10] == 5.0);
+  CHECK(result[700] == 0.0);
+  omp_set_num_threads(before);
 }

@@ -90,7 +90,7 @@ class PairAccumulator {
   /// threads: then [lo[t], end[t]), and the body must write nowhere else); then, after a barrier,
   /// finish(a, sum) for every particle with its Out summed in thread order over the threads
   /// whose window holds it. The scratch outside the windows is never touched, so its memory
-  /// pages are never made resident (a 3-D run of 10^6 particles on 2 threads: 140 B a particle).
+  /// pages are never made resident (a 3-D run of 10^6 particles on 2 threads: 95 B a particle).
   template <class Out, class Body, class Finish>
   void accumulate(std::size_t n, Body&& body, Finish&& finish, WriteWindows windows = {}) {
     static_assert(std::is_trivially_copyable_v<Out> && sizeof(Out) % sizeof(double) == 0 &&
@@ -451,9 +451,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
           const CohesiveRange& range_H = geo.cohesive;
           constexpr bool cohesive_dWdh = h_derivative_in_range<PairRange::Cohesive, Terms...>;
           const double* hs = h.data();
-          // how the pairs within h_ab are recorded is decided once per pass (a runtime branch
-          // or call in the pair loop for marks made GCC allocate the loop's registers worse:
-          // grad_h 38 % slower)
+          // how the pairs within h_ab are recorded is decided once per pass (see PairMarkRecord)
           auto visit = [&](auto fixed_H, auto recording) {
             constexpr bool fixed = decltype(fixed_H)::value;
             constexpr bool rec_dWdh = decltype(recording)::value == detail::Recording::pairs_and_dWdh;

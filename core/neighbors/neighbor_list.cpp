@@ -224,8 +224,6 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
 }
 
 namespace {
-/// The gap units of one neighbour (1, or 3 when escaped).
-inline std::size_t gap_units(std::uint32_t gap, std::uint16_t max_gap) { return gap <= max_gap ? 1 : 3; }
 /// How many of b[k, n) follow b[k - 1] without a gap.
 inline std::size_t run_after(const std::uint32_t* b, std::size_t k, std::size_t n) {
   std::size_t m = 0;
@@ -236,19 +234,8 @@ inline std::size_t run_after(const std::uint32_t* b, std::size_t k, std::size_t 
 
 template <int D>
 std::size_t NeighborList<D>::coded_units(std::size_t a, const std::uint32_t* b, std::size_t n) {
-  std::size_t units = 0;
-  std::uint32_t previous = static_cast<std::uint32_t>(a);
-  for (std::size_t k = 0; k < n;) {
-    units += gap_units(b[k] - previous, kMaxGap);
-    previous = b[k++];
-    const std::size_t run = run_after(b, k, n);
-    if (run >= 2) {  // a run of one is a gap of one
-      units += (run + kMaxRun - 1) / kMaxRun;
-      k += run;
-      previous = b[k - 1];
-    }
-  }
-  return units;
+  std::vector<std::uint16_t> units(3 * n);  // at most 3 units a neighbour
+  return static_cast<std::size_t>(encode_gaps(a, b, n, units.data()).end - units.data());
 }
 
 template <int D>

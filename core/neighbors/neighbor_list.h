@@ -99,7 +99,8 @@ class NeighborList {
 
   /// The coding's units (see above): a gap below 2^15, an escape before a longer gap, a run.
   static constexpr std::uint16_t kRunBit = 0x8000, kMaxGap = 0x7FFF, kMaxRun = 0x7FFF;
-  /// The 16-bit units that code the sorted neighbours b[0, n) of a (see above).
+  /// The 16-bit units that code the sorted neighbours b[0, n) of a (see above): encode_gaps's
+  /// size, for tests and memory figures.
   static std::size_t coded_units(std::size_t a, const std::uint32_t* b, std::size_t n);
   /// Codes them into out (coded_units of them); returns the end, and whether the list has a
   /// run or an escaped gap (otherwise decode_short_gaps decodes it).

@@ -178,8 +178,6 @@ TEST_CASE("neighbour lists code index gaps of 2^16 and more", "[neighbors]") {
     else
       List::decode_short_gaps(a, units.data(), sorted.size(), back.data());
     CHECK(back == sorted);
-    CHECK(static_cast<std::size_t>(coded.end - units.data()) ==
-          List::coded_units(a, sorted.data(), sorted.size()));
     return coded;
   };
   {

@@ -96,33 +96,43 @@ class PairAccumulator {
     static_assert(std::is_trivially_copyable_v<Out> && sizeof(Out) % sizeof(double) == 0 &&
                       alignof(Out) % alignof(double) == 0,
                   "a pass output is a struct of doubles");
-    constexpr std::size_t width = sizeof(Out) / sizeof(double);
     const int max_threads = omp_get_max_threads();
     if (static_cast<int>(scratch_.size()) < max_threads) scratch_.resize(max_threads);
     if (static_cast<int>(blocks_.size()) < max_threads) blocks_.resize(max_threads);
     if (static_cast<int>(bases_.size()) < max_threads) bases_.resize(max_threads);
     if (static_cast<int>(lo_.size()) < max_threads) lo_.resize(max_threads);
     if (static_cast<int>(end_.size()) < max_threads) end_.resize(max_threads);
-    const std::size_t len = n * width;
+    if (max_threads == 1) {  // no parallel region: it costs 1.2 us even with one thread
+      body(0, 1, zeroed_scratch<Out>(0, 1, n, windows));
+      reduce<Out>(ThreadRange(n, 0, 1), 1, finish);
+      return;
+    }
 #pragma omp parallel num_threads(max_threads)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-      UninitialisedVector<double>& mine = scratch_[t].value;
-      if (mine.size() < len + 8) mine.resize(len + 8);  // grows once; pages untouched until used
-      bases_[t] = aligned(mine);
-      const bool windowed = windows.threads == nt;
-      lo_[t] = windowed ? std::min(windows.lo[t], n) : 0;
-      end_[t] = windowed ? std::min(windows.end[t], n) : n;
-      std::memset(static_cast<void*>(bases_[t] + lo_[t] * width), 0,
-                  (end_[t] - std::min(lo_[t], end_[t])) * sizeof(Out));
-      Out* out = std::launder(reinterpret_cast<Out*>(bases_[t]));
-      body(t, nt, out);
+      body(t, nt, zeroed_scratch<Out>(t, nt, n, windows));
 #pragma omp barrier
       reduce<Out>(ThreadRange(n, t, nt), nt, finish);
     }
   }
 
  private:
+  /// Thread t's scratch for n Out, zeroed in its window.
+  template <class Out>
+  Out* zeroed_scratch(int t, int nt, std::size_t n, WriteWindows windows) {
+    constexpr std::size_t width = sizeof(Out) / sizeof(double);
+    const std::size_t len = n * width;
+    UninitialisedVector<double>& mine = scratch_[t].value;
+    if (mine.size() < len + 8) mine.resize(len + 8);  // grows once; pages untouched until used
+    bases_[t] = aligned(mine);
+    const bool windowed = windows.threads == nt;
+    lo_[t] = windowed ? std::min(windows.lo[t], n) : 0;
+    end_[t] = windowed ? std::min(windows.end[t], n) : n;
+    std::memset(static_cast<void*>(bases_[t] + lo_[t] * width), 0,
+                (end_[t] - std::min(lo_[t], end_[t])) * sizeof(Out));
+    return std::launder(reinterpret_cast<Out*>(bases_[t]));
+  }
+
   /// finish(a, sum) for a in `range`, with a's Out summed over the threads whose window holds
   /// it. Out of line: in the parallel region with the pair loop it changed GCC's code for the
   /// loop (grad_h 34 % slower).

@@ -4,6 +4,8 @@
 
 #include "core/uninitialised_allocator.h"
 
+#include <omp.h>
+
 #include <cstddef>
 #include <vector>
 
@@ -22,6 +24,25 @@ struct WriteWindows {
   const std::size_t* lo = nullptr;
   const std::size_t* end = nullptr;
 };
+
+/// How long a loop over particles must be before it runs on the OpenMP threads: waking them
+/// costs about 2.3 us a parallel region on this machine's 2 threads, and 1.2 us even with one
+/// (bench/experiments/fork_join.cpp); a loop of a few operations an item pays for that from
+/// some thousands of items, one with a transcendental function from some hundreds.
+enum class LoopCost : std::size_t { few_operations = 4096, transcendental = 256 };
+
+/// f(a) for every a in [0, n), items independent of each other: on the OpenMP threads (static
+/// shares) when n is at least the cost's threshold and there are several, else in this thread.
+/// The result is the same either way.
+template <class F>
+void for_each_item(std::size_t n, LoopCost cost, F&& f) {
+  if (n < static_cast<std::size_t>(cost) || omp_get_max_threads() == 1) {
+    for (std::size_t a = 0; a < n; ++a) f(a);
+    return;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) f(a);
+}
 
 /// A per-thread object on its own cache line. Containers that threads fill concurrently must
 /// not share the line holding their end pointers: with the vectors' headers side by side, every

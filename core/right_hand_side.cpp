@@ -43,8 +43,7 @@ class PairPhysics final : public RightHandSide<D> {
   void thermo(Particles<D>& p, const std::vector<double>& U) override {
     const std::size_t n = p.size();
     this->bad_density_.resize(n);
-#pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < n; ++a) update_thermo(p, a, U);
+    for_each_item(n, LoopCost::few_operations, [&](std::size_t a) { update_thermo(p, a, U); });
   }
 
   void stress_and_heat(Particles<D>& p, const std::vector<Vec>& v) override {
@@ -146,8 +145,8 @@ class PairPhysics final : public RightHandSide<D> {
     for (std::size_t a = 0; a < n; ++a) log_sum += std::log(p.rho_pilot[a]);
     this->g_ = std::exp(log_sum / static_cast<double>(n));
     const double g = this->g_;
-#pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < n; ++a) p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g);
+    for_each_item(n, LoopCost::transcendental,
+                  [&](std::size_t a) { p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g); });
     if (grad_h) {  // dh_a/dt = s h_a (rho_hat_dot_a / rho_hat_a - <rho_hat_dot / rho_hat>)
       double mean = 0.0;
       for (std::size_t a = 0; a < n; ++a) mean += rho_hat_dot_[a] / p.rho_pilot[a];
@@ -221,8 +220,8 @@ class PairPhysics final : public RightHandSide<D> {
   void pressure_over_rho2(const Particles<D>& p) {
     const std::size_t n = p.size();
     P_.resize(n);
-#pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < n; ++a) P_[a] = p.p[a] / (p.rho[a] * p.rho[a]);
+    for_each_item(n, LoopCost::few_operations,
+                  [&](std::size_t a) { P_[a] = p.p[a] / (p.rho[a] * p.rho[a]); });
   }
 
   template <bool kGradH>
@@ -304,12 +303,11 @@ class PairPhysics final : public RightHandSide<D> {
     const ClearyMonaghanConduction<D> conduction{p.T.data(), p.rho.data(),
                                                  params.conductivity};
     // no per-particle gradients: the stress is the pressure's (for pair_virial and outputs)
-#pragma omp parallel for schedule(static)
-    for (std::size_t a = 0; a < n; ++a) {
+    for_each_item(n, LoopCost::few_operations, [&](std::size_t a) {
       p.grad_v[a].setZero();
       p.stress_over_rho2[a] = -P_[a] * Mat::Identity();
       p.heat_over_rho2[a].setZero();
-    }
+    });
     auto add_rates = [&](std::size_t a, const Rates<D>& r) {
       for (int d = 0; d < D; ++d) p.acc[a][d] += r.acc[d];
       p.dUdt[a] += r.dUdt;

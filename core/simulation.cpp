@@ -1,5 +1,7 @@
 #include "core/simulation.h"
 
+#include "core/parallel.h"
+
 #include <cmath>
 #include <sstream>
 
@@ -94,20 +96,18 @@ template <int D>
 void Simulation<D>::step_kick_drift_kick() {
   const std::size_t n = p_.size();
   const double dt = params_.dt, half = 0.5 * dt;
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
+  for_each_item(n, LoopCost::few_operations, [&](std::size_t a) {
     p_.v[a] += half * p_.acc[a];
     p_.U[a] += half * p_.dUdt[a];
     p_.x[a] += dt * p_.v[a];
     v_pred_[a] = p_.v[a] + half * p_.acc[a];
     U_pred_[a] = p_.U[a] + half * p_.dUdt[a];
-  }
+  });
   evaluate(v_pred_, U_pred_);
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
+  for_each_item(n, LoopCost::few_operations, [&](std::size_t a) {
     p_.v[a] += half * p_.acc[a];
     p_.U[a] += half * p_.dUdt[a];
-  }
+  });
   compute_thermo(p_.U);  // T and p of the final state (densities are at x_{n+1} already)
 }
 
@@ -119,19 +119,17 @@ void Simulation<D>::step_midpoint() {
   v_start_ = p_.v;
   U_start_ = p_.U;
   evaluate(p_.v, p_.U);
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
+  for_each_item(n, LoopCost::few_operations, [&](std::size_t a) {
     p_.x[a] = x_start_[a] + half * v_start_[a];
     v_pred_[a] = v_start_[a] + half * p_.acc[a];
     U_pred_[a] = U_start_[a] + half * p_.dUdt[a];
-  }
+  });
   evaluate(v_pred_, U_pred_);
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
+  for_each_item(n, LoopCost::few_operations, [&](std::size_t a) {
     p_.x[a] = x_start_[a] + dt * v_pred_[a];
     p_.v[a] = v_start_[a] + dt * p_.acc[a];
     p_.U[a] = U_start_[a] + dt * p_.dUdt[a];
-  }
+  });
   compute_densities();  // densities, T and p of the final state, for diagnostics
   compute_thermo(p_.U);
 }

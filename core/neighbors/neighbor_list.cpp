@@ -386,13 +386,19 @@ bool NeighborList<D>::still_valid(const std::vector<Vec>& x, const std::vector<d
   if (x_build_.size() != x.size()) return false;
   const double limit = 0.5 * skin_;
   const std::size_t n = x.size();
-  int bad = 0;
-#pragma omp parallel for reduction(| : bad) schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
+  auto within_limit = [&](std::size_t a) {
     double used = (x[a] - x_build_[a]).norm();
     if (h) used += 0.5 * c_ * std::max(0.0, (*h)[a] - h_build_[a]);
-    if (!(used < limit)) bad |= 1;
+    return used < limit;
+  };
+  if (n < static_cast<std::size_t>(LoopCost::few_operations) || omp_get_max_threads() == 1) {
+    for (std::size_t a = 0; a < n; ++a)
+      if (!within_limit(a)) return false;
+    return true;
   }
+  int bad = 0;
+#pragma omp parallel for reduction(| : bad) schedule(static)
+  for (std::size_t a = 0; a < n; ++a) bad |= !within_limit(a);
   return !bad;
 }
 

@@ -59,7 +59,7 @@ class PairBlock {
     if (count <= cap_ && dimension == dimension_) return;
     cap_ = std::max(count, cap_);
     dimension_ = dimension;
-    reals_.resize(cap_ * (dimension + 7));
+    reals_.resize(cap_ * (dimension + 9));
     flags_.resize(cap_ * 2);
     indices_.resize(cap_ * 2);
     neighbors_.resize(cap_);
@@ -481,9 +481,11 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
               double* __restrict wH = block.column(D + 1);
               double* __restrict FH = block.column(D + 2);
               double* __restrict dWH = block.column(D + 3);
-              double* __restrict wh = block.column(D + 4);
+              double* __restrict wh = block.column(D + 4);  // these three by j < n_h
               double* __restrict Fh = block.column(D + 5);
               double* __restrict dWh = block.column(D + 6);
+              double* __restrict inv_hs = block.column(D + 7);  // 1/h_ab by k
+              double* __restrict r2s = block.column(D + 8);     // r^2 by k, for dW/dh
               std::int64_t* __restrict within_H = block.flags(0);
               std::int64_t* __restrict within_h = block.flags(1);
               const std::size_t cap = block.capacity();
@@ -513,12 +515,8 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                     dWH[k] = h_derivative_from_scaling<D>(kH.value, kH.factor, r2, inv_H);
                 }
                 within_h[k] = in_outer & (!(cohesive || fixed) | (r < hab));
-                const double inv_h = fixed ? 1.0 / hab : c * inv_H;  // 1/h_ab = c/H_ab
-                const auto kh = Kernel::value_and_factor_inv(r, inv_h);
-                wh[k] = kh.value;
-                Fh[k] = kh.factor;
-                if constexpr (smoothing_dWdh)
-                  dWh[k] = h_derivative_from_scaling<D>(kh.value, kh.factor, r2, inv_h);
+                inv_hs[k] = fixed ? 1.0 / hab : c * inv_H;  // 1/h_ab = c/H_ab
+                if constexpr (smoothing_dWdh) r2s[k] = r2;
               }
               mine += in;
               // the pairs within each range, in list order (no branch)
@@ -530,6 +528,20 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 n_H += cohesive && within_H[k];
                 ks_h[n_h] = static_cast<std::uint32_t>(k);
                 n_h += within_h[k];
+              }
+              // the kernel at h_ab only for the pairs within it (a quarter of those listed in
+              // 2-D), vectorised again
+              if (short_pairs) {
+#pragma omp simd
+                for (std::size_t j = 0; j < n_h; ++j) {
+                  const std::size_t k = ks_h[j];
+                  const double inv_h = inv_hs[k];
+                  const auto kh = Kernel::value_and_factor_inv(rs[k], inv_h);
+                  wh[j] = kh.value;
+                  Fh[j] = kh.factor;
+                  if constexpr (smoothing_dWdh)
+                    dWh[j] = h_derivative_from_scaling<D>(kh.value, kh.factor, r2s[k], inv_h);
+                }
               }
               if constexpr (rec_marks) {
                 detail::append_marks(*marks, within_h, count);
@@ -564,11 +576,10 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 ListedPair* recorded = shorts ? detail::extend(*shorts, n_h) : nullptr;
                 double* recorded_dWdh = rec_dWdh ? detail::extend(*dwdh, n_h) : nullptr;
                 for (std::size_t j = 0; j < n_h; ++j) {
-                  const std::size_t k = ks_h[j];
-                  sample(k);
-                  s.w = wh[k];
-                  s.F = Fh[k];
-                  if constexpr (smoothing_dWdh) s.dWdh = dWh[k];
+                  sample(ks_h[j]);
+                  s.w = wh[j];
+                  s.F = Fh[j];
+                  if constexpr (smoothing_dWdh) s.dWdh = dWh[j];
                   detail::apply_terms<PairRange::Smoothing>(s, out_a, out[s.b], terms...);
                   if (recorded) recorded[j] = {s.a, s.b, s.F};
                   if constexpr (rec_dWdh) recorded_dWdh[j] = s.dWdh;

@@ -9,5 +9,5 @@ sphdrop_add_test(test_core_analysis SOURCES analysis/test_analysis.cpp analysis/
   analysis/test_statistics.cpp analysis/test_oscillation_fit.cpp analysis/test_capillary_theory.cpp
   analysis/test_drop_state.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_run SOURCES run/test_run_driver.cpp run/test_work_estimate.cpp io/test_checkpoint.cpp
-  io/test_fields.cpp io/test_energy_table.cpp io/test_atomic_file.cpp LIBS sphdrop_core LABELS core)
+  io/test_fields.cpp io/test_energy_table.cpp io/test_atomic_file.cpp io/test_vtp.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_scenarios SOURCES test_scenarios.cpp test_diagnostics.cpp test_pair_loop.cpp LIBS sphdrop_core LABELS core)

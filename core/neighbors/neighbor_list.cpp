@@ -23,6 +23,29 @@ double pair_reach(double ha, double hb, double h0, double c) {
   return std::max(h0, 0.5 * c * (ha + hb));
 }
 
+/// Sorts distinct indices ascending. A neighbour list's indices lie in a short range above the
+/// particle's own (a few lattice layers), so a bitmap of that range, set and then read word by
+/// word, is faster than std::sort (3-D, 300 listed pairs a particle: 19 % of a build was the
+/// sort); where the range is long for the count, std::sort.
+void sort_distinct(std::uint32_t* first, std::uint32_t* last, std::vector<std::uint64_t>& bits) {
+  const std::size_t count = static_cast<std::size_t>(last - first);
+  if (count < 2) return;
+  const auto [low, high] = std::minmax_element(first, last);
+  const std::uint32_t base = *low;
+  const std::size_t words = (*high - base) / 64 + 1;
+  if (words > 4 * count) {
+    std::sort(first, last);
+    return;
+  }
+  bits.assign(words, 0);
+  for (const std::uint32_t* i = first; i != last; ++i)
+    bits[(*i - base) / 64] |= std::uint64_t{1} << ((*i - base) % 64);
+  std::uint32_t* out = first;
+  for (std::size_t w = 0; w < words; ++w)
+    for (std::uint64_t word = bits[w]; word; word &= word - 1)
+      *out++ = base + static_cast<std::uint32_t>(64 * w + __builtin_ctzll(word));
+}
+
 }  // namespace
 
 template <int D>
@@ -75,6 +98,11 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
   thread_units_.resize(max_threads);
   thread_near_units_.resize(max_threads);
   thread_sorted_.resize(max_threads);
+  thread_flags_.resize(max_threads);
+  thread_sort_bits_.resize(max_threads);
+  std::size_t largest_bucket = 0;
+  for (std::uint32_t b = 0; b < table; ++b)
+    largest_bucket = std::max<std::size_t>(largest_bucket, bucket_start_[b + 1] - bucket_start_[b]);
   begin_.resize(n);
   count_.resize(n);
   near_begin_.resize(n);
@@ -88,6 +116,9 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    std::vector<std::int64_t>& candidate_flags = thread_flags_[t].value;
+    candidate_flags.resize(largest_bucket);  // as wide as a double: 4 lanes in the test
+    std::vector<std::uint64_t>& sort_bits = thread_sort_bits_[t].value;
     // visits every b > a within reach of a, in bucket order
     auto for_candidates = [&](std::size_t a, auto&& take) {
       long long base[D];
@@ -104,15 +135,36 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
         const std::uint32_t bk = bucket_hash(cc, D, mask);
         if (std::find(buckets, buckets + nb, bk) == buckets + nb) buckets[nb++] = bk;
       }
-      for (int k = 0; k < nb; ++k)
-        for (std::uint32_t i = bucket_start_[buckets[k]]; i < bucket_start_[buckets[k] + 1]; ++i) {
-          const std::uint32_t b = sorted_[i];
-          // half list: each pair once, at its lower index; a wide particle's pairs come from
-          // the wide particles' searches
-          if (b <= a || (any_wide && wide_[b])) continue;
-          const double reach = pair_reach(h[a], h[b], h0, c) + skin;
-          if ((x[a] - x[b]).squaredNorm() < reach * reach) take(b);
+      const double* __restrict xs = reinterpret_cast<const double*>(x.data());
+      const double* __restrict hs = h.data();
+      const double ha = h[a];
+      double xa[D];
+      for (int d = 0; d < D; ++d) xa[d] = x[a][d];
+      std::int64_t* __restrict within = candidate_flags.data();
+      for (int k = 0; k < nb; ++k) {
+        const std::uint32_t* const in_buckets = sorted_.data();
+        const std::uint32_t* last = in_buckets + bucket_start_[buckets[k] + 1];
+        // half list: each pair once, at its lower index (a bucket holds its particles in
+        // ascending order)
+        const std::uint32_t* __restrict first = std::upper_bound(
+            in_buckets + bucket_start_[buckets[k]], last, static_cast<std::uint32_t>(a));
+        const std::size_t m = static_cast<std::size_t>(last - first);
+        // the distance test of the whole bucket in one vectorised loop, then the pairs in order
+#pragma omp simd
+        for (std::size_t i = 0; i < m; ++i) {
+          const std::size_t b = first[i];
+          double r2 = 0.0;
+          for (int d = 0; d < D; ++d) {
+            const double dd = xa[d] - xs[b * D + d];
+            r2 = d == 0 ? dd * dd : r2 + dd * dd;
+          }
+          const double reach = pair_reach(ha, hs[b], h0, c) + skin;
+          within[i] = r2 < reach * reach;
         }
+        // a wide particle's pairs come from the wide particles' searches
+        for (std::size_t i = 0; i < m; ++i)
+          if (within[i] && !(any_wide && wide_[first[i]])) take(first[i]);
+      }
     };
     // a's listed pairs: those of its own search (unless it is wide), then those found by wide
     // particles' searches (wide_pairs_, grouped by their lower index a)
@@ -157,7 +209,7 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
       for (std::size_t a = lo; a < hi; ++a) {
         begin_[a] = next;
         for_pairs(a, [&](std::uint32_t b) { *next++ = b; });
-        std::sort(next - count_[a], next);
+        sort_distinct(next - count_[a], next, sort_bits);
         reach_end_[a] = count_[a] ? next[-1] + 1 : static_cast<std::uint32_t>(a + 1);
         near_count_[a] = static_cast<std::uint32_t>(
             std::count_if(next - count_[a], next, [&](std::uint32_t b) { return is_near(a, b); }));
@@ -181,7 +233,7 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
       for (std::size_t a = lo; a < hi; ++a) {
         sorted.clear();
         for_pairs(a, [&](std::uint32_t b) { sorted.push_back(b); });
-        std::sort(sorted.begin(), sorted.end());
+        sort_distinct(sorted.data(), sorted.data() + sorted.size(), sort_bits);
         const std::size_t all = sorted.size();
         reach_end_[a] = all ? sorted[all - 1] + 1 : static_cast<std::uint32_t>(a + 1);
         for (std::size_t k = 0; k < all; ++k)

@@ -153,6 +153,8 @@ class NeighborList {
   std::vector<PerThread<std::vector<std::uint32_t>>> thread_indices_, thread_near_indices_;
   std::vector<PerThread<UnitArena>> thread_units_, thread_near_units_;
   std::vector<PerThread<std::vector<std::uint32_t>>> thread_sorted_;  // one particle's, while building
+  std::vector<PerThread<std::vector<std::int64_t>>> thread_flags_;    // one bucket's distance tests
+  std::vector<PerThread<std::vector<std::uint64_t>>> thread_sort_bits_;  // one list's, sorting it
   std::vector<const void*> begin_, near_begin_;  // into the indices or the units
   // the counts, with irregular_bit set where a coded list has a run or an escaped gap
   static constexpr std::uint32_t irregular_bit = 1u << 31;

@@ -58,6 +58,22 @@ TEMPLATE_TEST_CASE_SIG("cell list equals brute force on random clouds", "[neighb
   }
 }
 
+// Each list is sorted through a bitmap of its index range where that range is short for the
+// list's length (dense clouds above), by std::sort where it is long: a sparse cloud in random
+// order, a few neighbours each, scattered over all 5000 indices.
+TEMPLATE_TEST_CASE_SIG("cell list equals brute force on a sparse cloud in random order",
+                       "[neighbors]", ((int D), D), 2, 3) {
+  for (const auto storage : storages<D>) {
+    auto c = random_cloud<D>(5000, D == 2 ? 100.0 : 28.0, 4u);
+    NeighborList<D> list;
+    list.set_storage(storage);
+    list.build(c.x, c.h, 1.5, 2.0, 0.3);
+    const auto brute = brute_force_neighbors<D>(c.x, c.h, 1.5, 2.0, 0.3);
+    CHECK(list.pair_count() > 2000);
+    CHECK(as_lists(list, c.x.size()) == brute);
+  }
+}
+
 TEMPLATE_TEST_CASE_SIG("cell list equals brute force with a few particles of very large h",
                        "[neighbors]", ((int D), D), 2, 3) {
   // like the evaporated particles of a 3-D drop (h ~ 10 against ~2.3): the grid is sized for

@@ -23,7 +23,7 @@ double pair_reach(double ha, double hb, double h0, double c) {
   return std::max(h0, 0.5 * c * (ha + hb));
 }
 
-/// Sorts distinct indices ascending. A neighbour list's indices lie in a short range above the
+/// Sorts a neighbour list's (distinct) indices ascending. They lie in a short range above the
 /// particle's own (a few lattice layers), so a bitmap of that range, set and then read word by
 /// word, is faster than std::sort (3-D, 300 listed pairs a particle: 19 % of a build was the
 /// sort); where the range is long for the count, std::sort.
@@ -40,6 +40,14 @@ void sort_distinct(std::uint32_t* first, std::uint32_t* last, std::vector<std::u
   bits.assign(words, 0);
   for (const std::uint32_t* i = first; i != last; ++i)
     bits[(*i - base) / 64] |= std::uint64_t{1} << ((*i - base) % 64);
+  // the search lists each pair once; were an index repeated, the bitmap would drop it
+  std::size_t set = 0;
+  for (std::size_t w = 0; w < words; ++w)
+    set += static_cast<std::size_t>(__builtin_popcountll(bits[w]));
+  if (set != count) {
+    std::sort(first, last);
+    return;
+  }
   std::uint32_t* out = first;
   for (std::size_t w = 0; w < words; ++w)
     for (std::uint64_t word = bits[w]; word; word &= word - 1)

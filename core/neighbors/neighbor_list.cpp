@@ -198,11 +198,54 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
     auto& near_indices = thread_near_indices_[t].value;
     auto& units = thread_units_[t].value;
     auto& near_units = thread_near_units_[t].value;
-    // The buffers are sized before they are filled (no growth by doubling, no transient
-    // copies): by a counting pass, and for the near sub-list by the pass that sorts.
-    if (!coded) {
-      units.clear();
-      near_units.clear();
+    // The buffers never grow by doubling nor hold two copies: they are sized by a counting
+    // pass, or the lists fit into the room kept from the last build.
+    std::vector<std::uint32_t>& sorted = thread_sorted_[t].value;
+    // a's listed neighbours sorted into `sorted`, followed by its near ones; returns how many
+    // are listed (the rest are near)
+    auto search_sorted = [&](std::size_t a) {
+      sorted.clear();
+      for_pairs(a, [&](std::uint32_t b) { sorted.push_back(b); });
+      sort_distinct(sorted.data(), sorted.data() + sorted.size(), sort_bits);
+      const std::size_t all = sorted.size();
+      reach_end_[a] = all ? sorted[all - 1] + 1 : static_cast<std::uint32_t>(a + 1);
+      for (std::size_t k = 0; k < all; ++k)
+        if (is_near(a, sorted[k])) sorted.push_back(sorted[k]);
+      count_[a] = static_cast<std::uint32_t>(all);
+      near_count_[a] = static_cast<std::uint32_t>(sorted.size() - all);
+      return all;
+    };
+    // A rebuild searches once a particle and appends each list to the buffers kept from the
+    // last build; where they have no room for this build's lists, it stops and the counting
+    // pass below sizes them exactly (so that they never hold an old and a new copy at once).
+    auto lists_in_kept_room = [&]() {
+      if (indices.capacity() == 0 || near_indices.capacity() == 0) return false;
+      indices.clear();
+      near_indices.clear();
+      std::size_t mine = 0;
+      for (std::size_t a = lo; a < hi; ++a) {
+        const std::size_t all = search_sorted(a), near_ones = sorted.size() - all;
+        if (indices.size() + all > indices.capacity() ||
+            near_indices.size() + near_ones > near_indices.capacity())
+          return false;
+        indices.insert(indices.end(), sorted.data(), sorted.data() + all);
+        near_indices.insert(near_indices.end(), sorted.data() + all,
+                            sorted.data() + all + near_ones);
+        mine += all;
+      }
+      const std::uint32_t* next = indices.data();
+      const std::uint32_t* near_next = near_indices.data();
+      for (std::size_t a = lo; a < hi; ++a) {
+        begin_[a] = next;
+        next += count_[a];
+        near_begin_[a] = near_next;
+        near_next += near_count_[a];
+      }
+      listed += mine;
+      return true;
+    };
+    // the first build, or a rebuild with more pairs than the kept room: a counting pass
+    auto lists_sized_by_counting = [&]() {
       std::size_t size = 0;
       for (std::size_t a = lo; a < hi; ++a) {
         std::uint32_t all = 0;
@@ -231,25 +274,21 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
         near_next = std::copy_if(first, first + count_[a], near_next,
                                  [&](std::uint32_t b) { return is_near(a, b); });
       }
+    };
+    if (!coded) {
+      units.clear();
+      near_units.clear();
+      if (!lists_in_kept_room()) lists_sized_by_counting();
     } else {
       // coded: one pass; each list is sorted and coded into this thread's blocks (UnitArena)
       free(indices);
       free(near_indices);
       units.restart();
       near_units.restart();
-      std::vector<std::uint32_t>& sorted = thread_sorted_[t].value;
       for (std::size_t a = lo; a < hi; ++a) {
-        sorted.clear();
-        for_pairs(a, [&](std::uint32_t b) { sorted.push_back(b); });
-        sort_distinct(sorted.data(), sorted.data() + sorted.size(), sort_bits);
-        const std::size_t all = sorted.size();
-        reach_end_[a] = all ? sorted[all - 1] + 1 : static_cast<std::uint32_t>(a + 1);
-        for (std::size_t k = 0; k < all; ++k)
-          if (is_near(a, sorted[k])) sorted.push_back(sorted[k]);
+        const std::size_t all = search_sorted(a);
         const std::size_t near_ones = sorted.size() - all;
         listed += all;
-        count_[a] = static_cast<std::uint32_t>(all);
-        near_count_[a] = static_cast<std::uint32_t>(near_ones);
         auto code = [&](UnitArena& arena, const std::uint32_t* b, std::size_t count,
                         std::uint32_t& counted) -> const void* {
           if (count == 0) return nullptr;

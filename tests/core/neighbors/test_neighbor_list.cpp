@@ -58,6 +58,34 @@ TEMPLATE_TEST_CASE_SIG("cell list equals brute force on random clouds", "[neighb
   }
 }
 
+// A rebuild searches once and appends to the buffers of the last build, which grow where it
+// lists more pairs: rebuilt on a denser cloud, then a sparser one, then the first again.
+TEMPLATE_TEST_CASE_SIG("a rebuilt list equals brute force, its near sub-list too",
+                       "[neighbors]", ((int D), D), 2, 3) {
+  for (const auto storage : storages<D>) {
+    NeighborList<D> list;
+    list.set_storage(storage);
+    const double boxes[] = {D == 2 ? 12.0 : 6.0, D == 2 ? 8.0 : 4.5, D == 2 ? 16.0 : 8.0,
+                            D == 2 ? 12.0 : 6.0};
+    for (const double box : boxes) {
+      auto c = random_cloud<D>(D == 2 ? 600 : 800, box, 9u);
+      const std::size_t n = c.x.size();
+      list.build(c.x, c.h, 1.5, 2.0, 0.3, 1.5);
+      const auto brute = brute_force_neighbors<D>(c.x, c.h, 1.5, 2.0, 0.3);
+      CAPTURE(box);
+      CHECK(as_lists(list, n) == brute);
+      std::size_t wrong = 0;
+      for (std::size_t a = 0; a < n; ++a) {
+        std::vector<std::uint32_t> near;
+        for (std::uint32_t b : brute[a])
+          if ((c.x[a] - c.x[b]).norm() < 1.5 + 0.3) near.push_back(b);
+        wrong += near != list.near_neighbor_vector(a);
+      }
+      CHECK(wrong == 0);
+    }
+  }
+}
+
 // Each list is sorted through a bitmap of its index range where that range is short for the
 // list's length (dense clouds above), by std::sort where it is long: a sparse cloud in random
 // order, a few neighbours each, scattered over all 5000 indices.

@@ -43,6 +43,20 @@ std::vector<std::vector<std::uint32_t>> as_lists(const NeighborList<D>& list, st
   return out;
 }
 
+/// How many particles' near sub-lists are not their listed pairs within near + skin (1.5 + 0.3).
+template <int D>
+std::size_t wrong_near_lists(const NeighborList<D>& list, const Cloud<D>& c,
+                             const std::vector<std::vector<std::uint32_t>>& brute) {
+  std::size_t wrong = 0;
+  for (std::size_t a = 0; a < c.x.size(); ++a) {
+    std::vector<std::uint32_t> near;
+    for (std::uint32_t b : brute[a])
+      if ((c.x[a] - c.x[b]).norm() < 1.5 + 0.3) near.push_back(b);
+    wrong += near != list.near_neighbor_vector(a);
+  }
+  return wrong;
+}
+
 }  // namespace
 
 TEMPLATE_TEST_CASE_SIG("cell list equals brute force on random clouds", "[neighbors]",
@@ -74,14 +88,7 @@ TEMPLATE_TEST_CASE_SIG("a rebuilt list equals brute force, its near sub-list too
       const auto brute = brute_force_neighbors<D>(c.x, c.h, 1.5, 2.0, 0.3);
       CAPTURE(box);
       CHECK(as_lists(list, n) == brute);
-      std::size_t wrong = 0;
-      for (std::size_t a = 0; a < n; ++a) {
-        std::vector<std::uint32_t> near;
-        for (std::uint32_t b : brute[a])
-          if ((c.x[a] - c.x[b]).norm() < 1.5 + 0.3) near.push_back(b);
-        wrong += near != list.near_neighbor_vector(a);
-      }
-      CHECK(wrong == 0);
+      CHECK(wrong_near_lists(list, c, brute) == 0);
     }
   }
 }
@@ -120,14 +127,7 @@ TEMPLATE_TEST_CASE_SIG("cell list equals brute force with a few particles of ver
     const auto brute = brute_force_neighbors<D>(c.x, c.h, 1.5, 2.0, 0.3);
     CHECK(as_lists(list, n) == brute);
     // and the near sub-list is the listed pairs within near + skin
-    std::size_t wrong = 0;
-    for (std::size_t a = 0; a < n; ++a) {
-      std::vector<std::uint32_t> near;
-      for (std::uint32_t b : brute[a])
-        if ((c.x[a] - c.x[b]).norm() < 1.5 + 0.3) near.push_back(b);
-      wrong += near != list.near_neighbor_vector(a);
-    }
-    CHECK(wrong == 0);
+    CHECK(wrong_near_lists(list, c, brute) == 0);
   }
 }
 

@@ -31,12 +31,17 @@ struct WriteWindows {
 /// some thousands of items, one with a transcendental function from some hundreds.
 enum class LoopCost : std::size_t { few_operations = 4096, transcendental = 256 };
 
+/// Whether a loop over n items of this cost runs in the calling thread: below the cost's
+/// threshold, or with one OpenMP thread.
+inline bool in_this_thread(std::size_t n, LoopCost cost) {
+  return n < static_cast<std::size_t>(cost) || omp_get_max_threads() == 1;
+}
+
 /// f(a) for every a in [0, n), items independent of each other: on the OpenMP threads (static
-/// shares) when n is at least the cost's threshold and there are several, else in this thread.
-/// The result is the same either way.
+/// shares) unless in_this_thread(n, cost). The result is the same either way.
 template <class F>
 void for_each_item(std::size_t n, LoopCost cost, F&& f) {
-  if (n < static_cast<std::size_t>(cost) || omp_get_max_threads() == 1) {
+  if (in_this_thread(n, cost)) {
     for (std::size_t a = 0; a < n; ++a) f(a);
     return;
   }

@@ -149,8 +149,8 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
       double xa[D];
       for (int d = 0; d < D; ++d) xa[d] = x[a][d];
       std::int64_t* __restrict within = candidate_flags.data();
+      const std::uint32_t* const in_buckets = sorted_.data();
       for (int k = 0; k < nb; ++k) {
-        const std::uint32_t* const in_buckets = sorted_.data();
         const std::uint32_t* last = in_buckets + bucket_start_[buckets[k] + 1];
         // half list: each pair once, at its lower index (a bucket holds its particles in
         // ascending order)
@@ -259,11 +259,8 @@ void NeighborList<D>::build(const std::vector<Vec>& x, const std::vector<double>
       std::size_t near_size = 0;
       for (std::size_t a = lo; a < hi; ++a) {
         begin_[a] = next;
-        for_pairs(a, [&](std::uint32_t b) { *next++ = b; });
-        sort_distinct(next - count_[a], next, sort_bits);
-        reach_end_[a] = count_[a] ? next[-1] + 1 : static_cast<std::uint32_t>(a + 1);
-        near_count_[a] = static_cast<std::uint32_t>(
-            std::count_if(next - count_[a], next, [&](std::uint32_t b) { return is_near(a, b); }));
+        const std::size_t all = search_sorted(a);
+        next = std::copy(sorted.data(), sorted.data() + all, next);
         near_size += near_count_[a];
       }
       fit(near_indices, near_size);
@@ -490,7 +487,7 @@ bool NeighborList<D>::still_valid(const std::vector<Vec>& x, const std::vector<d
     if (h) used += 0.5 * c_ * std::max(0.0, (*h)[a] - h_build_[a]);
     return used < limit;
   };
-  if (n < static_cast<std::size_t>(LoopCost::few_operations) || omp_get_max_threads() == 1) {
+  if (in_this_thread(n, LoopCost::few_operations)) {
     for (std::size_t a = 0; a < n; ++a)
       if (!within_limit(a)) return false;
     return true;

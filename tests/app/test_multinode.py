@@ -29,9 +29,19 @@ from nodes import Cluster, check, fail, pg_cluster, wait_for
 LEASE_S = 4          # short, so that fail-over is quick here; production default is 30 s
 SHORT = {"initial": {"lattice": [8, 8]}, "time": {"steps": 300},
          "output": {"frames": False, "snapshot_every": 300}}
-LONG_STEPS = 16000
+# The engine does 12x12 at ~16 steps/ms on a 2019 laptop core; the long jobs are sized so
+# that no plausible machine finishes them before the test acts on them (a 16,000-step job
+# once ended before its cancel arrived), and the checks below fail if one did.
+LONG_STEPS = 64000
+CHECKPOINT_EVERY = 1000
 LONG = {"initial": {"lattice": [12, 12]}, "time": {"steps": LONG_STEPS},
-        "output": {"frames": False, "checkpoint_every": 250, "snapshot_every": 4000}}
+        "output": {"frames": False, "checkpoint_every": CHECKPOINT_EVERY, "snapshot_every": 16000}}
+# cancel targets: about ten minutes unless the cancel stops them (the service limits
+# particles x steps to 2e9)
+ENDLESS = {"initial": {"lattice": [12, 12]}, "time": {"steps": 10000000},
+           "output": {"frames": False, "checkpoint_every": 0, "snapshot_every": 0,
+                      "energy_every": 1000}}
+OUTAGE_STEPS = 150000
 
 
 def main():
@@ -75,8 +85,8 @@ def main():
         shorts = [submit(SHORT) for _ in range(29)]
         jobs = [victim] + shorts
         # one status read per poll: "sim" exists before its first step is reported
-        wait_for(lambda: (status(victim).get("sim") or {}).get("step", -1) >= 1500,
-                 120, "the long job to pass step 1500")
+        wait_for(lambda: (status(victim).get("sim") or {}).get("step", -1) >= 2 * CHECKPOINT_EVERY,
+                 120, "the long job to pass its second checkpoint")
         row = c.sql("SELECT worker, attempts FROM jobs WHERE id = '%s'" % victim)[0]
         holder_pid = int(row[0].split(":")[1])
         holder = next(n for n, p in workers.items() if p.pid == holder_pid)
@@ -86,6 +96,8 @@ def main():
         t_kill = time.monotonic()
         workers[holder].wait()
         last_step = int(before[-1].split(",")[0])
+        if last_step >= LONG_STEPS:
+            fail("the long job had ended (step %d) before its worker was killed" % last_step)
         print("killed %s (pid %d) at step %d of job %s" % (holder, holder_pid, last_step, victim))
 
         def running_again():
@@ -125,7 +137,7 @@ def main():
               "the long job: claim 1 expired on the killed worker, claim 2 finished elsewhere")
         # resumed, not restarted: the rows the first worker wrote up to a checkpoint it
         # certainly completed are still there byte for byte (wall-clock column included)
-        safe = (last_step // 250 - 1) * 250
+        safe = (last_step // CHECKPOINT_EVERY - 1) * CHECKPOINT_EVERY
         after = open(energy).read().splitlines()
         upto = lambda rows: [r for r in rows[1:] if int(r.split(",")[0]) <= safe]
         check(safe > 0 and upto(before) == upto(after) and int(after[-1].split(",")[0]) == LONG_STEPS,
@@ -136,7 +148,7 @@ def main():
 
         # --- cancel reaches a job on any worker within 2 s -------------------------------
         # (now that the 30 are done) both remaining workers get one long job each; both cancelled
-        targets = [submit(LONG), submit(LONG)]
+        targets = [submit(ENDLESS), submit(ENDLESS)]
         wait_for(lambda: all(status(j)["status"] == "running" for j in targets), 120,
                  "both cancel targets to run")
         cancels = []
@@ -158,8 +170,8 @@ def main():
                 check(p.wait(20) == 0, "%s drained on SIGTERM with exit 0" % n)
         c.start("worker4", ["worker", "--store", c.url, "--data", c.view("worker4"),
                             "--threads", "1", "--lease-seconds", "20"])
-        job = submit({"initial": {"lattice": [12, 12]}, "time": {"steps": 12000},
-                      "output": {"frames": False, "checkpoint_every": 500}})
+        job = submit({"initial": {"lattice": [12, 12]}, "time": {"steps": OUTAGE_STEPS},
+                      "output": {"frames": False, "checkpoint_every": 5000, "snapshot_every": 0}})
         wait_for(lambda: status(job)["status"] == "running", 60, "the outage job to run")
         pg_cluster("halt", c.socket_dir)
         t_down = time.monotonic()
@@ -181,6 +193,8 @@ def main():
               "the API answered 503 (Retry-After) at once while PostgreSQL was down")
         wait_for(lambda: requests.get(api + "/health", timeout=5).status_code == 200, 30,
                  "the API to answer again")
+        check(status(job)["status"] == "running",
+              "the outage job was still running after PostgreSQL came back")
         end = wait_for(lambda: (lambda j: j if j["status"] in ("successful", "failed") else None)(status(job)),
                        180, "the outage job to end", step=0.5)
         check(end["status"] == "successful" and end.get("attempts") == 1,

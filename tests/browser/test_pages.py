@@ -29,12 +29,14 @@ def test_submit_watch_and_play(server, browser, shots):
     shots(browser, "02-processes")
     browser.find_element(By.LINK_TEXT, "sph-drop").click()
 
-    # the form: a preset, fewer steps, a frame every 300 steps
+    # the form: a preset, more steps, a frame every 1000 steps. The run lasts several of the
+    # page's 1 s polls even on a fast machine (6000 steps once took 2 s here), so that the
+    # progress bar is seen in the middle at least twice.
     wait_for(browser, lambda d: len(Select(d.find_element(By.ID, "preset")).options) > 3, what="presets loaded")
     Select(browser.find_element(By.ID, "preset")).select_by_visible_text("quick-demo")
     wait_for(browser, lambda d: "lattice" in d.find_element(By.ID, "inputs").get_attribute("value"), what="preset shown")
-    browser.find_element(By.ID, "steps").send_keys("6000")
-    browser.find_element(By.ID, "frame-every").send_keys("300")
+    browser.find_element(By.ID, "steps").send_keys("20000")
+    browser.find_element(By.ID, "frame-every").send_keys("1000")
     shots(browser, "03-process-form")
     browser.find_element(By.ID, "submit").click()
 

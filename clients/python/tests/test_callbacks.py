@@ -55,7 +55,10 @@ class Receiver:
 def test_progress_and_success_are_posted(server):
     rx = Receiver()
     try:
-        job = Client(server.url).submit(tiny_run(steps=3000, lattice=12), subscriber={
+        # long enough (about a second here) for the notifier's 250 ms polls to see it running
+        run = tiny_run(steps=20000, lattice=12)
+        run["output"].update({"frame_every": 2000, "snapshot_every": 10000, "energy_every": 100})
+        job = Client(server.url).submit(run, subscriber={
             "successUri": rx.url + "/done?token=abc", "inProgressUri": rx.url + "/progress",
             "failedUri": rx.url + "/failed"})
         job.wait(poll=0.1)

@@ -170,7 +170,7 @@ class Runner {
     try {
       while (sim_->step_count() < cfg_.steps) {
         if (hooks_.should_stop && hooks_.should_stop()) {
-          write_checkpoint_now();
+          write_checkpoint_now(AfterCheckpoint::stop);
           result.status = RunStatus::Stopped;
           result.message = "stopped at step " + std::to_string(sim_->step_count());
           break;
@@ -357,7 +357,8 @@ class Runner {
     else report_progress();
     if ((o.snapshot_every > 0 && s % o.snapshot_every == 0) || last) write_snapshot();
     if ((o.frame_every > 0 && s % o.frame_every == 0) || last) write_frame();
-    if ((o.checkpoint_every > 0 && s % o.checkpoint_every == 0) || last) write_checkpoint_now();
+    if ((o.checkpoint_every > 0 && s % o.checkpoint_every == 0) || last)
+      write_checkpoint_now(last ? AfterCheckpoint::stop : AfterCheckpoint::go_on);
   }
 
   void record_diagnostics() {
@@ -410,12 +411,18 @@ class Runner {
     for (const auto& name : hooks_.frames->take_written()) record(name);
   }
 
-  void write_checkpoint_now() {
+  /// Whether the run takes more steps after a checkpoint.
+  enum class AfterCheckpoint { go_on, stop };
+
+  void write_checkpoint_now(AfterCheckpoint after) {
     const std::string config_json = cfg_.normalised.dump();
     const CheckpointView<D> c{sim_->particles(), sim_->step_count(), sim_->time(), e0_, config_json};
     writing("checkpoint.bin", [&] { write_checkpoint(out_ / "checkpoint.bin", c); });
     record("checkpoint.bin");
-    sim_->rebuild_neighbor_list();  // the list a run resumed from this checkpoint starts with
+    // the steps that follow use the list a run resumed from this checkpoint starts with; after
+    // the last step none follow (the pair virial of the final analysis takes the same pairs in
+    // the same order from either list), and a build of 10^6 particles takes seconds
+    if (after == AfterCheckpoint::go_on) sim_->rebuild_neighbor_list();
     if (cfg_.output.keep_checkpoints) {
       char name[64];
       std::snprintf(name, sizeof name, "checkpoint_%08ld.bin", c.step);

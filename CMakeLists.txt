@@ -40,10 +40,12 @@ else()
   target_compile_options(sphdrop_options INTERFACE $<$<CONFIG:Release>:-O3>)
 endif()
 # Sanitizer builds (the CI's sanitizer and fuzz stages, .ci/sanitizers.sh): every sphdrop target.
+# Reports name source lines with the build type's debug information (RelWithDebInfo; the CI
+# uses -O1 -gline-tables-only, which compiles faster).
 set(SPHDROP_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined or thread")
 if(SPHDROP_SANITIZE)
   target_compile_options(sphdrop_options INTERFACE -fsanitize=${SPHDROP_SANITIZE}
-    -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+    -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(sphdrop_options INTERFACE -fsanitize=${SPHDROP_SANITIZE})
 endif()
 option(SPHDROP_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; coverage on every target)" OFF)

@@ -19,9 +19,13 @@ if [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ] && command -v ccache >/dev/null; th
 fi
 export CC=clang-14 CXX=clang++-14
 took() { echo "ci: $1 took $(( $(date +%s) - $2 )) s"; }
+# -O1 and line tables only: the sanitizer builds compile about a sixth faster than at -O2 -g
+# (core/analysis/oscillation_fit.cpp, the slowest file after the pair loops: 33.0 -> 27.4 s),
+# and reports still name file and line
+sanitizer_flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG")
 
 t=$(date +%s)
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHDROP_SANITIZE=address,undefined \
+cmake -S . -B build-asan "${sanitizer_flags[@]}" -DSPHDROP_SANITIZE=address,undefined \
   -DSPHDROP_FUZZ=ON -DSPHDROP_BENCH=OFF -DSPHDROP_WERROR=OFF >/dev/null
 cmake --build build-asan -j"$JOBS" --target test_jobs test_job_store_contract test_server \
   fuzz_submit fuzz_config
@@ -61,7 +65,7 @@ fi
 took "fuzzing (2 x $FUZZ_SECONDS s side by side)" "$t"
 
 t=$(date +%s)
-cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHDROP_SANITIZE=thread \
+cmake -S . -B build-tsan "${sanitizer_flags[@]}" -DSPHDROP_SANITIZE=thread \
   -DSPHDROP_BENCH=OFF -DSPHDROP_WERROR=OFF >/dev/null
 cmake --build build-tsan -j"$JOBS" --target test_jobs test_job_store_contract
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \

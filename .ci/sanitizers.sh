@@ -5,14 +5,14 @@
 #     coverage) of the jobs and server tests and both fuzz harnesses;
 #  2. the jobs and server tests under it (the restart test, which needs the whole program, and
 #     the Python suites run in the normal build);
-#  3. both fuzzers side by side for FUZZ_SECONDS each (default 60) from a copy of the seed corpus;
+#  3. both fuzzers side by side for FUZZ_SECONDS each (default 45) from a copy of the seed corpus;
 #     a crash, leak or broken invariant fails the stage and leaves its input in build-asan/;
 #  4. one ThreadSanitizer build of the worker-pool and store tests, and those tests.
 # Needs: clang-14 libfuzzer-14-dev libclang-rt-14-dev libomp-14-dev (scripts/install-deps.sh).
 # Warnings are errors in the main (gcc) build only: clang's -Wshadow differs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-FUZZ_SECONDS=${FUZZ_SECONDS:-60}
+FUZZ_SECONDS=${FUZZ_SECONDS:-45}  # 60 s gave 1.3e5 and 2.5e5 executions; the stage budget is tight
 JOBS=$(nproc)
 if [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ] && command -v ccache >/dev/null; then
   export CMAKE_CXX_COMPILER_LAUNCHER=ccache

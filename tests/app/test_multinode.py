@@ -29,7 +29,7 @@ from nodes import Cluster, check, fail, pg_cluster, wait_for
 LEASE_S = 4          # short, so that fail-over is quick here; production default is 30 s
 SHORT = {"initial": {"lattice": [8, 8]}, "time": {"steps": 300},
          "output": {"frames": False, "snapshot_every": 300}}
-# The engine does 12x12 at ~16 steps/ms on a 2019 laptop core; the long jobs are sized so
+# The engine does 12x12 at ~16 steps/ms on one core of the development machine; the long jobs are sized so
 # that no plausible machine finishes them before the test acts on them (a 16,000-step job
 # once ended before its cancel arrived), and the checks below fail if one did.
 LONG_STEPS = 64000

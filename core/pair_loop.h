@@ -97,11 +97,7 @@ class PairAccumulator {
                       alignof(Out) % alignof(double) == 0,
                   "a pass output is a struct of doubles");
     const int max_threads = omp_get_max_threads();
-    if (static_cast<int>(scratch_.size()) < max_threads) scratch_.resize(max_threads);
-    if (static_cast<int>(blocks_.size()) < max_threads) blocks_.resize(max_threads);
-    if (static_cast<int>(bases_.size()) < max_threads) bases_.resize(max_threads);
-    if (static_cast<int>(lo_.size()) < max_threads) lo_.resize(max_threads);
-    if (static_cast<int>(end_.size()) < max_threads) end_.resize(max_threads);
+    fit_threads(max_threads);
     if (max_threads == 1) {  // no parallel region: it costs 1.2 us even with one thread
       body(0, 1, zeroed_scratch<Out>(0, 1, n, windows));
       reduce<Out>(ThreadRange(n, 0, 1), 1, finish);
@@ -116,7 +112,54 @@ class PairAccumulator {
     }
   }
 
+  /// As accumulate, with each thread's scratch by field: field w of particle a at
+  /// fields[w * stride + a], stride >= n + 3 and a multiple of 8, so that the field of the four
+  /// particles 4k .. 4k + 3 is one vector for any 4k < n. The window [lo, end) is zeroed with
+  /// three entries more on either side (a vector that holds an entry of the window may reach
+  /// them; they are not summed). body(t, nt, fields, stride); finish(a, sum) as there.
+  template <class Out, class Body, class Finish>
+  void accumulate_fields(std::size_t n, Body&& body, Finish&& finish, WriteWindows windows = {}) {
+    static_assert(std::is_trivially_copyable_v<Out> && sizeof(Out) % sizeof(double) == 0,
+                  "a pass output is a struct of doubles");
+    constexpr std::size_t width = sizeof(Out) / sizeof(double);
+    const std::size_t stride = (n + 3 + 7) / 8 * 8;
+    const int max_threads = omp_get_max_threads();
+    fit_threads(max_threads);
+    auto run = [&](int t, int nt) {
+      UninitialisedVector<double>& mine = scratch_[t].value;
+      if (mine.size() < width * stride + 8) mine.resize(width * stride + 8);
+      double* base = bases_[t] = aligned(mine);
+      const bool windowed = windows.threads == nt;
+      const std::size_t lo = lo_[t] = windowed ? std::min(windows.lo[t], n) : 0;
+      const std::size_t end = end_[t] = std::max(lo, windowed ? std::min(windows.end[t], n) : n);
+      const std::size_t from = lo < 3 ? 0 : lo - 3, to = std::min(end + 3, stride);
+      for (std::size_t w = 0; w < width; ++w)
+        std::memset(static_cast<void*>(base + w * stride + from), 0, (to - from) * sizeof(double));
+      body(t, nt, base, stride);
+    };
+    if (max_threads == 1) {
+      run(0, 1);
+      reduce_fields<Out>(ThreadRange(n, 0, 1), 1, stride, finish);
+      return;
+    }
+#pragma omp parallel num_threads(max_threads)
+    {
+      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+      run(t, nt);
+#pragma omp barrier
+      reduce_fields<Out>(ThreadRange(n, t, nt), nt, stride, finish);
+    }
+  }
+
  private:
+  void fit_threads(int max_threads) {
+    if (static_cast<int>(scratch_.size()) < max_threads) scratch_.resize(max_threads);
+    if (static_cast<int>(blocks_.size()) < max_threads) blocks_.resize(max_threads);
+    if (static_cast<int>(bases_.size()) < max_threads) bases_.resize(max_threads);
+    if (static_cast<int>(lo_.size()) < max_threads) lo_.resize(max_threads);
+    if (static_cast<int>(end_.size()) < max_threads) end_.resize(max_threads);
+  }
+
   /// Thread t's scratch for n Out, zeroed in its window.
   template <class Out>
   Out* zeroed_scratch(int t, int nt, std::size_t n, WriteWindows windows) {
@@ -155,6 +198,22 @@ class PairAccumulator {
     }
   }
 
+  template <class Out, class Finish>
+  [[gnu::noinline]] void reduce_fields(ThreadRange range, int nt, std::size_t stride,
+                                       Finish& finish) const {
+    constexpr std::size_t width = sizeof(Out) / sizeof(double);
+    Out sum;
+    double* sums = reinterpret_cast<double*>(&sum);
+    for (std::size_t a = range.lo; a < range.hi; ++a) {
+      for (std::size_t w = 0; w < width; ++w) sums[w] = 0.0;
+      for (int k = 0; k < nt; ++k) {
+        if (a < lo_[k] || a >= end_[k]) continue;
+        for (std::size_t w = 0; w < width; ++w) sums[w] += bases_[k][w * stride + a];
+      }
+      finish(a, static_cast<const Out&>(sum));
+    }
+  }
+
   /// The first 64-byte boundary in a scratch buffer (8 doubles are kept spare for it).
   static double* aligned(UninitialisedVector<double>& v) {
     const auto p = reinterpret_cast<std::uintptr_t>(v.data());
@@ -185,6 +244,12 @@ struct PairSample {
   Vec dx;         // x_a - x_b
   double r, w, F, dWdh;
 };
+
+/// (f_b - f_a) . (x_a - x_b) of a per-particle vector field f, such as the velocity.
+template <int D>
+inline double difference_dot(const Eigen::Matrix<double, D, 1>* f, const PairSample<D>& s) {
+  return (f[s.b] - f[s.a]).dot(s.dx);
+}
 
 /// A pair recorded by a neighbour pass for the passes after it, with F at the recorded range.
 struct ListedPair {

@@ -1,6 +1,7 @@
 #include "core/right_hand_side.h"
 
 #include "core/kernels/kernels.h"
+#include "core/lane_pair_pass.h"
 #include "core/physics/adke.h"
 #include "core/physics/cohesion.h"
 #include "core/physics/grad_h.h"
@@ -133,8 +134,8 @@ class PairPhysics final : public RightHandSide<D> {
           },
           pilot, rate);
     } else {
-      neighbor_pass<Kernel, PassOutputs<PilotDensitySum>>(
-          this->pairs_, list, geometry, PairRecord{},
+      lane_pilot_pass<Kernel, PassOutputs<PilotDensitySum>>(
+          this->pairs_, list, geometry,
           [&](std::size_t a, const PilotDensitySum& s) {
             p.rho_pilot[a] = pilot.total(a, self_w, s);
           },
@@ -341,6 +342,16 @@ class PairPhysics final : public RightHandSide<D> {
   template <class Out, class Finish, class... Terms>
   PassCounts short_pair_recording_pass(const PairGeometry<D>& geometry, bool h_derivatives,
                                        Finish&& finish, const Terms&... terms) {
+    if constexpr (lane_pass_available<Out, Terms...>) {
+      if (!geometry.cohesive.fixed() && !h_derivatives) {
+        if (this->params_.marked_pair_records)
+          return lane_neighbor_pass<Kernel, Out>(this->pairs_, this->list_, geometry,
+                                                 PairMarkRecord{&short_marks_}, finish, terms...);
+        return lane_neighbor_pass<Kernel, Out>(this->pairs_, this->list_, geometry,
+                                               PairRecord{&this->short_pairs_, nullptr}, finish,
+                                               terms...);
+      }
+    }
     if (this->params_.marked_pair_records)
       return neighbor_pass<Kernel, Out>(this->pairs_, this->list_, geometry,
                                         PairMarkRecord{&short_marks_}, finish, terms...);

@@ -20,7 +20,8 @@ struct LucyKernel {
   static constexpr double pi = 3.14159265358979323846;
   static constexpr double norm = D == 2 ? 5.0 / pi : 105.0 / (16.0 * pi);
 
-  static double inv_pow_d(double inv_h) { return D == 2 ? inv_h * inv_h : inv_h * inv_h * inv_h; }
+  template <class R>
+  static R inv_pow_d(R inv_h) { return D == 2 ? inv_h * inv_h : inv_h * inv_h * inv_h; }
 
   /// W(r, h).
   static double value(double r, double h) { return value_inv(r, 1.0 / h); }
@@ -57,12 +58,15 @@ struct LucyKernel {
   }
 
   /// W and F together for r inside the support (q < 1), sharing q, 1 - q and the normalisation.
+  /// (R: double, or Lanes for four pairs at once; no range check: the caller masks q >= 1.)
+  template <class R>
   struct ValueAndFactor {
-    double value, factor;
+    R value, factor;
   };
-  static ValueAndFactor value_and_factor_inv(double r, double inv_h) {
-    const double q = r * inv_h, s = 1.0 - q;
-    const double c = norm * inv_pow_d(inv_h), s2 = s * s;
+  template <class R>
+  static ValueAndFactor<R> value_and_factor_inv(R r, R inv_h) {
+    const R q = r * inv_h, s = 1.0 - q;
+    const R c = norm * inv_pow_d(inv_h), s2 = s * s;
     return {c * (1.0 + 3.0 * q) * s2 * s, -12.0 * c * inv_h * inv_h * s2};
   }
 };

@@ -21,7 +21,8 @@ struct WendlandC2Kernel {
   static constexpr double pi = 3.14159265358979323846;
   static constexpr double norm = D == 2 ? 7.0 / pi : 21.0 / (2.0 * pi);
 
-  static double inv_pow_d(double inv_h) { return D == 2 ? inv_h * inv_h : inv_h * inv_h * inv_h; }
+  template <class R>
+  static R inv_pow_d(R inv_h) { return D == 2 ? inv_h * inv_h : inv_h * inv_h * inv_h; }
 
   static double value(double r, double h) { return value_inv(r, 1.0 / h); }
   static double value_inv(double r, double inv_h) {
@@ -53,12 +54,15 @@ struct WendlandC2Kernel {
     return -norm * inv_pow_d(inv_h) * inv_h * s * s * s * (D * s * (1.0 + 4.0 * q) - 20.0 * q * q);
   }
 
+  /// (R: double, or Lanes for four pairs at once; no range check: the caller masks q >= 1.)
+  template <class R>
   struct ValueAndFactor {
-    double value, factor;
+    R value, factor;
   };
-  static ValueAndFactor value_and_factor_inv(double r, double inv_h) {
-    const double q = r * inv_h, s = 1.0 - q;
-    const double c = norm * inv_pow_d(inv_h), s3 = s * s * s;
+  template <class R>
+  static ValueAndFactor<R> value_and_factor_inv(R r, R inv_h) {
+    const R q = r * inv_h, s = 1.0 - q;
+    const R c = norm * inv_pow_d(inv_h), s3 = s * s * s;
     return {c * s3 * s * (1.0 + 4.0 * q), -20.0 * c * inv_h * inv_h * s3};
   }
 };

@@ -14,17 +14,21 @@ namespace sphdrop {
 
 template <int D>
 struct CohesiveForce {
-  using Out = Rates<D>;
+  template <class R>
+  using OutOf = Rates<D, R>;
+  using Out = OutOf<double>;
   using Vec = typename PairSample<D>::Vec;
   static constexpr PairRange range = PairRange::Cohesive;
   double a;  // the EOS's attraction
   const Vec* v;
 
-  void operator()(const PairSample<D>& s, Out& out_a, Out& out_b) const {
+  /// For one pair (PairSample) or four (LanePairSample).
+  template <class Sample, class O>
+  void operator()(const Sample& s, O& out_a, O& out_b) const {
     // force 2a m_b F_H dx on a and its reaction on b; work a m F_H v_ba.dx on both
-    const double force_a = 2.0 * a * s.mb * s.F, force_b = 2.0 * a * s.ma * s.F;
-    const double work_a = a * s.mb * s.F, work_b = a * s.ma * s.F;
-    const double v_dx = (v[s.b] - v[s.a]).dot(s.dx);
+    const auto force_a = 2.0 * a * s.mb * s.F, force_b = 2.0 * a * s.ma * s.F;
+    const auto work_a = a * s.mb * s.F, work_b = a * s.ma * s.F;
+    const auto v_dx = difference_dot(v, s);  // (v_b - v_a) . dx
     out_a.dUdt += work_a * v_dx;
     out_b.dUdt += work_b * v_dx;
     for (int d = 0; d < D; ++d) {

@@ -9,18 +9,23 @@
 
 namespace sphdrop {
 
-struct PilotDensitySum {
-  double rho_hat;
+template <class R = double>  // double, or Lanes for four pairs at once
+struct PilotDensityOf {
+  R rho_hat;
 };
+using PilotDensitySum = PilotDensityOf<>;
 
 template <int D>
 struct PilotDensity {
-  using Out = PilotDensitySum;
+  template <class R>
+  using OutOf = PilotDensityOf<R>;
+  using Out = OutOf<double>;
   static constexpr PairRange range = PairRange::Pilot;
   static constexpr bool uses_gradient = false;
   const double* m;
 
-  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
+  template <class Sample, class O>
+  void operator()(const Sample& s, O& a, O& b) const {
     a.rho_hat += s.mb * s.w;
     b.rho_hat += s.ma * s.w;
   }

@@ -4,10 +4,11 @@
 
 namespace sphdrop {
 
-template <int D>
+/// R: double, or Lanes for four pairs at once (core/lane_pair_pass.h).
+template <int D, class R = double>
 struct Rates {
-  double acc[D];  // dv_a/dt
-  double dUdt;    // dU_a/dt
+  R acc[D];  // dv_a/dt
+  R dUdt;    // dU_a/dt
 };
 
 }  // namespace sphdrop

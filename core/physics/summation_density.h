@@ -11,20 +11,27 @@
 
 namespace sphdrop {
 
-struct SmoothedDensitySum {
-  double rho;
+template <class R = double>  // double, or Lanes for four pairs at once
+struct SmoothedDensityOf {
+  R rho;
 };
-struct CohesiveDensitySum {
-  double rho_bar;
+using SmoothedDensitySum = SmoothedDensityOf<>;
+template <class R = double>
+struct CohesiveDensityOf {
+  R rho_bar;
 };
+using CohesiveDensitySum = CohesiveDensityOf<>;
 
 template <int D>
 struct SummationDensity {
-  using Out = SmoothedDensitySum;
+  template <class R>
+  using OutOf = SmoothedDensityOf<R>;
+  using Out = OutOf<double>;
   static constexpr PairRange range = PairRange::Smoothing;
   const double* m;
 
-  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
+  template <class Sample, class O>
+  void operator()(const Sample& s, O& a, O& b) const {
     a.rho += s.mb * s.w;
     b.rho += s.ma * s.w;
   }
@@ -34,11 +41,14 @@ struct SummationDensity {
 
 template <int D>
 struct CohesiveDensity {
-  using Out = CohesiveDensitySum;
+  template <class R>
+  using OutOf = CohesiveDensityOf<R>;
+  using Out = OutOf<double>;
   static constexpr PairRange range = PairRange::Cohesive;
   const double* m;
 
-  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
+  template <class Sample, class O>
+  void operator()(const Sample& s, O& a, O& b) const {
     a.rho_bar += s.mb * s.w;
     b.rho_bar += s.ma * s.w;
   }

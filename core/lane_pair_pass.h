@@ -1,0 +1,349 @@
+// Neighbour passes four pairs at a time. A first particle's neighbours are sorted by index,
+// and particles that lie near each other mostly have nearby indices (a lattice's order, kept
+// as a drop forms): in the paper's run a particle's 44 listed neighbours come in about 7 runs
+// of consecutive indices, 6.6 on average, the same at step 60,000 as at the start
+// (bench/experiments/neighbor_runs.cpp). Up to four consecutive neighbours b0 .. b0 + 3 of a
+// run (a chunk) are one SIMD vector of each per-particle array (h, m, and the positions and
+// velocities with a shuffle), and, with each thread's sums stored by field
+// (PairAccumulator::accumulate_fields), their four sums are one vector read, added and
+// written: no gather and no scatter. So the kernels and the terms of a pass run in one loop
+// over chunks, lanes past a run's end or outside the range masked to zero.
+//
+// The same pairs as neighbor_pass (pair_loop.h) and the same kernel arithmetic, so b's sums and
+// the recorded pairs within h_ab (stored or marked) are the same as there. a's own sums are
+// kept in four lanes, lane i for the b with b mod 4 = i: each lane adds its pairs in index
+// order, so the sums do not depend on how the list was cut into chunks, which depends on the
+// listed pairs beyond the range, which change at each rebuild (on one thread results do not
+// depend on when the list was rebuilt). The four lanes are added at the end, so a's sums differ
+// from neighbor_pass's in the last bits. A term runs here when it has a lane form:
+// `template <class R> using OutOf` (its Out with R = Lanes) and an operator() templated on the
+// sample (PairSample or LanePairSample).
+#pragma once
+
+#include "core/lanes.h"
+#include "core/pair_loop.h"
+
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <tuple>
+#include <type_traits>
+
+namespace sphdrop {
+
+/// Four pairs (a, b0 + i), i < 4, as the lane form of a term sees them (see PairSample); lanes
+/// outside the pass's pairs have w = F = 0.
+template <int D>
+struct LanePairSample {
+  std::uint32_t a, b0;
+  std::size_t n;  // particles: lanes from n on read particle n - 1
+  Lanes ma, mb;
+  Lanes dx[D];
+  Lanes r, w, F;
+};
+
+namespace detail {
+/// f[b0 + i][d] of an array of D-vectors, for the four lanes (clamped to particle n - 1).
+template <int D>
+inline void load_lanes(const double* f, std::size_t b0, std::size_t n, Lanes out[D]) {
+  if (b0 + 4 <= n) {
+    const double* p = f + D * b0;
+    if constexpr (D == 2) {  // x0 y0 x1 y1 | x2 y2 x3 y3
+      const Lanes::Reals lo = Lanes::load(p).v, hi = Lanes::load(p + 4).v;
+      out[0] = Lanes(__builtin_shufflevector(lo, hi, 0, 2, 4, 6));
+      out[1] = Lanes(__builtin_shufflevector(lo, hi, 1, 3, 5, 7));
+    } else {
+      for (int d = 0; d < D; ++d)
+        out[d] = Lanes::of(p[d], p[D + d], p[2 * D + d], p[3 * D + d]);
+    }
+    return;
+  }
+  auto at = [&](std::size_t i) { return f + D * std::min(b0 + i, n - 1); };
+  for (int d = 0; d < D; ++d) out[d] = Lanes::of(at(0)[d], at(1)[d], at(2)[d], at(3)[d]);
+}
+inline Lanes load_lanes(const double* f, std::size_t b0, std::size_t n) {
+  if (b0 + 4 <= n) return Lanes::load(f + b0);
+  auto at = [&](std::size_t i) { return f[std::min(b0 + i, n - 1)]; };
+  return Lanes::of(at(0), at(1), at(2), at(3));
+}
+
+template <class T>
+struct LanesOf {};
+template <template <class> class T>
+struct LanesOf<T<double>> {
+  using type = T<Lanes>;
+};
+template <template <int, class> class T, int D>
+struct LanesOf<T<D, double>> {
+  using type = T<D, Lanes>;
+};
+template <class... Outs>
+struct LanesOf<PassOutputs<Outs...>> {
+  using type = PassOutputs<typename LanesOf<Outs>::type...>;
+};
+
+template <class T, class = void>
+struct has_lane_form : std::false_type {};
+template <class T>
+struct has_lane_form<T, std::void_t<typename T::template OutOf<Lanes>>>
+    : std::bool_constant<!uses_h_derivative<T>::value> {};
+template <class T, class = void>
+struct has_lanes_of : std::false_type {};
+template <class T>
+struct has_lanes_of<T, std::void_t<typename LanesOf<T>::type>> : std::true_type {};
+
+template <PairRange R, class LaneOut, int D, class... Terms>
+inline void apply_lane_terms(const LanePairSample<D>& s, LaneOut& oa, LaneOut& ob,
+                             const Terms&... terms) {
+  (
+      [&] {
+        if constexpr (Terms::range == R) {
+          using O = typename Terms::template OutOf<Lanes>;
+          terms(s, static_cast<O&>(oa), static_cast<O&>(ob));
+        }
+      }(),
+      ...);
+}
+
+/// chunk(j, b0, lanes) for each chunk of a sorted neighbour list nb[0, count): the entries
+/// nb[j, j + lanes) = b0, b0 + 1, ..., lanes <= 4, each run cut from its start.
+template <class Chunk>
+inline void for_each_chunk(const std::uint32_t* nb, std::size_t count, Chunk&& chunk) {
+  for (std::size_t j = 0, lanes = 0; j < count; j += lanes) {
+    const std::uint32_t b0 = nb[j];
+    lanes = 1;  // lane i is in the chunk when nb[j + i] = b0 + i (then so are those before it)
+    for (std::uint32_t i = 1; i < 4; ++i)
+      lanes += (j + i < count) & (nb[std::min(j + i, count - 1)] == b0 + i);
+    chunk(j, b0, static_cast<int>(lanes));
+  }
+}
+
+/// Adds a chunk's terms: a's (lane i for b0 + i) into a's sums by b mod 4, b's into the
+/// thread's sums by field at b0 .. b0 + 3.
+template <std::size_t width>
+inline void add_chunk(const Lanes* terms_a, const Lanes* terms_b, std::uint32_t b0,
+                      Lanes* sums_a, double* __restrict sums, std::size_t stride) {
+  for (std::size_t w = 0; w < width; ++w) sums_a[w] += rotated(terms_a[w], b0 & 3);
+  for (std::size_t w = 0; w < width; ++w) {
+    double* at = sums + w * stride + b0;
+    (Lanes::load(at) + terms_b[w]).store(at);
+  }
+}
+
+/// Adds a's four lanes into its field sums.
+template <std::size_t width>
+inline void add_first(const Lanes* sums_a, std::size_t a, double* __restrict sums,
+                      std::size_t stride) {
+  for (std::size_t w = 0; w < width; ++w) sums[w * stride + a] += sum(sums_a[w]);
+}
+}  // namespace detail
+
+/// (f_b - f_a) . (x_a - x_b) for the four pairs.
+template <int D>
+inline Lanes difference_dot(const Eigen::Matrix<double, D, 1>* f, const LanePairSample<D>& s) {
+  Lanes fb[D];
+  detail::load_lanes<D>(f->data(), s.b0, s.n, fb);
+  const double* fa = f[s.a].data();
+  Lanes dot = (fb[0] - fa[0]) * s.dx[0];
+  for (int d = 1; d < D; ++d) dot = dot + (fb[d] - fa[d]) * s.dx[d];
+  return dot;
+}
+
+/// Whether lane_neighbor_pass can run a pass with output Out and these terms: each has a lane
+/// form, none needs dW/dh, and none is a Pilot term (lane_pilot_pass).
+template <class Out, class... Terms>
+constexpr bool lane_pass_available =
+    detail::has_lanes_of<Out>::value && (detail::has_lane_form<Terms>::value && ...) &&
+    !detail::any_in_range<PairRange::Pilot, Terms...>;
+/// Whether lane_pilot_pass can: Pilot terms with a lane form that need W alone.
+template <class Out, class... Terms>
+constexpr bool lane_pilot_available =
+    detail::has_lanes_of<Out>::value &&
+    ((detail::has_lane_form<Terms>::value && Terms::range == PairRange::Pilot &&
+      !detail::uses_gradient<Terms>::value) &&
+     ...);
+
+/// neighbor_pass (pair_loop.h) for Cohesive and Smoothing terms with H_ab = c h_ab, recording
+/// the pairs within h_ab as pairs (without dW/dh) or marks, four pairs at a time (see above).
+template <class Kernel, class Out, int D, class Record, class Finish, class... Terms>
+PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
+                              const PairGeometry<D>& geo, Record record, Finish&& finish,
+                              const Terms&... terms) {
+  static_assert(lane_pass_available<Out, Terms...>, "every term has a lane form");
+  constexpr bool cohesive = detail::any_in_range<PairRange::Cohesive, Terms...>;
+  using LaneOut = typename detail::LanesOf<Out>::type;
+  constexpr std::size_t width = sizeof(Out) / sizeof(double);
+  static_assert(sizeof(LaneOut) == width * sizeof(Lanes), "the lane form of every field");
+  const std::size_t n = geo.x.size();
+  PairLists* const record_pairs = detail::recorded_pairs(record);
+  PairMarks* const record_marks = detail::recorded_marks(record);
+  detail::prepare(record_pairs, omp_get_max_threads());
+  detail::prepare(record_marks, omp_get_max_threads());
+  std::size_t in_range = 0, recorded_pairs = 0;
+  acc.accumulate_fields<Out>(
+      n,
+      [&](int t, int nt, double* fields, std::size_t stride) {
+        UninitialisedVector<ListedPair>* shorts = record_pairs ? &(*record_pairs)[t].value : nullptr;
+        UninitialisedVector<std::uint64_t>* marks =
+            record_marks ? &(*record_marks)[t].value : nullptr;
+        const ThreadRange range = list.balanced_range(t, nt);
+        const double c = cohesive ? geo.cohesive.c : 1.0;
+        if (marks) marks->reserve(list.pairs_in(range.lo, range.hi) / 64 + (range.hi - range.lo));
+        if (shorts && shorts->capacity() == 0 && c > 1.0)  // as in neighbor_pass
+          shorts->reserve(static_cast<std::size_t>(
+                              1.25 / std::pow(c, D) *
+                              static_cast<double>(list.pairs_in(range.lo, range.hi))) +
+                          64);
+        const double* xs = reinterpret_cast<const double*>(geo.x.data());
+        const double* hs = geo.h.data();
+        const double* ms = geo.m.data();
+        PairBlock& block = acc.block(t);
+        std::size_t mine = 0, mine_recorded = 0;
+        // the terms copied here: the stores to the sums cannot change them, so their members
+        // stay in registers
+        const std::tuple<Terms...> local_terms{terms...};
+        std::apply(
+            [&](const auto&... copies) {
+              LanePairSample<D> s;
+              s.n = n;
+              for (std::size_t a = range.lo; a < range.hi; ++a) {
+                const std::size_t count = list.count(a);
+                block.fit(count, D);
+                const std::uint32_t* __restrict nb = list.neighbors(a, block.neighbors());
+                s.a = static_cast<std::uint32_t>(a);
+                s.ma = ms[a];
+                const double ha = hs[a];
+                const double* xa = xs + D * a;
+                ListedPair* recorded = shorts ? detail::extend(*shorts, count) : nullptr;
+                std::uint64_t* words = nullptr;
+                if (marks) {
+                  words = detail::extend(*marks, (count + 63) / 64);
+                  std::fill(words, words + (count + 63) / 64, std::uint64_t{0});
+                }
+                std::size_t n_h = 0;
+                LaneOut sums_a{};
+                detail::for_each_chunk(nb, count, [&](std::size_t j, std::uint32_t b0, int lanes) {
+                  s.b0 = b0;
+                  Lanes xb[D];
+                  detail::load_lanes<D>(xs, b0, n, xb);
+                  const Lanes hb = detail::load_lanes(hs, b0, n);
+                  s.mb = detail::load_lanes(ms, b0, n);
+                  for (int d = 0; d < D; ++d) s.dx[d] = xa[d] - xb[d];
+                  Lanes r2 = s.dx[0] * s.dx[0];
+                  for (int d = 1; d < D; ++d) r2 = r2 + s.dx[d] * s.dx[d];
+                  const Lanes hab = 0.5 * (ha + hb);
+                  const Lanes Hab = c * hab;
+                  const LaneMask in_H = (r2 < Hab * Hab) & LaneMask::first(lanes);
+                  s.r = sqrt(r2);
+                  const Lanes inv_H = 1.0 / Hab;
+                  mine += static_cast<std::size_t>(__builtin_popcount(in_H.to_bits()));
+                  LaneOut terms_a{}, terms_b{};
+                  if constexpr (cohesive) {
+                    const auto kH = Kernel::value_and_factor_inv(s.r, inv_H);
+                    s.w = masked(kH.value, in_H);
+                    s.F = masked(kH.factor, in_H);
+                    detail::apply_lane_terms<PairRange::Cohesive>(s, terms_a, terms_b, copies...);
+                  }
+                  const LaneMask in_h = cohesive ? in_H & (s.r < hab) : in_H;
+                  const auto kh = Kernel::value_and_factor_inv(s.r, c * inv_H);  // 1/h_ab = c/H_ab
+                  s.w = masked(kh.value, in_h);
+                  s.F = masked(kh.factor, in_h);
+                  detail::apply_lane_terms<PairRange::Smoothing>(s, terms_a, terms_b, copies...);
+                  detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
+                                           reinterpret_cast<const Lanes*>(&terms_b), b0,
+                                           reinterpret_cast<Lanes*>(&sums_a), fields, stride);
+                  const unsigned bits = in_h.to_bits();
+                  if (recorded)
+                    for (unsigned m = bits; m; m &= m - 1) {
+                      const int i = __builtin_ctz(m);
+                      recorded[n_h++] = {s.a, b0 + i, s.F[i]};
+                    }
+                  if (words) {  // lane i is entry j + i
+                    const std::size_t bit = j % 64;
+                    words[j / 64] |= static_cast<std::uint64_t>(bits) << bit;
+                    if (bit > 60 && (bits >> (64 - bit))) words[j / 64 + 1] |= bits >> (64 - bit);
+                    n_h += static_cast<std::size_t>(__builtin_popcount(bits));
+                  }
+                });
+                if (shorts) shorts->resize(shorts->size() - (count - n_h));
+                mine_recorded += n_h;
+                detail::add_first<width>(reinterpret_cast<const Lanes*>(&sums_a), a, fields,
+                                         stride);
+              }
+            },
+            local_terms);
+        if (shorts) trim_capacity(*shorts);
+#pragma omp atomic
+        in_range += mine;
+#pragma omp atomic
+        recorded_pairs += mine_recorded;
+      },
+      finish, list.write_windows());
+  PassCounts counts;
+  counts.pairs_in_range = in_range;
+  counts.pairs_recorded = recorded_pairs;
+  return counts;
+}
+
+/// neighbor_pass for Pilot terms that record nothing: the pairs within h0, from the near
+/// sub-list where it holds them all, with the kernel at h0, four at a time.
+template <class Kernel, class Out, int D, class Finish, class... Terms>
+void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
+                     const PairGeometry<D>& geo, Finish&& finish, const Terms&... terms) {
+  static_assert(lane_pilot_available<Out, Terms...>, "Pilot terms with a lane form");
+  using LaneOut = typename detail::LanesOf<Out>::type;
+  constexpr std::size_t width = sizeof(Out) / sizeof(double);
+  static_assert(sizeof(LaneOut) == width * sizeof(Lanes), "the lane form of every field");
+  const std::size_t n = geo.x.size();
+  acc.accumulate_fields<Out>(
+      n,
+      [&](int t, int nt, double* fields, std::size_t stride) {
+        const ThreadRange range = list.balanced_range(t, nt);
+        const double* xs = reinterpret_cast<const double*>(geo.x.data());
+        const double* ms = geo.m.data();
+        const double h0_sq = geo.h0 * geo.h0, inv_h0 = 1.0 / geo.h0;
+        const bool near = list.near_reach() >= geo.h0;
+        PairBlock& block = acc.block(t);
+        const std::tuple<Terms...> local_terms{terms...};  // as in lane_neighbor_pass
+        std::apply(
+            [&](const auto&... copies) {
+              LanePairSample<D> s;
+              s.n = n;
+              for (std::size_t a = range.lo; a < range.hi; ++a) {
+                const std::size_t count = near ? list.near_count(a) : list.count(a);
+                block.fit(count, D);
+                const std::uint32_t* __restrict nb = near ? list.near_neighbors(a, block.neighbors())
+                                                          : list.neighbors(a, block.neighbors());
+                s.a = static_cast<std::uint32_t>(a);
+                s.ma = ms[a];
+                const double* xa = xs + D * a;
+                LaneOut sums_a{};
+                detail::for_each_chunk(nb, count, [&](std::size_t, std::uint32_t b0, int lanes) {
+                  s.b0 = b0;
+                  Lanes xb[D];
+                  detail::load_lanes<D>(xs, b0, n, xb);
+                  s.mb = detail::load_lanes(ms, b0, n);
+                  for (int d = 0; d < D; ++d) s.dx[d] = xa[d] - xb[d];
+                  Lanes r2 = s.dx[0] * s.dx[0];
+                  for (int d = 1; d < D; ++d) r2 = r2 + s.dx[d] * s.dx[d];
+                  const LaneMask within = (r2 < h0_sq) & LaneMask::first(lanes);
+                  s.r = sqrt(r2);
+                  s.w = masked(Kernel::value_and_factor_inv(s.r, Lanes(inv_h0)).value, within);
+                  s.F = 0.0;
+                  LaneOut terms_a{}, terms_b{};
+                  detail::apply_lane_terms<PairRange::Pilot>(s, terms_a, terms_b, copies...);
+                  detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
+                                           reinterpret_cast<const Lanes*>(&terms_b), b0,
+                                           reinterpret_cast<Lanes*>(&sums_a), fields, stride);
+                });
+                detail::add_first<width>(reinterpret_cast<const Lanes*>(&sums_a), a, fields,
+                                         stride);
+              }
+            },
+            local_terms);
+      },
+      finish, list.write_windows());
+}
+
+}  // namespace sphdrop

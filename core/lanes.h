@@ -1,0 +1,110 @@
+// Four doubles in one SIMD register (AVX2's width), for pair terms evaluated on four pairs at
+// once (core/lane_pair_pass.h). GCC and Clang vector extensions: +, -, *, / and comparisons
+// map to single instructions; with a double on either side the double is broadcast. Without
+// AVX the compiler splits each operation in two SSE2 halves; the results are the same.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
+namespace sphdrop {
+
+struct Lanes {
+  static constexpr int width = 4;
+  using Reals = double __attribute__((vector_size(32)));
+  Reals v;
+
+  Lanes() = default;
+  Lanes(double x) : v{x, x, x, x} {}  // NOLINT: a double broadcasts, as in a * lanes
+  explicit Lanes(Reals r) : v(r) {}
+  static Lanes of(double a, double b, double c, double d) { return Lanes(Reals{a, b, c, d}); }
+
+  /// Four consecutive doubles from p (unaligned).
+  static Lanes load(const double* p) {
+    Lanes r;
+    std::memcpy(&r.v, p, sizeof(r.v));
+    return r;
+  }
+  void store(double* p) const { std::memcpy(p, &v, sizeof(v)); }
+  double operator[](int i) const { return v[i]; }
+
+  Lanes& operator+=(Lanes o) { v += o.v; return *this; }
+  Lanes& operator-=(Lanes o) { v -= o.v; return *this; }
+  Lanes& operator*=(Lanes o) { v *= o.v; return *this; }
+};
+
+inline Lanes operator+(Lanes a, Lanes b) { return Lanes(a.v + b.v); }
+inline Lanes operator-(Lanes a, Lanes b) { return Lanes(a.v - b.v); }
+inline Lanes operator*(Lanes a, Lanes b) { return Lanes(a.v * b.v); }
+inline Lanes operator/(Lanes a, Lanes b) { return Lanes(a.v / b.v); }
+inline Lanes operator-(Lanes a) { return Lanes(-a.v); }
+
+/// A lane-wise condition: all bits set where true.
+struct LaneMask {
+  using Bits = std::int64_t __attribute__((vector_size(32)));
+  Bits bits;
+  /// The first `count` lanes (0 to 4).
+  static LaneMask first(int count) {
+    const Bits index{0, 1, 2, 3};
+    const std::int64_t c = count;
+    return {reinterpret_cast<Bits>(index < Bits{c, c, c, c})};
+  }
+  /// Lane i true where bit i of `set` is.
+  static LaneMask of_bits(unsigned set) {
+    const std::int64_t s = set;
+    const Bits lane_bit{1, 2, 4, 8};
+    return {reinterpret_cast<Bits>((Bits{s, s, s, s} & lane_bit) != 0)};
+  }
+  /// Bit i set where lane i is true.
+  unsigned to_bits() const {
+#if defined(__AVX__)
+    return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(bits)));
+#else
+    unsigned m = 0;
+    for (int i = 0; i < Lanes::width; ++i) m |= static_cast<unsigned>(bits[i] != 0) << i;
+    return m;
+#endif
+  }
+};
+inline LaneMask operator&(LaneMask a, LaneMask b) { return {a.bits & b.bits}; }
+inline LaneMask operator<(Lanes a, Lanes b) {
+  return {reinterpret_cast<LaneMask::Bits>(a.v < b.v)};
+}
+
+/// x where the mask is true, +0 elsewhere.
+inline Lanes masked(Lanes x, LaneMask m) {
+  return Lanes(reinterpret_cast<Lanes::Reals>(reinterpret_cast<LaneMask::Bits>(x.v) & m.bits));
+}
+
+inline Lanes sqrt(Lanes x) {
+#if defined(__AVX__)
+  return Lanes(reinterpret_cast<Lanes::Reals>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(x.v))));
+#else
+  return Lanes::of(std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3]));
+#endif
+}
+
+/// x with lane i moved to lane (i + k) mod 4 (k < 4).
+inline Lanes rotated(Lanes x, unsigned k) {
+#if defined(__AVX2__)
+  alignas(32) static constexpr std::int32_t pick[4][8] = {{0, 1, 2, 3, 4, 5, 6, 7},
+                                                          {6, 7, 0, 1, 2, 3, 4, 5},
+                                                          {4, 5, 6, 7, 0, 1, 2, 3},
+                                                          {2, 3, 4, 5, 6, 7, 0, 1}};
+  const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(pick[k]));
+  return Lanes(reinterpret_cast<Lanes::Reals>(
+      _mm256_permutevar8x32_epi32(reinterpret_cast<__m256i>(x.v), index)));
+#else
+  return Lanes::of(x[(4 - k) & 3], x[(5 - k) & 3], x[(6 - k) & 3], x[(7 - k) & 3]);
+#endif
+}
+
+/// The sum of the four lanes, (x0 + x1) + (x2 + x3).
+inline double sum(Lanes x) { return (x[0] + x[1]) + (x[2] + x[3]); }
+
+}  // namespace sphdrop

@@ -215,7 +215,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 s.ma = ms[a];
                 const double ha = hs[a];
                 const double* xa = xs + D * a;
-                ListedPair* recorded = shorts ? detail::extend(*shorts, count) : nullptr;
+                ListedPair* recorded = shorts ? detail::extend(*shorts, count + 3) : nullptr;
                 std::uint64_t* words = nullptr;
                 if (marks) {
                   words = detail::extend(*marks, (count + 63) / 64);
@@ -246,18 +246,20 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                     detail::apply_lane_terms<PairRange::Cohesive>(s, terms_a, terms_b, copies...);
                   }
                   const LaneMask in_h = cohesive ? in_H & (s.r < hab) : in_H;
-                  const auto kh = Kernel::value_and_factor_inv(s.r, c * inv_H);  // 1/h_ab = c/H_ab
-                  s.w = masked(kh.value, in_h);
-                  s.F = masked(kh.factor, in_h);
-                  detail::apply_lane_terms<PairRange::Smoothing>(s, terms_a, terms_b, copies...);
+                  const unsigned bits = in_h.to_bits();
+                  if (bits) {  // a quarter of the pairs in 2-D, an eighth in 3-D
+                    const auto kh = Kernel::value_and_factor_inv(s.r, c * inv_H);  // 1/h_ab = c/H_ab
+                    s.w = masked(kh.value, in_h);
+                    s.F = masked(kh.factor, in_h);
+                    detail::apply_lane_terms<PairRange::Smoothing>(s, terms_a, terms_b, copies...);
+                  }
                   detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
                                            reinterpret_cast<const Lanes*>(&terms_b), b0,
                                            reinterpret_cast<Lanes*>(&sums_a), fields, stride);
-                  const unsigned bits = in_h.to_bits();
-                  if (recorded)
-                    for (unsigned m = bits; m; m &= m - 1) {
-                      const int i = __builtin_ctz(m);
-                      recorded[n_h++] = {s.a, b0 + i, s.F[i]};
+                  if (recorded && bits)  // each lane written, the next one over it if not in h
+                    for (int i = 0; i < Lanes::width; ++i) {
+                      recorded[n_h] = {s.a, b0 + i, s.F[i]};
+                      n_h += (bits >> i) & 1u;
                     }
                   if (words) {  // lane i is entry j + i
                     const std::size_t bit = j % 64;
@@ -266,7 +268,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                     n_h += static_cast<std::size_t>(__builtin_popcount(bits));
                   }
                 });
-                if (shorts) shorts->resize(shorts->size() - (count - n_h));
+                if (shorts) shorts->resize(shorts->size() - (count + 3 - n_h));
                 mine_recorded += n_h;
                 detail::add_first<width>(reinterpret_cast<const Lanes*>(&sums_a), a, fields,
                                          stride);

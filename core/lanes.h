@@ -54,12 +54,6 @@ struct LaneMask {
     const std::int64_t c = count;
     return {reinterpret_cast<Bits>(index < Bits{c, c, c, c})};
   }
-  /// Lane i true where bit i of `set` is.
-  static LaneMask of_bits(unsigned set) {
-    const std::int64_t s = set;
-    const Bits lane_bit{1, 2, 4, 8};
-    return {reinterpret_cast<Bits>((Bits{s, s, s, s} & lane_bit) != 0)};
-  }
   /// Bit i set where lane i is true.
   unsigned to_bits() const {
 #if defined(__AVX__)

@@ -10,4 +10,5 @@ sphdrop_add_test(test_core_analysis SOURCES analysis/test_analysis.cpp analysis/
   analysis/test_drop_state.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_run SOURCES run/test_run_driver.cpp run/test_work_estimate.cpp io/test_checkpoint.cpp
   io/test_fields.cpp io/test_energy_table.cpp io/test_atomic_file.cpp io/test_vtp.cpp LIBS sphdrop_core LABELS core)
-sphdrop_add_test(test_core_scenarios SOURCES test_scenarios.cpp test_diagnostics.cpp test_pair_loop.cpp LIBS sphdrop_core LABELS core)
+sphdrop_add_test(test_core_scenarios SOURCES test_scenarios.cpp test_diagnostics.cpp test_pair_loop.cpp
+  test_lane_pair_pass.cpp LIBS sphdrop_core LABELS core)

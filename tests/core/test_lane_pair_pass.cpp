@@ -1,0 +1,225 @@
+// The lane passes (core/lane_pair_pass.h) against the scalar neighbour pass (core/pair_loop.h)
+// on a jittered cloud with unequal smoothing lengths and masses: the same sums to round-off,
+// the same recorded pairs and marks to the bit, and results that do not depend on the listed
+// pairs beyond the range (lists built with different skins), in 2-D and 3-D, for each kernel,
+// on one and two threads. And the lane primitives (core/lanes.h) against lane-by-lane results.
+#include "core/kernels/kernels.h"
+#include "core/lane_pair_pass.h"
+#include "core/physics/cohesion.h"
+#include "core/physics/pilot_density.h"
+#include "core/physics/summation_density.h"
+
+#include <catch2/catch.hpp>
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+using namespace sphdrop;
+
+namespace {
+
+template <int D>
+struct Cloud {
+  using Vec = Eigen::Matrix<double, D, 1>;
+  std::vector<Vec> x, v;
+  std::vector<double> h, m;
+};
+
+/// A lattice of `side`^D at spacing 0.75, jittered, with h in [1.9, 2.5] (a few particles
+/// twice that) and m in [0.8, 1.2]; its particles in lattice order, as the engine keeps them.
+template <int D>
+Cloud<D> jittered_lattice(int side, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2), hs(1.9, 2.5), ms(0.8, 1.2),
+      vs(-1.0, 1.0);
+  Cloud<D> c;
+  const int n = D == 2 ? side * side : side * side * side;
+  for (int i = 0; i < n; ++i) {
+    typename Cloud<D>::Vec x, v;
+    int rest = i;
+    for (int d = 0; d < D; ++d, rest /= side) {
+      x[d] = 0.75 * (rest % side) + jitter(rng);
+      v[d] = vs(rng);
+    }
+    c.x.push_back(x);
+    c.v.push_back(v);
+    c.h.push_back(i % 97 == 5 ? 2.0 * hs(rng) : hs(rng));
+    c.m.push_back(ms(rng));
+  }
+  return c;
+}
+
+struct Result {
+  std::vector<double> sums;  // per particle, the Out's fields
+  std::vector<ListedPair> pairs;
+  std::vector<std::uint64_t> marks;
+  PassCounts counts;
+};
+
+
+template <int D>
+using Out = PassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>>;
+
+template <class Kernel, int D>
+Result density_pass(const Cloud<D>& c, double skin, bool lanes, bool marks, int threads) {
+  const double h0 = 2.25;
+  const CohesiveRange range{2.0, 0.0};
+  NeighborList<D> list;
+  list.build(c.x, c.h, h0, range.c, skin, h0);
+  const PairGeometry<D> geo{c.x, c.h, h0, range, c.m};
+  const SummationDensity<D> density{c.m.data()};
+  const CohesiveDensity<D> cohesive_density{c.m.data()};
+  const CohesiveForce<D> cohesion{2.0, c.v.data()};
+  constexpr std::size_t width = sizeof(Out<D>) / sizeof(double);
+  Result r;
+  r.sums.resize(c.x.size() * width);
+  auto keep = [&](std::size_t a, const Out<D>& s) {
+    std::memcpy(&r.sums[a * width], &s, sizeof(s));
+  };
+  PairAccumulator acc;
+  PairLists pairs;
+  PairMarks words;
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  if (lanes && marks)
+    r.counts = lane_neighbor_pass<Kernel, Out<D>>(acc, list, geo, PairMarkRecord{&words}, keep,
+                                                  cohesive_density, cohesion, density);
+  else if (lanes)
+    r.counts = lane_neighbor_pass<Kernel, Out<D>>(acc, list, geo, PairRecord{&pairs}, keep,
+                                                  cohesive_density, cohesion, density);
+  else if (marks)
+    r.counts = neighbor_pass<Kernel, Out<D>>(acc, list, geo, PairMarkRecord{&words}, keep,
+                                             cohesive_density, cohesion, density);
+  else
+    r.counts = neighbor_pass<Kernel, Out<D>>(acc, list, geo, PairRecord{&pairs}, keep,
+                                             cohesive_density, cohesion, density);
+  omp_set_num_threads(before);
+  for (auto& t : pairs) r.pairs.insert(r.pairs.end(), t.value.begin(), t.value.end());
+  for (auto& t : words) r.marks.insert(r.marks.end(), t.value.begin(), t.value.end());
+  return r;
+}
+
+template <class Kernel, int D>
+std::vector<double> pilot_pass(const Cloud<D>& c, double skin, bool lanes, bool near) {
+  const double h0 = 2.25;
+  NeighborList<D> list;
+  list.build(c.x, c.h, h0, 2.0, skin, near ? h0 : 0.0);
+  const PairGeometry<D> geo{c.x, c.h, h0, CohesiveRange{2.0, 0.0}, c.m};
+  const PilotDensity<D> pilot{c.m.data()};
+  std::vector<double> rho(c.x.size());
+  auto keep = [&](std::size_t a, const PilotDensitySum& s) { rho[a] = s.rho_hat; };
+  PairAccumulator acc;
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);  // the same thread shares whatever the list
+  if (lanes)
+    lane_pilot_pass<Kernel, PassOutputs<PilotDensitySum>>(acc, list, geo, keep, pilot);
+  else
+    neighbor_pass<Kernel, PassOutputs<PilotDensitySum>>(acc, list, geo, PairRecord{}, keep,
+                                                        pilot);
+  omp_set_num_threads(before);
+  return rho;
+}
+
+bool same_pairs(const std::vector<ListedPair>& a, const std::vector<ListedPair>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (a[k].a != b[k].a || a[k].b != b[k].b ||
+        std::memcmp(&a[k].factor, &b[k].factor, sizeof(double)) != 0)
+      return false;
+  return true;
+}
+
+/// The largest |x - y| / scale over the fields, scale the field's largest |y|.
+double worst_relative_difference(const std::vector<double>& x, const std::vector<double>& y,
+                                 std::size_t width) {
+  double worst = 0.0;
+  for (std::size_t w = 0; w < width; ++w) {
+    double scale = 0.0;
+    for (std::size_t a = w; a < y.size(); a += width) scale = std::max(scale, std::abs(y[a]));
+    for (std::size_t a = w; a < y.size(); a += width)
+      worst = std::max(worst, std::abs(x[a] - y[a]) / scale);
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("the lane density pass gives the scalar pass's sums, pairs and marks",
+                       "[pair_loop][lanes]", ((class Kernel, int D), Kernel, D),
+                       (LucyKernel<2>, 2), (WendlandC2Kernel<2>, 2), (LucyKernel<3>, 3),
+                       (WendlandC2Kernel<3>, 3)) {
+  const Cloud<D> cloud = jittered_lattice<D>(D == 2 ? 24 : 9, 7);
+  constexpr std::size_t width = sizeof(Out<D>) / sizeof(double);
+  for (int threads : {1, 2}) {
+    CAPTURE(threads);
+    const Result scalar = density_pass<Kernel, D>(cloud, 0.3, false, false, threads);
+    const Result lanes = density_pass<Kernel, D>(cloud, 0.3, true, false, threads);
+    // the pass saw pairs: every particle has some within h_ab and many within H_ab
+    REQUIRE(scalar.counts.pairs_recorded > 4 * cloud.x.size());
+    CHECK(lanes.counts.pairs_in_range == scalar.counts.pairs_in_range);
+    CHECK(lanes.counts.pairs_recorded == scalar.counts.pairs_recorded);
+    CHECK(same_pairs(lanes.pairs, scalar.pairs));
+    // a's sums are added in another order: round-off, not more
+    const double worst = worst_relative_difference(lanes.sums, scalar.sums, width);
+    CHECK(worst < 1e-13);
+    CHECK(worst > 0.0);  // else the comparison would not show that the lane pass ran
+    const Result scalar_marks = density_pass<Kernel, D>(cloud, 0.3, false, true, threads);
+    const Result lane_marks = density_pass<Kernel, D>(cloud, 0.3, true, true, threads);
+    CHECK(lane_marks.marks == scalar_marks.marks);
+    CHECK(lane_marks.sums == lanes.sums);
+  }
+}
+
+TEMPLATE_TEST_CASE_SIG("the lane passes do not depend on the listed pairs beyond the range",
+                       "[pair_loop][lanes]", ((int D), D), 2, 3) {
+  // a longer skin lists more pairs beyond the range, which cuts the runs of consecutive
+  // neighbours into other chunks; a's sums must not see it (one thread: the same first
+  // particles for the thread whatever the list)
+  const Cloud<D> cloud = jittered_lattice<D>(D == 2 ? 24 : 9, 11);
+  const Result short_skin = density_pass<LucyKernel<D>, D>(cloud, 0.1, true, false, 1);
+  const Result long_skin = density_pass<LucyKernel<D>, D>(cloud, 0.9, true, false, 1);
+  REQUIRE(long_skin.counts.pairs_in_range == short_skin.counts.pairs_in_range);
+  CHECK(long_skin.sums == short_skin.sums);
+  CHECK(same_pairs(long_skin.pairs, short_skin.pairs));
+  CHECK(pilot_pass<LucyKernel<D>, D>(cloud, 0.1, true, true) ==
+        pilot_pass<LucyKernel<D>, D>(cloud, 0.9, true, false));
+}
+
+TEMPLATE_TEST_CASE_SIG("the lane pilot pass gives the scalar pass's pilot densities",
+                       "[pair_loop][lanes]", ((int D), D), 2, 3) {
+  const Cloud<D> cloud = jittered_lattice<D>(D == 2 ? 24 : 9, 13);
+  for (bool near : {true, false}) {
+    CAPTURE(near);
+    const std::vector<double> scalar = pilot_pass<LucyKernel<D>, D>(cloud, 0.3, false, near);
+    const std::vector<double> lanes = pilot_pass<LucyKernel<D>, D>(cloud, 0.3, true, near);
+    REQUIRE(*std::min_element(scalar.begin(), scalar.end()) > 0.0);
+    CHECK(worst_relative_difference(lanes, scalar, 1) < 1e-14);
+  }
+}
+
+TEST_CASE("lanes: masks, rotation, sums and the loads at the end of the arrays", "[lanes]") {
+  const Lanes x = Lanes::of(1.0, 2.0, 3.0, 4.0);
+  for (unsigned k = 0; k < 4; ++k) {
+    const Lanes r = rotated(x, k);
+    for (int i = 0; i < 4; ++i) CHECK(r[(i + static_cast<int>(k)) % 4] == x[i]);
+  }
+  for (int count = 0; count <= 4; ++count) CHECK(LaneMask::first(count).to_bits() == (1u << count) - 1);
+  const Lanes m = masked(x, Lanes::of(0.0, 5.0, 0.0, 5.0) < Lanes(1.0));
+  CHECK((m[0] == 1.0 && m[1] == 0.0 && m[2] == 3.0 && m[3] == 0.0));
+  CHECK(sum(Lanes::of(1e16, 1.0, -1e16, 1.0)) == (1e16 + 1.0) + (-1e16 + 1.0));
+  CHECK(sqrt(Lanes::of(4.0, 9.0, 2.0, 0.0))[2] == std::sqrt(2.0));
+  // four lanes from b0 = n - 2: the last two read particle n - 1 (nothing past the array)
+  const std::vector<double> h{1.0, 2.0, 3.0, 4.0, 5.0};
+  const Lanes tail = detail::load_lanes(h.data(), 3, h.size());
+  CHECK((tail[0] == 4.0 && tail[1] == 5.0 && tail[2] == 5.0 && tail[3] == 5.0));
+  const std::vector<double> xy{0, 1, 10, 11, 20, 21, 30, 31, 40, 41};  // five 2-D points
+  Lanes c[2];
+  detail::load_lanes<2>(xy.data(), 1, 5, c);
+  CHECK((c[0][0] == 10 && c[0][3] == 40 && c[1][0] == 11 && c[1][3] == 41));
+  detail::load_lanes<2>(xy.data(), 3, 5, c);
+  CHECK((c[0][0] == 30 && c[0][1] == 40 && c[0][3] == 40 && c[1][2] == 41));
+}

@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <tuple>
 #include <type_traits>
 
@@ -40,7 +41,7 @@ struct LanePairSample {
   std::size_t n;  // particles: lanes from n on read particle n - 1
   Lanes ma, mb;
   Lanes dx[D];
-  Lanes r, w, F;
+  Lanes r, w, F, dWdh;
 };
 
 namespace detail {
@@ -82,12 +83,15 @@ template <class... Outs>
 struct LanesOf<PassOutputs<Outs...>> {
   using type = PassOutputs<typename LanesOf<Outs>::type...>;
 };
+template <class... Outs>  // no padding: the sums are stored by field
+struct LanesOf<PaddedPassOutputs<Outs...>> {
+  using type = PassOutputs<typename LanesOf<Outs>::type...>;
+};
 
 template <class T, class = void>
 struct has_lane_form : std::false_type {};
 template <class T>
-struct has_lane_form<T, std::void_t<typename T::template OutOf<Lanes>>>
-    : std::bool_constant<!uses_h_derivative<T>::value> {};
+struct has_lane_form<T, std::void_t<typename T::template OutOf<Lanes>>> : std::true_type {};
 template <class T, class = void>
 struct has_lanes_of : std::false_type {};
 template <class T>
@@ -139,6 +143,14 @@ inline void add_first(const Lanes* sums_a, std::size_t a, double* __restrict sum
 }
 }  // namespace detail
 
+/// A per-particle scalar f of a (broadcast) and of the four b.
+template <int D>
+inline Lanes of_a(const double* f, const LanePairSample<D>& s) { return f[s.a]; }
+template <int D>
+inline Lanes of_b(const double* f, const LanePairSample<D>& s) {
+  return detail::load_lanes(f, s.b0, s.n);
+}
+
 /// (f_b - f_a) . (x_a - x_b) for the four pairs.
 template <int D>
 inline Lanes difference_dot(const Eigen::Matrix<double, D, 1>* f, const LanePairSample<D>& s) {
@@ -151,50 +163,63 @@ inline Lanes difference_dot(const Eigen::Matrix<double, D, 1>* f, const LanePair
 }
 
 /// Whether lane_neighbor_pass can run a pass with output Out and these terms: each has a lane
-/// form, none needs dW/dh, and none is a Pilot term (lane_pilot_pass).
+/// form and none is a Pilot term (lane_pilot_pass).
 template <class Out, class... Terms>
 constexpr bool lane_pass_available =
     detail::has_lanes_of<Out>::value && (detail::has_lane_form<Terms>::value && ...) &&
     !detail::any_in_range<PairRange::Pilot, Terms...>;
-/// Whether lane_pilot_pass can: Pilot terms with a lane form that need W alone.
+/// Whether lane_pilot_pass can: Pilot terms with a lane form.
 template <class Out, class... Terms>
 constexpr bool lane_pilot_available =
     detail::has_lanes_of<Out>::value &&
-    ((detail::has_lane_form<Terms>::value && Terms::range == PairRange::Pilot &&
-      !detail::uses_gradient<Terms>::value) &&
-     ...);
+    ((detail::has_lane_form<Terms>::value && Terms::range == PairRange::Pilot) && ...);
 
-/// neighbor_pass (pair_loop.h) for Cohesive and Smoothing terms with H_ab = c h_ab, recording
-/// the pairs within h_ab as pairs (without dW/dh) or marks, four pairs at a time (see above).
+/// neighbor_pass (pair_loop.h) for Cohesive and Smoothing terms with H_ab = c h_ab (not a fixed
+/// length), recording the pairs within h_ab as pairs (with dW/dh if asked) or marks, four pairs
+/// at a time (see above).
 template <class Kernel, class Out, int D, class Record, class Finish, class... Terms>
 PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                               const PairGeometry<D>& geo, Record record, Finish&& finish,
                               const Terms&... terms) {
   static_assert(lane_pass_available<Out, Terms...>, "every term has a lane form");
   constexpr bool cohesive = detail::any_in_range<PairRange::Cohesive, Terms...>;
+  constexpr bool cohesive_dWdh = detail::h_derivative_in_range<PairRange::Cohesive, Terms...>;
   using LaneOut = typename detail::LanesOf<Out>::type;
-  constexpr std::size_t width = sizeof(Out) / sizeof(double);
-  static_assert(sizeof(LaneOut) == width * sizeof(Lanes), "the lane form of every field");
+  constexpr std::size_t width = sizeof(LaneOut) / sizeof(Lanes);  // Out's fields, no padding
+  static_assert(width * sizeof(double) <= sizeof(Out), "the lane form of every field");
+  if (geo.cohesive.fixed()) throw std::logic_error("lane_neighbor_pass: a fixed cohesion length");
   const std::size_t n = geo.x.size();
   PairLists* const record_pairs = detail::recorded_pairs(record);
+  ScalarLists* const record_h_derivatives = detail::recorded_h_derivatives(record);
   PairMarks* const record_marks = detail::recorded_marks(record);
   detail::prepare(record_pairs, omp_get_max_threads());
+  detail::prepare(record_h_derivatives, omp_get_max_threads());
   detail::prepare(record_marks, omp_get_max_threads());
   std::size_t in_range = 0, recorded_pairs = 0;
+  // whether dW/dh is recorded is decided once per pass: with the test inside the chunk loop
+  // GCC stopped inlining the terms and the loads into it (the pass twice as slow)
+  auto visit = [&](auto recording_dWdh) {
+  constexpr bool smoothing_dWdh =
+      detail::h_derivative_in_range<PairRange::Smoothing, Terms...> || decltype(recording_dWdh)::value;
   acc.accumulate_fields<Out>(
       n,
       [&](int t, int nt, double* fields, std::size_t stride) {
         UninitialisedVector<ListedPair>* shorts = record_pairs ? &(*record_pairs)[t].value : nullptr;
+        UninitialisedVector<double>* dwdh =
+            record_h_derivatives ? &(*record_h_derivatives)[t].value : nullptr;
         UninitialisedVector<std::uint64_t>* marks =
             record_marks ? &(*record_marks)[t].value : nullptr;
         const ThreadRange range = list.balanced_range(t, nt);
         const double c = cohesive ? geo.cohesive.c : 1.0;
         if (marks) marks->reserve(list.pairs_in(range.lo, range.hi) / 64 + (range.hi - range.lo));
-        if (shorts && shorts->capacity() == 0 && c > 1.0)  // as in neighbor_pass
-          shorts->reserve(static_cast<std::size_t>(
-                              1.25 / std::pow(c, D) *
-                              static_cast<double>(list.pairs_in(range.lo, range.hi))) +
-                          64);
+        if (shorts && shorts->capacity() == 0 && geo.cohesive.c > 1.0) {  // as in neighbor_pass
+          const std::size_t estimate =
+              static_cast<std::size_t>(1.25 / std::pow(geo.cohesive.c, D) *
+                                       static_cast<double>(list.pairs_in(range.lo, range.hi))) +
+              64;
+          shorts->reserve(estimate);
+          if (dwdh) dwdh->reserve(estimate);
+        }
         const double* xs = reinterpret_cast<const double*>(geo.x.data());
         const double* hs = geo.h.data();
         const double* ms = geo.m.data();
@@ -207,6 +232,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
             [&](const auto&... copies) {
               LanePairSample<D> s;
               s.n = n;
+              s.w = s.F = s.dWdh = 0.0;
               for (std::size_t a = range.lo; a < range.hi; ++a) {
                 const std::size_t count = list.count(a);
                 block.fit(count, D);
@@ -216,6 +242,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 const double ha = hs[a];
                 const double* xa = xs + D * a;
                 ListedPair* recorded = shorts ? detail::extend(*shorts, count + 3) : nullptr;
+                double* recorded_dWdh = dwdh ? detail::extend(*dwdh, count + 3) : nullptr;
                 std::uint64_t* words = nullptr;
                 if (marks) {
                   words = detail::extend(*marks, (count + 63) / 64);
@@ -223,7 +250,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 }
                 std::size_t n_h = 0;
                 LaneOut sums_a{};
-                detail::for_each_chunk(nb, count, [&](std::size_t j, std::uint32_t b0, int lanes) {
+                detail::for_each_chunk(nb, count, [&](std::size_t j, std::uint32_t b0, int lanes) __attribute__((flatten)) {
                   s.b0 = b0;
                   Lanes xb[D];
                   detail::load_lanes<D>(xs, b0, n, xb);
@@ -243,14 +270,21 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                     const auto kH = Kernel::value_and_factor_inv(s.r, inv_H);
                     s.w = masked(kH.value, in_H);
                     s.F = masked(kH.factor, in_H);
+                    if constexpr (cohesive_dWdh)
+                      s.dWdh = masked(h_derivative_from_scaling<D>(kH.value, kH.factor, r2, inv_H),
+                                      in_H);
                     detail::apply_lane_terms<PairRange::Cohesive>(s, terms_a, terms_b, copies...);
                   }
                   const LaneMask in_h = cohesive ? in_H & (s.r < hab) : in_H;
                   const unsigned bits = in_h.to_bits();
                   if (bits) {  // a quarter of the pairs in 2-D, an eighth in 3-D
-                    const auto kh = Kernel::value_and_factor_inv(s.r, c * inv_H);  // 1/h_ab = c/H_ab
+                    const Lanes inv_h = c * inv_H;  // 1/h_ab = c/H_ab
+                    const auto kh = Kernel::value_and_factor_inv(s.r, inv_h);
                     s.w = masked(kh.value, in_h);
                     s.F = masked(kh.factor, in_h);
+                    if constexpr (smoothing_dWdh)
+                      s.dWdh = masked(h_derivative_from_scaling<D>(kh.value, kh.factor, r2, inv_h),
+                                      in_h);
                     detail::apply_lane_terms<PairRange::Smoothing>(s, terms_a, terms_b, copies...);
                   }
                   detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
@@ -259,6 +293,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   if (recorded && bits)  // each lane written, the next one over it if not in h
                     for (int i = 0; i < Lanes::width; ++i) {
                       recorded[n_h] = {s.a, b0 + i, s.F[i]};
+                      if constexpr (decltype(recording_dWdh)::value) recorded_dWdh[n_h] = s.dWdh[i];
                       n_h += (bits >> i) & 1u;
                     }
                   if (words) {  // lane i is entry j + i
@@ -269,6 +304,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   }
                 });
                 if (shorts) shorts->resize(shorts->size() - (count + 3 - n_h));
+                if (dwdh) dwdh->resize(dwdh->size() - (count + 3 - n_h));
                 mine_recorded += n_h;
                 detail::add_first<width>(reinterpret_cast<const Lanes*>(&sums_a), a, fields,
                                          stride);
@@ -276,31 +312,43 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
             },
             local_terms);
         if (shorts) trim_capacity(*shorts);
+        if (dwdh) trim_capacity(*dwdh);
 #pragma omp atomic
         in_range += mine;
 #pragma omp atomic
         recorded_pairs += mine_recorded;
       },
       finish, list.write_windows());
+  };
+  if (record_h_derivatives)
+    visit(std::true_type{});
+  else
+    visit(std::false_type{});
   PassCounts counts;
   counts.pairs_in_range = in_range;
   counts.pairs_recorded = recorded_pairs;
   return counts;
 }
 
-/// neighbor_pass for Pilot terms that record nothing: the pairs within h0, from the near
-/// sub-list where it holds them all, with the kernel at h0, four at a time.
+/// neighbor_pass for Pilot terms: the pairs within h0, from the near sub-list where it holds
+/// them all, with the kernel at h0, four at a time; recording them with F in `record` if given.
 template <class Kernel, class Out, int D, class Finish, class... Terms>
 void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
-                     const PairGeometry<D>& geo, Finish&& finish, const Terms&... terms) {
+                     const PairGeometry<D>& geo, PairLists* record, Finish&& finish,
+                     const Terms&... terms) {
   static_assert(lane_pilot_available<Out, Terms...>, "Pilot terms with a lane form");
+  constexpr bool gradient = detail::gradient_in_range<PairRange::Pilot, Terms...>;
   using LaneOut = typename detail::LanesOf<Out>::type;
-  constexpr std::size_t width = sizeof(Out) / sizeof(double);
-  static_assert(sizeof(LaneOut) == width * sizeof(Lanes), "the lane form of every field");
+  constexpr std::size_t width = sizeof(LaneOut) / sizeof(Lanes);
+  static_assert(width * sizeof(double) <= sizeof(Out), "the lane form of every field");
   const std::size_t n = geo.x.size();
+  detail::prepare(record, omp_get_max_threads());
+  auto visit = [&](auto recording) {  // decided once per pass, as in lane_neighbor_pass
+  constexpr bool rec = decltype(recording)::value;
   acc.accumulate_fields<Out>(
       n,
       [&](int t, int nt, double* fields, std::size_t stride) {
+        UninitialisedVector<ListedPair>* pairs = rec ? &(*record)[t].value : nullptr;
         const ThreadRange range = list.balanced_range(t, nt);
         const double* xs = reinterpret_cast<const double*>(geo.x.data());
         const double* ms = geo.m.data();
@@ -312,6 +360,7 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
             [&](const auto&... copies) {
               LanePairSample<D> s;
               s.n = n;
+              s.w = s.F = s.dWdh = 0.0;
               for (std::size_t a = range.lo; a < range.hi; ++a) {
                 const std::size_t count = near ? list.near_count(a) : list.count(a);
                 block.fit(count, D);
@@ -320,8 +369,10 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 s.a = static_cast<std::uint32_t>(a);
                 s.ma = ms[a];
                 const double* xa = xs + D * a;
+                ListedPair* recorded = pairs ? detail::extend(*pairs, count + 3) : nullptr;
+                std::size_t n_in = 0;
                 LaneOut sums_a{};
-                detail::for_each_chunk(nb, count, [&](std::size_t, std::uint32_t b0, int lanes) {
+                detail::for_each_chunk(nb, count, [&](std::size_t, std::uint32_t b0, int lanes) __attribute__((flatten)) {
                   s.b0 = b0;
                   Lanes xb[D];
                   detail::load_lanes<D>(xs, b0, n, xb);
@@ -331,21 +382,35 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   for (int d = 1; d < D; ++d) r2 = r2 + s.dx[d] * s.dx[d];
                   const LaneMask within = (r2 < h0_sq) & LaneMask::first(lanes);
                   s.r = sqrt(r2);
-                  s.w = masked(Kernel::value_and_factor_inv(s.r, Lanes(inv_h0)).value, within);
-                  s.F = 0.0;
+                  const auto k0 = Kernel::value_and_factor_inv(s.r, Lanes(inv_h0));
+                  s.w = masked(k0.value, within);
+                  if constexpr (gradient || rec) s.F = masked(k0.factor, within);
                   LaneOut terms_a{}, terms_b{};
                   detail::apply_lane_terms<PairRange::Pilot>(s, terms_a, terms_b, copies...);
                   detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
                                            reinterpret_cast<const Lanes*>(&terms_b), b0,
                                            reinterpret_cast<Lanes*>(&sums_a), fields, stride);
+                  const unsigned bits = within.to_bits();
+                  if (rec && bits)  // as in lane_neighbor_pass
+                    for (int i = 0; i < Lanes::width; ++i) {
+                      recorded[n_in] = {s.a, b0 + i, s.F[i]};
+                      n_in += (bits >> i) & 1u;
+                    }
                 });
+                if (pairs) pairs->resize(pairs->size() - (count + 3 - n_in));
                 detail::add_first<width>(reinterpret_cast<const Lanes*>(&sums_a), a, fields,
                                          stride);
               }
             },
             local_terms);
+        if (pairs) trim_capacity(*pairs);
       },
       finish, list.write_windows());
+  };
+  if (record)
+    visit(std::true_type{});
+  else
+    visit(std::false_type{});
 }
 
 }  // namespace sphdrop

@@ -98,6 +98,17 @@ inline Lanes rotated(Lanes x, unsigned k) {
 #endif
 }
 
+/// a b + c with one rounding, lane by lane.
+inline Lanes fma(Lanes a, Lanes b, Lanes c) {
+#if defined(__FMA__)
+  return Lanes(reinterpret_cast<Lanes::Reals>(_mm256_fmadd_pd(
+      reinterpret_cast<__m256d>(a.v), reinterpret_cast<__m256d>(b.v), reinterpret_cast<__m256d>(c.v))));
+#else
+  return Lanes::of(std::fma(a[0], b[0], c[0]), std::fma(a[1], b[1], c[1]),
+                   std::fma(a[2], b[2], c[2]), std::fma(a[3], b[3], c[3]));
+#endif
+}
+
 /// The sum of the four lanes, (x0 + x1) + (x2 + x3).
 inline double sum(Lanes x) { return (x[0] + x[1]) + (x[2] + x[3]); }
 

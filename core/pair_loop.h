@@ -250,6 +250,11 @@ template <int D>
 inline double difference_dot(const Eigen::Matrix<double, D, 1>* f, const PairSample<D>& s) {
   return (f[s.b] - f[s.a]).dot(s.dx);
 }
+/// A per-particle scalar f of a and of b.
+template <int D>
+inline double of_a(const double* f, const PairSample<D>& s) { return f[s.a]; }
+template <int D>
+inline double of_b(const double* f, const PairSample<D>& s) { return f[s.b]; }
 
 /// A pair recorded by a neighbour pass for the passes after it, with F at the recorded range.
 struct ListedPair {

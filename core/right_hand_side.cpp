@@ -126,8 +126,8 @@ class PairPhysics final : public RightHandSide<D> {
       rho_hat_dot_.resize(n);
       const PilotDensityRate<D> rate{v.data()};
       using Out = PassOutputs<PilotDensitySum, PilotDensityRateSum>;
-      neighbor_pass<Kernel, Out>(
-          this->pairs_, list, geometry, PairRecord{&pilot_pairs_},
+      lane_pilot_pass<Kernel, Out>(
+          this->pairs_, list, geometry, &pilot_pairs_,
           [&](std::size_t a, const Out& s) {
             p.rho_pilot[a] = pilot.total(a, self_w, s);
             rho_hat_dot_[a] = static_cast<const PilotDensityRateSum&>(s).rho_hat_dot;
@@ -135,7 +135,7 @@ class PairPhysics final : public RightHandSide<D> {
           pilot, rate);
     } else {
       lane_pilot_pass<Kernel, PassOutputs<PilotDensitySum>>(
-          this->pairs_, list, geometry,
+          this->pairs_, list, geometry, nullptr,
           [&](std::size_t a, const PilotDensitySum& s) {
             p.rho_pilot[a] = pilot.total(a, self_w, s);
           },
@@ -343,13 +343,14 @@ class PairPhysics final : public RightHandSide<D> {
   PassCounts short_pair_recording_pass(const PairGeometry<D>& geometry, bool h_derivatives,
                                        Finish&& finish, const Terms&... terms) {
     if constexpr (lane_pass_available<Out, Terms...>) {
-      if (!geometry.cohesive.fixed() && !h_derivatives) {
+      if (!geometry.cohesive.fixed()) {
         if (this->params_.marked_pair_records)
           return lane_neighbor_pass<Kernel, Out>(this->pairs_, this->list_, geometry,
                                                  PairMarkRecord{&short_marks_}, finish, terms...);
-        return lane_neighbor_pass<Kernel, Out>(this->pairs_, this->list_, geometry,
-                                               PairRecord{&this->short_pairs_, nullptr}, finish,
-                                               terms...);
+        return lane_neighbor_pass<Kernel, Out>(
+            this->pairs_, this->list_, geometry,
+            PairRecord{&this->short_pairs_, h_derivatives ? &short_dwdh_ : nullptr}, finish,
+            terms...);
       }
     }
     if (this->params_.marked_pair_records)

@@ -6,11 +6,16 @@
 // the kernel test suite checks the identity against each kernel's own h_derivative.
 #pragma once
 
+#include <cmath>
+
 namespace sphdrop {
 
-template <int D>
-inline double h_derivative_from_scaling(double w, double F, double r2, double inv_h) {
-  return -(D * w + r2 * F) * inv_h;
+/// With r^2 F fused explicitly, so that every pass (scalar or four pairs at once, whatever the
+/// compiler contracts elsewhere) gets the same bits. R: double, or Lanes (core/lanes.h).
+template <int D, class R>
+inline R h_derivative_from_scaling(R w, R F, R r2, R inv_h) {
+  using std::fma;
+  return -fma(r2, F, D * w) * inv_h;
 }
 
 }  // namespace sphdrop

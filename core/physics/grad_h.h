@@ -21,13 +21,17 @@
 
 namespace sphdrop {
 
-struct PilotDensityRateSum {
-  double rho_hat_dot;  // d rho_hat / dt
+template <class R = double>  // double, or Lanes for four pairs at once
+struct PilotDensityRateOf {
+  R rho_hat_dot;  // d rho_hat / dt
 };
-struct CohesiveRangeSensitivitySum {
-  double dW;       // sum_b m_b dW(r_ab, H_ab)/dH
-  double dW_hdot;  // sum_b m_b dW(r_ab, H_ab)/dH (dh_a/dt + dh_b/dt)
+using PilotDensityRateSum = PilotDensityRateOf<>;
+template <class R = double>
+struct CohesiveRangeSensitivityOf {
+  R dW;       // sum_b m_b dW(r_ab, H_ab)/dH
+  R dW_hdot;  // sum_b m_b dW(r_ab, H_ab)/dH (dh_a/dt + dh_b/dt)
 };
+using CohesiveRangeSensitivitySum = CohesiveRangeSensitivityOf<>;
 struct PressureSensitivitySum {
   double pi;    // sum_b m_b (P_a + P_b)/2 dW(r_ab, h_ab)/dh
   double work;  // the pressure work's dh/dt part (form as the stress work's)
@@ -35,13 +39,16 @@ struct PressureSensitivitySum {
 
 template <int D>
 struct PilotDensityRate {
-  using Out = PilotDensityRateSum;
+  template <class R>
+  using OutOf = PilotDensityRateOf<R>;
+  using Out = OutOf<double>;
   using Vec = typename PairSample<D>::Vec;
   static constexpr PairRange range = PairRange::Pilot;
   const Vec* v;
 
-  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
-    const double rate = s.F * s.dx.dot(v[s.a] - v[s.b]);  // symmetric in (a, b)
+  template <class Sample, class O>
+  void operator()(const Sample& s, O& a, O& b) const {
+    const auto rate = -s.F * difference_dot(v, s);  // F (x_a - x_b).(v_a - v_b), symmetric
     a.rho_hat_dot += s.mb * rate;
     b.rho_hat_dot += s.ma * rate;
   }
@@ -49,13 +56,16 @@ struct PilotDensityRate {
 
 template <int D>
 struct CohesiveRangeSensitivity {
-  using Out = CohesiveRangeSensitivitySum;
+  template <class R>
+  using OutOf = CohesiveRangeSensitivityOf<R>;
+  using Out = OutOf<double>;
   static constexpr PairRange range = PairRange::Cohesive;
   static constexpr bool uses_h_derivative = true;
   const double* h_dot;
 
-  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
-    const double hdot = h_dot[s.a] + h_dot[s.b];
+  template <class Sample, class O>
+  void operator()(const Sample& s, O& a, O& b) const {
+    const auto hdot = of_a(h_dot, s) + of_b(h_dot, s);
     a.dW += s.mb * s.dWdh;
     b.dW += s.ma * s.dWdh;
     a.dW_hdot += s.mb * s.dWdh * hdot;

@@ -116,7 +116,7 @@ std::vector<double> pilot_pass(const Cloud<D>& c, double skin, bool lanes, bool 
   const int before = omp_get_max_threads();
   omp_set_num_threads(1);  // the same thread shares whatever the list
   if (lanes)
-    lane_pilot_pass<Kernel, PassOutputs<PilotDensitySum>>(acc, list, geo, keep, pilot);
+    lane_pilot_pass<Kernel, PassOutputs<PilotDensitySum>>(acc, list, geo, nullptr, keep, pilot);
   else
     neighbor_pass<Kernel, PassOutputs<PilotDensitySum>>(acc, list, geo, PairRecord{}, keep,
                                                         pilot);

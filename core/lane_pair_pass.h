@@ -9,13 +9,15 @@
 // written: no gather and no scatter. So the kernels and the terms of a pass run in one loop
 // over chunks, lanes past a run's end or outside the range masked to zero.
 //
-// The same pairs as neighbor_pass (pair_loop.h) and the same kernel arithmetic, so b's sums and
-// the recorded pairs within h_ab (stored or marked) are the same as there. a's own sums are
-// kept in four lanes, lane i for the b with b mod 4 = i: each lane adds its pairs in index
+// The same pairs as neighbor_pass (pair_loop.h) and the same kernel arithmetic, so the recorded
+// pairs within h_ab (stored or marked) with their F and dW/dh are the same as there, and b's
+// sums take the same contributions in the same order (the last bits can differ where GCC fused
+// a multiply and an add in one pass and not in the other). a's own sums are kept in four lanes, lane i for the b with b mod 4 = i: each lane adds its pairs in index
 // order, so the sums do not depend on how the list was cut into chunks, which depends on the
 // listed pairs beyond the range, which change at each rebuild (on one thread results do not
 // depend on when the list was rebuilt). The four lanes are added at the end, so a's sums differ
-// from neighbor_pass's in the last bits. A term runs here when it has a lane form:
+// from neighbor_pass's in the last bits. Lanes outside the pairs have w = F = dW/dh = 0 and
+// contribute +-0 to every term (each is proportional to one of them). A term runs here when it has a lane form:
 // `template <class R> using OutOf` (its Out with R = Lanes) and an operator() templated on the
 // sample (PairSample or LanePairSample).
 #pragma once

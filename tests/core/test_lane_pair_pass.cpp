@@ -1,11 +1,12 @@
 // The lane passes (core/lane_pair_pass.h) against the scalar neighbour pass (core/pair_loop.h)
 // on a jittered cloud with unequal smoothing lengths and masses: the same sums to round-off,
-// the same recorded pairs and marks to the bit, and results that do not depend on the listed
+// the same recorded pairs, dW/dh and marks to the bit (grad_h's passes as well), and results that do not depend on the listed
 // pairs beyond the range (lists built with different skins), in 2-D and 3-D, for each kernel,
-// on one and two threads. And the lane primitives (core/lanes.h) against lane-by-lane results.
+// on one and two threads. (The lane primitives: test_lanes.cpp.)
 #include "core/kernels/kernels.h"
 #include "core/lane_pair_pass.h"
 #include "core/physics/cohesion.h"
+#include "core/physics/grad_h.h"
 #include "core/physics/pilot_density.h"
 #include "core/physics/summation_density.h"
 
@@ -56,9 +57,18 @@ Cloud<D> jittered_lattice(int side, unsigned seed) {
 struct Result {
   std::vector<double> sums;  // per particle, the Out's fields
   std::vector<ListedPair> pairs;
+  std::vector<double> dWdh;  // of the pairs, when recorded
   std::vector<std::uint64_t> marks;
   PassCounts counts;
+  std::size_t listed = 0;  // pairs in the neighbour list
 };
+
+template <class T>
+std::vector<T> joined(const std::vector<PerThread<UninitialisedVector<T>>>& lists) {
+  std::vector<T> all;
+  for (const auto& t : lists) all.insert(all.end(), t.value.begin(), t.value.end());
+  return all;
+}
 
 
 template <int D>
@@ -68,6 +78,8 @@ template <class Kernel, int D>
 Result density_pass(const Cloud<D>& c, double skin, bool lanes, bool marks, int threads) {
   const double h0 = 2.25;
   const CohesiveRange range{2.0, 0.0};
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);  // before the build: the list's write windows are for them
   NeighborList<D> list;
   list.build(c.x, c.h, h0, range.c, skin, h0);
   const PairGeometry<D> geo{c.x, c.h, h0, range, c.m};
@@ -83,8 +95,6 @@ Result density_pass(const Cloud<D>& c, double skin, bool lanes, bool marks, int 
   PairAccumulator acc;
   PairLists pairs;
   PairMarks words;
-  const int before = omp_get_max_threads();
-  omp_set_num_threads(threads);
   if (lanes && marks)
     r.counts = lane_neighbor_pass<Kernel, Out<D>>(acc, list, geo, PairMarkRecord{&words}, keep,
                                                   cohesive_density, cohesion, density);
@@ -98,8 +108,75 @@ Result density_pass(const Cloud<D>& c, double skin, bool lanes, bool marks, int 
     r.counts = neighbor_pass<Kernel, Out<D>>(acc, list, geo, PairRecord{&pairs}, keep,
                                              cohesive_density, cohesion, density);
   omp_set_num_threads(before);
-  for (auto& t : pairs) r.pairs.insert(r.pairs.end(), t.value.begin(), t.value.end());
-  for (auto& t : words) r.marks.insert(r.marks.end(), t.value.begin(), t.value.end());
+  r.pairs = joined(pairs);
+  r.marks = joined(words);
+  r.listed = list.pair_count();
+  return r;
+}
+
+/// grad_h's density pass: the cohesive range's sensitivity (dW/dH) besides, dW/dh recorded.
+template <int D>
+Result grad_h_density_pass(const Cloud<D>& c, bool lanes, int threads) {
+  using Kernel = LucyKernel<D>;
+  using GradHOut = PaddedPassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>,
+                                     CohesiveRangeSensitivitySum>;
+  const double h0 = 2.25;
+  const CohesiveRange range{2.0, 0.0};
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  NeighborList<D> list;
+  list.build(c.x, c.h, h0, range.c, 0.3, h0);
+  const PairGeometry<D> geo{c.x, c.h, h0, range, c.m};
+  std::vector<double> h_dot(c.x.size());
+  for (std::size_t a = 0; a < h_dot.size(); ++a) h_dot[a] = 0.01 * c.v[a][0];
+  const SummationDensity<D> density{c.m.data()};
+  const CohesiveDensity<D> cohesive_density{c.m.data()};
+  const CohesiveForce<D> cohesion{2.0, c.v.data()};
+  const CohesiveRangeSensitivity<D> sensitivity{h_dot.data()};
+  constexpr std::size_t width = 2 + D + 1 + 2;
+  Result r;
+  r.sums.resize(c.x.size() * width);
+  auto keep = [&](std::size_t a, const GradHOut& s) {
+    std::memcpy(&r.sums[a * width], &s, width * sizeof(double));
+  };
+  PairAccumulator acc;
+  PairLists pairs;
+  ScalarLists dwdh;
+  const PairRecord record{&pairs, &dwdh};
+  if (lanes)
+    r.counts = lane_neighbor_pass<Kernel, GradHOut>(acc, list, geo, record, keep,
+                                                    cohesive_density, cohesion, density,
+                                                    sensitivity);
+  else
+    r.counts = neighbor_pass<Kernel, GradHOut>(acc, list, geo, record, keep, cohesive_density,
+                                               cohesion, density, sensitivity);
+  omp_set_num_threads(before);
+  r.pairs = joined(pairs);
+  r.dWdh = joined(dwdh);
+  return r;
+}
+
+/// grad_h's pilot pass: d rho_hat/dt besides, the pairs within h0 recorded with F.
+template <int D>
+Result grad_h_pilot_pass(const Cloud<D>& c, bool lanes) {
+  using Kernel = LucyKernel<D>;
+  using PilotOut = PassOutputs<PilotDensitySum, PilotDensityRateSum>;
+  const double h0 = 2.25;
+  NeighborList<D> list;
+  list.build(c.x, c.h, h0, 2.0, 0.3, h0);
+  const PairGeometry<D> geo{c.x, c.h, h0, CohesiveRange{2.0, 0.0}, c.m};
+  const PilotDensity<D> pilot{c.m.data()};
+  const PilotDensityRate<D> rate{c.v.data()};
+  Result r;
+  r.sums.resize(2 * c.x.size());
+  auto keep = [&](std::size_t a, const PilotOut& s) { std::memcpy(&r.sums[2 * a], &s, sizeof(s)); };
+  PairAccumulator acc;
+  PairLists pairs;
+  if (lanes)
+    lane_pilot_pass<Kernel, PilotOut>(acc, list, geo, &pairs, keep, pilot, rate);
+  else
+    neighbor_pass<Kernel, PilotOut>(acc, list, geo, PairRecord{&pairs}, keep, pilot, rate);
+  r.pairs = joined(pairs);
   return r;
 }
 
@@ -183,6 +260,7 @@ TEMPLATE_TEST_CASE_SIG("the lane passes do not depend on the listed pairs beyond
   const Result short_skin = density_pass<LucyKernel<D>, D>(cloud, 0.1, true, false, 1);
   const Result long_skin = density_pass<LucyKernel<D>, D>(cloud, 0.9, true, false, 1);
   REQUIRE(long_skin.counts.pairs_in_range == short_skin.counts.pairs_in_range);
+  REQUIRE(long_skin.listed > short_skin.listed + short_skin.listed / 10);
   CHECK(long_skin.sums == short_skin.sums);
   CHECK(same_pairs(long_skin.pairs, short_skin.pairs));
   CHECK(pilot_pass<LucyKernel<D>, D>(cloud, 0.1, true, true) ==
@@ -201,18 +279,28 @@ TEMPLATE_TEST_CASE_SIG("the lane pilot pass gives the scalar pass's pilot densit
   }
 }
 
-TEST_CASE("lanes: masks, rotation, sums and the loads at the end of the arrays", "[lanes]") {
-  const Lanes x = Lanes::of(1.0, 2.0, 3.0, 4.0);
-  for (unsigned k = 0; k < 4; ++k) {
-    const Lanes r = rotated(x, k);
-    for (int i = 0; i < 4; ++i) CHECK(r[(i + static_cast<int>(k)) % 4] == x[i]);
+TEMPLATE_TEST_CASE_SIG("grad_h's lane passes give the scalar passes' sums and records",
+                       "[pair_loop][lanes]", ((int D), D), 2, 3) {
+  const Cloud<D> cloud = jittered_lattice<D>(D == 2 ? 24 : 9, 17);
+  for (int threads : {1, 2}) {
+    CAPTURE(threads);
+    const Result scalar = grad_h_density_pass<D>(cloud, false, threads);
+    const Result lanes = grad_h_density_pass<D>(cloud, true, threads);
+    REQUIRE(scalar.dWdh.size() == scalar.pairs.size());
+    REQUIRE(scalar.pairs.size() > 4 * cloud.x.size());
+    CHECK(same_pairs(lanes.pairs, scalar.pairs));
+    CHECK(lanes.dWdh == scalar.dWdh);
+    CHECK(worst_relative_difference(lanes.sums, scalar.sums, 2 + D + 1 + 2) < 1e-12);
   }
-  for (int count = 0; count <= 4; ++count) CHECK(LaneMask::first(count).to_bits() == (1u << count) - 1);
-  const Lanes m = masked(x, Lanes::of(0.0, 5.0, 0.0, 5.0) < Lanes(1.0));
-  CHECK((m[0] == 1.0 && m[1] == 0.0 && m[2] == 3.0 && m[3] == 0.0));
-  CHECK(sum(Lanes::of(1e16, 1.0, -1e16, 1.0)) == (1e16 + 1.0) + (-1e16 + 1.0));
-  CHECK(sqrt(Lanes::of(4.0, 9.0, 2.0, 0.0))[2] == std::sqrt(2.0));
-  // four lanes from b0 = n - 2: the last two read particle n - 1 (nothing past the array)
+  const Result scalar = grad_h_pilot_pass<D>(cloud, false);
+  const Result lanes = grad_h_pilot_pass<D>(cloud, true);
+  REQUIRE(scalar.pairs.size() > 2 * cloud.x.size());
+  CHECK(same_pairs(lanes.pairs, scalar.pairs));
+  CHECK(worst_relative_difference(lanes.sums, scalar.sums, 2) < 1e-12);
+}
+
+TEST_CASE("lanes: the loads at the end of the arrays read nothing past them", "[lanes]") {
+  // four lanes from b0 = n - 2: the last two read particle n - 1
   const std::vector<double> h{1.0, 2.0, 3.0, 4.0, 5.0};
   const Lanes tail = detail::load_lanes(h.data(), 3, h.size());
   CHECK((tail[0] == 4.0 && tail[1] == 5.0 && tail[2] == 5.0 && tail[3] == 5.0));
@@ -222,4 +310,10 @@ TEST_CASE("lanes: masks, rotation, sums and the loads at the end of the arrays",
   CHECK((c[0][0] == 10 && c[0][3] == 40 && c[1][0] == 11 && c[1][3] == 41));
   detail::load_lanes<2>(xy.data(), 3, 5, c);
   CHECK((c[0][0] == 30 && c[0][1] == 40 && c[0][3] == 40 && c[1][2] == 41));
+  const std::vector<double> xyz{0, 1, 2, 10, 11, 12, 20, 21, 22, 30, 31, 32, 40, 41, 42};
+  Lanes d[3];
+  detail::load_lanes<3>(xyz.data(), 1, 5, d);
+  CHECK((d[0][0] == 10 && d[1][1] == 21 && d[2][3] == 42));
+  detail::load_lanes<3>(xyz.data(), 2, 5, d);
+  CHECK((d[0][0] == 20 && d[2][2] == 42 && d[2][3] == 42));
 }

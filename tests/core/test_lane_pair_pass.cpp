@@ -1,8 +1,8 @@
 // The lane passes (core/lane_pair_pass.h) against the scalar neighbour pass (core/pair_loop.h)
 // on a jittered cloud with unequal smoothing lengths and masses: the same sums to round-off,
-// the same recorded pairs, dW/dh and marks to the bit (grad_h's passes as well), and results that do not depend on the listed
-// pairs beyond the range (lists built with different skins), in 2-D and 3-D, for each kernel,
-// on one and two threads. (The lane primitives: test_lanes.cpp.)
+// the same recorded pairs, dW/dh and marks to the bit (grad_h's passes as well), and results
+// that do not depend on the listed pairs beyond the range (lists built with different skins),
+// in 2-D and 3-D, for each kernel, on one and two threads. (The lane primitives: test_lanes.cpp.)
 #include "core/kernels/kernels.h"
 #include "core/lane_pair_pass.h"
 #include "core/physics/cohesion.h"

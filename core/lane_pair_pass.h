@@ -112,6 +112,31 @@ inline void apply_lane_terms(const LanePairSample<D>& s, LaneOut& oa, LaneOut& o
       ...);
 }
 
+/// The sample's b0, m_b and x_a - x_b for the chunk at b0 (xs: the positions, xa: a's);
+/// returns r^2.
+template <int D>
+inline Lanes set_offsets(LanePairSample<D>& s, const double* xs, const double* xa,
+                         const double* ms, std::uint32_t b0) {
+  s.b0 = b0;
+  Lanes xb[D];
+  load_lanes<D>(xs, b0, s.n, xb);
+  s.mb = load_lanes(ms, b0, s.n);
+  for (int d = 0; d < D; ++d) s.dx[d] = xa[d] - xb[d];
+  Lanes r2 = s.dx[0] * s.dx[0];
+  for (int d = 1; d < D; ++d) r2 = r2 + s.dx[d] * s.dx[d];
+  return r2;
+}
+
+/// The sample's w, F and, when asked, dW/dh of the kernel at 1/h = inv_h, zero outside `within`.
+template <class Kernel, bool with_dWdh, int D>
+inline void set_kernel(LanePairSample<D>& s, Lanes r2, Lanes inv_h, LaneMask within) {
+  const auto k = Kernel::value_and_factor_inv(s.r, inv_h);
+  s.w = masked(k.value, within);
+  s.F = masked(k.factor, within);
+  if constexpr (with_dWdh)
+    s.dWdh = masked(h_derivative_from_scaling<D>(k.value, k.factor, r2, inv_h), within);
+}
+
 /// chunk(j, b0, lanes) for each chunk of a sorted neighbour list nb[0, count): the entries
 /// nb[j, j + lanes) = b0, b0 + 1, ..., lanes <= 4, each run cut from its start.
 template <class Chunk>
@@ -253,14 +278,8 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 std::size_t n_h = 0;
                 LaneOut sums_a{};
                 detail::for_each_chunk(nb, count, [&](std::size_t j, std::uint32_t b0, int lanes) __attribute__((flatten)) {
-                  s.b0 = b0;
-                  Lanes xb[D];
-                  detail::load_lanes<D>(xs, b0, n, xb);
+                  const Lanes r2 = detail::set_offsets(s, xs, xa, ms, b0);
                   const Lanes hb = detail::load_lanes(hs, b0, n);
-                  s.mb = detail::load_lanes(ms, b0, n);
-                  for (int d = 0; d < D; ++d) s.dx[d] = xa[d] - xb[d];
-                  Lanes r2 = s.dx[0] * s.dx[0];
-                  for (int d = 1; d < D; ++d) r2 = r2 + s.dx[d] * s.dx[d];
                   const Lanes hab = 0.5 * (ha + hb);
                   const Lanes Hab = c * hab;
                   const LaneMask in_H = (r2 < Hab * Hab) & LaneMask::first(lanes);
@@ -269,24 +288,13 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   mine += static_cast<std::size_t>(__builtin_popcount(in_H.to_bits()));
                   LaneOut terms_a{}, terms_b{};
                   if constexpr (cohesive) {
-                    const auto kH = Kernel::value_and_factor_inv(s.r, inv_H);
-                    s.w = masked(kH.value, in_H);
-                    s.F = masked(kH.factor, in_H);
-                    if constexpr (cohesive_dWdh)
-                      s.dWdh = masked(h_derivative_from_scaling<D>(kH.value, kH.factor, r2, inv_H),
-                                      in_H);
+                    detail::set_kernel<Kernel, cohesive_dWdh>(s, r2, inv_H, in_H);
                     detail::apply_lane_terms<PairRange::Cohesive>(s, terms_a, terms_b, copies...);
                   }
                   const LaneMask in_h = cohesive ? in_H & (s.r < hab) : in_H;
                   const unsigned bits = in_h.to_bits();
                   if (bits) {  // a quarter of the pairs in 2-D, an eighth in 3-D
-                    const Lanes inv_h = c * inv_H;  // 1/h_ab = c/H_ab
-                    const auto kh = Kernel::value_and_factor_inv(s.r, inv_h);
-                    s.w = masked(kh.value, in_h);
-                    s.F = masked(kh.factor, in_h);
-                    if constexpr (smoothing_dWdh)
-                      s.dWdh = masked(h_derivative_from_scaling<D>(kh.value, kh.factor, r2, inv_h),
-                                      in_h);
+                    detail::set_kernel<Kernel, smoothing_dWdh>(s, r2, c * inv_H, in_h);  // 1/h_ab = c/H_ab
                     detail::apply_lane_terms<PairRange::Smoothing>(s, terms_a, terms_b, copies...);
                   }
                   detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
@@ -375,13 +383,7 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 std::size_t n_in = 0;
                 LaneOut sums_a{};
                 detail::for_each_chunk(nb, count, [&](std::size_t, std::uint32_t b0, int lanes) __attribute__((flatten)) {
-                  s.b0 = b0;
-                  Lanes xb[D];
-                  detail::load_lanes<D>(xs, b0, n, xb);
-                  s.mb = detail::load_lanes(ms, b0, n);
-                  for (int d = 0; d < D; ++d) s.dx[d] = xa[d] - xb[d];
-                  Lanes r2 = s.dx[0] * s.dx[0];
-                  for (int d = 1; d < D; ++d) r2 = r2 + s.dx[d] * s.dx[d];
+                  const Lanes r2 = detail::set_offsets(s, xs, xa, ms, b0);
                   const LaneMask within = (r2 < h0_sq) & LaneMask::first(lanes);
                   s.r = sqrt(r2);
                   const auto k0 = Kernel::value_and_factor_inv(s.r, Lanes(inv_h0));

@@ -342,24 +342,22 @@ class PairPhysics final : public RightHandSide<D> {
   template <class Out, class Finish, class... Terms>
   PassCounts short_pair_recording_pass(const PairGeometry<D>& geometry, bool h_derivatives,
                                        Finish&& finish, const Terms&... terms) {
+    auto recording = [&](auto&& pass) {
+      if (this->params_.marked_pair_records) return pass(PairMarkRecord{&short_marks_});
+      return pass(PairRecord{&this->short_pairs_, h_derivatives ? &short_dwdh_ : nullptr});
+    };
+    // four pairs at a time where every term has a lane form (core/lane_pair_pass.h)
     if constexpr (lane_pass_available<Out, Terms...>) {
-      if (!geometry.cohesive.fixed()) {
-        if (this->params_.marked_pair_records)
-          return lane_neighbor_pass<Kernel, Out>(this->pairs_, this->list_, geometry,
-                                                 PairMarkRecord{&short_marks_}, finish, terms...);
-        return lane_neighbor_pass<Kernel, Out>(
-            this->pairs_, this->list_, geometry,
-            PairRecord{&this->short_pairs_, h_derivatives ? &short_dwdh_ : nullptr}, finish,
-            terms...);
-      }
+      if (!geometry.cohesive.fixed())
+        return recording([&](auto record) {
+          return lane_neighbor_pass<Kernel, Out>(this->pairs_, this->list_, geometry, record,
+                                                 finish, terms...);
+        });
     }
-    if (this->params_.marked_pair_records)
-      return neighbor_pass<Kernel, Out>(this->pairs_, this->list_, geometry,
-                                        PairMarkRecord{&short_marks_}, finish, terms...);
-    return neighbor_pass<Kernel, Out>(
-        this->pairs_, this->list_, geometry,
-        PairRecord{&this->short_pairs_, h_derivatives ? &short_dwdh_ : nullptr}, finish,
-        terms...);
+    return recording([&](auto record) {
+      return neighbor_pass<Kernel, Out>(this->pairs_, this->list_, geometry, record, finish,
+                                        terms...);
+    });
   }
 
   /// A pass of Smoothing terms over the pairs the density pass left, stored or marked, with

@@ -36,7 +36,7 @@
 namespace sphdrop {
 
 /// Four pairs (a, b0 + i), i < 4, as the lane form of a term sees them (see PairSample); lanes
-/// outside the pass's pairs have w = F = 0.
+/// outside the pass's pairs have w = F = dW/dh = 0.
 template <int D>
 struct LanePairSample {
   std::uint32_t a, b0;

@@ -12,12 +12,13 @@
 // The same pairs as neighbor_pass (pair_loop.h) and the same kernel arithmetic, so the recorded
 // pairs within h_ab (stored or marked) with their F and dW/dh are the same as there, and b's
 // sums take the same contributions in the same order (the last bits can differ where GCC fused
-// a multiply and an add in one pass and not in the other). a's own sums are kept in four lanes, lane i for the b with b mod 4 = i: each lane adds its pairs in index
-// order, so the sums do not depend on how the list was cut into chunks, which depends on the
-// listed pairs beyond the range, which change at each rebuild (on one thread results do not
-// depend on when the list was rebuilt). The four lanes are added at the end, so a's sums differ
-// from neighbor_pass's in the last bits. Lanes outside the pairs have w = F = dW/dh = 0 and
-// contribute +-0 to every term (each is proportional to one of them). A term runs here when it has a lane form:
+// a multiply and an add in one pass and not in the other). a's own sums are kept in four lanes,
+// lane i for the b with b mod 4 = i: each lane adds its pairs in index order, so the sums do
+// not depend on how the list was cut into chunks, which depends on the listed pairs beyond the
+// range, which change at each rebuild (on one thread results do not depend on when the list was
+// rebuilt). The four lanes are added at the end, so a's sums differ from neighbor_pass's in the
+// last bits. Lanes outside the pairs have w = F = dW/dh = 0 and contribute +-0 to every term
+// (each is proportional to one of them). A term runs here when it has a lane form:
 // `template <class R> using OutOf` (its Out with R = Lanes) and an operator() templated on the
 // sample (PairSample or LanePairSample).
 #pragma once
@@ -227,26 +228,20 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
   // GCC stopped inlining the terms and the loads into it (the pass twice as slow)
   auto visit = [&](auto recording_dWdh) {
   constexpr bool smoothing_dWdh =
-      detail::h_derivative_in_range<PairRange::Smoothing, Terms...> || decltype(recording_dWdh)::value;
+      detail::h_derivative_in_range<PairRange::Smoothing, Terms...> ||
+      decltype(recording_dWdh)::value;
   acc.accumulate_fields<Out>(
       n,
       [&](int t, int nt, double* fields, std::size_t stride) {
-        UninitialisedVector<ListedPair>* shorts = record_pairs ? &(*record_pairs)[t].value : nullptr;
+        UninitialisedVector<ListedPair>* shorts =
+            record_pairs ? &(*record_pairs)[t].value : nullptr;
         UninitialisedVector<double>* dwdh =
             record_h_derivatives ? &(*record_h_derivatives)[t].value : nullptr;
         UninitialisedVector<std::uint64_t>* marks =
             record_marks ? &(*record_marks)[t].value : nullptr;
         const ThreadRange range = list.balanced_range(t, nt);
         const double c = cohesive ? geo.cohesive.c : 1.0;
-        if (marks) marks->reserve(list.pairs_in(range.lo, range.hi) / 64 + (range.hi - range.lo));
-        if (shorts && shorts->capacity() == 0 && geo.cohesive.c > 1.0) {  // as in neighbor_pass
-          const std::size_t estimate =
-              static_cast<std::size_t>(1.25 / std::pow(geo.cohesive.c, D) *
-                                       static_cast<double>(list.pairs_in(range.lo, range.hi))) +
-              64;
-          shorts->reserve(estimate);
-          if (dwdh) dwdh->reserve(estimate);
-        }
+        detail::reserve_records(list, range, geo.cohesive, shorts, dwdh, marks);
         const double* xs = reinterpret_cast<const double*>(geo.x.data());
         const double* hs = geo.h.data();
         const double* ms = geo.m.data();
@@ -277,7 +272,8 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 }
                 std::size_t n_h = 0;
                 LaneOut sums_a{};
-                detail::for_each_chunk(nb, count, [&](std::size_t j, std::uint32_t b0, int lanes) __attribute__((flatten)) {
+                auto chunk = [&](std::size_t j, std::uint32_t b0, int lanes)
+                                 __attribute__((flatten)) {
                   const Lanes r2 = detail::set_offsets(s, xs, xa, ms, b0);
                   const Lanes hb = detail::load_lanes(hs, b0, n);
                   const Lanes hab = 0.5 * (ha + hb);
@@ -294,7 +290,8 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   const LaneMask in_h = cohesive ? in_H & (s.r < hab) : in_H;
                   const unsigned bits = in_h.to_bits();
                   if (bits) {  // a quarter of the pairs in 2-D, an eighth in 3-D
-                    detail::set_kernel<Kernel, smoothing_dWdh>(s, r2, c * inv_H, in_h);  // 1/h_ab = c/H_ab
+                    // 1/h_ab = c/H_ab
+                    detail::set_kernel<Kernel, smoothing_dWdh>(s, r2, c * inv_H, in_h);
                     detail::apply_lane_terms<PairRange::Smoothing>(s, terms_a, terms_b, copies...);
                   }
                   detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
@@ -312,7 +309,8 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                     if (bit > 60 && (bits >> (64 - bit))) words[j / 64 + 1] |= bits >> (64 - bit);
                     n_h += static_cast<std::size_t>(__builtin_popcount(bits));
                   }
-                });
+                };
+                detail::for_each_chunk(nb, count, chunk);
                 if (shorts) shorts->resize(shorts->size() - (count + 3 - n_h));
                 if (dwdh) dwdh->resize(dwdh->size() - (count + 3 - n_h));
                 mine_recorded += n_h;
@@ -374,15 +372,17 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
               for (std::size_t a = range.lo; a < range.hi; ++a) {
                 const std::size_t count = near ? list.near_count(a) : list.count(a);
                 block.fit(count, D);
-                const std::uint32_t* __restrict nb = near ? list.near_neighbors(a, block.neighbors())
-                                                          : list.neighbors(a, block.neighbors());
+                const std::uint32_t* __restrict nb =
+                    near ? list.near_neighbors(a, block.neighbors())
+                         : list.neighbors(a, block.neighbors());
                 s.a = static_cast<std::uint32_t>(a);
                 s.ma = ms[a];
                 const double* xa = xs + D * a;
                 ListedPair* recorded = pairs ? detail::extend(*pairs, count + 3) : nullptr;
                 std::size_t n_in = 0;
                 LaneOut sums_a{};
-                detail::for_each_chunk(nb, count, [&](std::size_t, std::uint32_t b0, int lanes) __attribute__((flatten)) {
+                auto chunk = [&](std::size_t, std::uint32_t b0, int lanes)
+                                 __attribute__((flatten)) {
                   const Lanes r2 = detail::set_offsets(s, xs, xa, ms, b0);
                   const LaneMask within = (r2 < h0_sq) & LaneMask::first(lanes);
                   s.r = sqrt(r2);
@@ -400,7 +400,8 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
                       recorded[n_in] = {s.a, b0 + i, s.F[i]};
                       n_in += (bits >> i) & 1u;
                     }
-                });
+                };
+                detail::for_each_chunk(nb, count, chunk);
                 if (pairs) pairs->resize(pairs->size() - (count + 3 - n_in));
                 detail::add_first<width>(reinterpret_cast<const Lanes*>(&sums_a), a, fields,
                                          stride);

@@ -35,7 +35,6 @@ struct Lanes {
 
   Lanes& operator+=(Lanes o) { v += o.v; return *this; }
   Lanes& operator-=(Lanes o) { v -= o.v; return *this; }
-  Lanes& operator*=(Lanes o) { v *= o.v; return *this; }
 };
 
 inline Lanes operator+(Lanes a, Lanes b) { return Lanes(a.v + b.v); }

@@ -365,6 +365,25 @@ inline PairMarks* recorded_marks(const PairMarkRecord& r) { return r.marks; }
   }
 }
 
+/// Sizes a thread's records of the pairs within h_ab for its first particles `range` before a
+/// neighbour pass fills them: marks from the list, and the first time pairs (and dW/dh) from
+/// the pairs within h_ab being about 1/c^d of those listed, so that they do not grow by doubling
+/// and then get trimmed (the two copies side by side were the peak of a 3-D run's memory).
+template <int D>
+void reserve_records(const NeighborList<D>& list, ThreadRange range, const CohesiveRange& cohesive,
+                     UninitialisedVector<ListedPair>* pairs, UninitialisedVector<double>* dwdh,
+                     UninitialisedVector<std::uint64_t>* marks) {
+  const std::size_t listed = list.pairs_in(range.lo, range.hi);
+  if (marks) marks->reserve(listed / 64 + (range.hi - range.lo));
+  const double c = cohesive.fixed() ? 1.0 : cohesive.c;
+  if (pairs && pairs->capacity() == 0 && c > 1.0) {
+    const double share = 1.25 / std::pow(c, D);
+    const std::size_t estimate = static_cast<std::size_t>(share * static_cast<double>(listed)) + 64;
+    pairs->reserve(estimate);
+    if (dwdh) dwdh->reserve(estimate);
+  }
+}
+
 template <class Lists>
 void prepare(Lists* lists, int threads) {
   if (!lists) return;
@@ -390,7 +409,9 @@ struct PassCounts {
   std::size_t pairs_recorded = 0;  // pairs written to the record or marked
 };
 
-/// One pass over the neighbour list. With Pilot terms it visits the pairs within h0 and gives
+/// One pass over the neighbour list (the engine runs the pilot pass, and the density pass where
+/// every term has a lane form, in core/lane_pair_pass.h; this one is also the reference its
+/// tests compare against). With Pilot terms it visits the pairs within h0 and gives
 /// them the kernel at h0; otherwise the pairs within H_ab or h_ab, giving the Cohesive terms
 /// the kernel at H_ab and, for the pairs within h_ab, the Smoothing terms the kernel at h_ab.
 /// `record` receives the pairs within h0 (pilot) or h_ab (otherwise), per thread.
@@ -428,20 +449,7 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
             record_marks ? &(*record_marks)[t].value : nullptr;
         std::size_t mine = 0, mine_recorded = 0;
         const ThreadRange range = list.balanced_range(t, nt);
-        if (marks) marks->reserve(list.pairs_in(range.lo, range.hi) / 64 + (range.hi - range.lo));
-        // the first pass sizes the record from the list (pairs within h_ab are about 1/c^d of
-        // those listed), so that it does not grow by doubling and then get trimmed: the two
-        // copies side by side were the peak of a 3-D run's memory
-        if constexpr (!pilot) {
-          const double c = geo.cohesive.fixed() ? 1.0 : geo.cohesive.c;
-          if (shorts && shorts->capacity() == 0 && c > 1.0) {
-            const double share = 1.25 / std::pow(c, D);
-            const std::size_t estimate =
-                static_cast<std::size_t>(share * static_cast<double>(list.pairs_in(range.lo, range.hi))) + 64;
-            shorts->reserve(estimate);
-            if (dwdh) dwdh->reserve(estimate);
-          }
-        }
+        if constexpr (!pilot) detail::reserve_records(list, range, geo.cohesive, shorts, dwdh, marks);
         PairSample<D> s;
         s.F = s.dWdh = 0.0;
         static_assert(sizeof(typename PairSample<D>::Vec) == D * sizeof(double),

@@ -91,6 +91,17 @@ struct LanesOf<PaddedPassOutputs<Outs...>> {
   using type = PassOutputs<typename LanesOf<Outs>::type...>;
 };
 
+/// The pass output without padding: the lane passes keep their sums by field, where padding
+/// would only be one more field to zero and to add up.
+template <class Out>
+struct Unpadded {
+  using type = Out;
+};
+template <class... Outs>
+struct Unpadded<PaddedPassOutputs<Outs...>> {
+  using type = PassOutputs<Outs...>;
+};
+
 template <class T, class = void>
 struct has_lane_form : std::false_type {};
 template <class T>
@@ -204,7 +215,7 @@ constexpr bool lane_pilot_available =
 
 /// neighbor_pass (pair_loop.h) for Cohesive and Smoothing terms with H_ab = c h_ab (not a fixed
 /// length), recording the pairs within h_ab as pairs (with dW/dh if asked) or marks, four pairs
-/// at a time (see above).
+/// at a time (see above). finish gets the sums as Out without its padding (PaddedPassOutputs).
 template <class Kernel, class Out, int D, class Record, class Finish, class... Terms>
 PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                               const PairGeometry<D>& geo, Record record, Finish&& finish,
@@ -230,7 +241,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
   constexpr bool smoothing_dWdh =
       detail::h_derivative_in_range<PairRange::Smoothing, Terms...> ||
       decltype(recording_dWdh)::value;
-  acc.accumulate_fields<Out>(
+  acc.accumulate_fields<typename detail::Unpadded<Out>::type>(
       n,
       [&](int t, int nt, double* fields, std::size_t stride) {
         UninitialisedVector<ListedPair>* shorts =
@@ -353,7 +364,7 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
   detail::prepare(record, omp_get_max_threads());
   auto visit = [&](auto recording) {  // decided once per pass, as in lane_neighbor_pass
   constexpr bool rec = decltype(recording)::value;
-  acc.accumulate_fields<Out>(
+  acc.accumulate_fields<typename detail::Unpadded<Out>::type>(
       n,
       [&](int t, int nt, double* fields, std::size_t stride) {
         UninitialisedVector<ListedPair>* pairs = rec ? &(*record)[t].value : nullptr;

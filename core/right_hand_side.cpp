@@ -28,13 +28,14 @@ class PairPhysics final : public RightHandSide<D> {
 
   PairPhysics(const PhysicsParams& params, const Eos& eos) : Base(params), eos_(eos) {
     adke_ = AdaptiveKernel{params.h0, params.adke_k, params.adke_eps, params.adke_inverted};
+    keeps_P_ = grad_h_active() || params.second_derivatives == SecondDerivatives::OnePass;
   }
 
   void densities(Particles<D>& p, const std::vector<Vec>& v,
                  const std::vector<double>* U) override {
     const bool grad_h = grad_h_active();
     pilot_and_smoothing_lengths(p, v, grad_h);
-    if (U) this->bad_density_.resize(p.size());
+    if (U) size_thermo_outputs(p.size());
     if (grad_h && !this->params_.cohesive_range().fixed())
       density_pass<true>(p, v, U);
     else
@@ -43,7 +44,7 @@ class PairPhysics final : public RightHandSide<D> {
 
   void thermo(Particles<D>& p, const std::vector<double>& U) override {
     const std::size_t n = p.size();
-    this->bad_density_.resize(n);
+    size_thermo_outputs(n);
     for_each_item(n, LoopCost::few_operations, [&](std::size_t a) { update_thermo(p, a, U); });
   }
 
@@ -146,16 +147,19 @@ class PairPhysics final : public RightHandSide<D> {
     for (std::size_t a = 0; a < n; ++a) log_sum += std::log(p.rho_pilot[a]);
     this->g_ = std::exp(log_sum / static_cast<double>(n));
     const double g = this->g_;
-    for_each_item(n, LoopCost::transcendental,
-                  [&](std::size_t a) { p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g); });
     if (grad_h) {  // dh_a/dt = s h_a (rho_hat_dot_a / rho_hat_a - <rho_hat_dot / rho_hat>)
-      double mean = 0.0;
+      double mean = 0.0;  // serial, as g
       for (std::size_t a = 0; a < n; ++a) mean += rho_hat_dot_[a] / p.rho_pilot[a];
       mean /= static_cast<double>(n);
       h_dot_.resize(n);
       const double s = adke_exponent();
-      for (std::size_t a = 0; a < n; ++a)
+      for_each_item(n, LoopCost::transcendental, [&](std::size_t a) {
+        p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g);
         h_dot_[a] = s * p.h[a] * (rho_hat_dot_[a] / p.rho_pilot[a] - mean);
+      });
+    } else {
+      for_each_item(n, LoopCost::transcendental,
+                    [&](std::size_t a) { p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g); });
     }
     if (!list.still_valid(p.x, &p.h)) this->rebuild_neighbor_list(p);
   }
@@ -190,7 +194,7 @@ class PairPhysics final : public RightHandSide<D> {
           PaddedPassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>, CohesiveRangeSensitivitySum>;
       counts = short_pair_recording_pass<Out>(
           geometry, true,
-          [&](std::size_t a, const Out& s) {
+          [&](std::size_t a, const auto& s) {  // Out, or Out without its padding
             finish_densities(a, s);
             // self term: d/dt of m_a W(0, c h_a) and its dH
             const double dW0 = m[a] * Kernel::h_derivative(0.0, c * h[a]);
@@ -211,18 +215,18 @@ class PairPhysics final : public RightHandSide<D> {
     this->pairs_H_ = counts.pairs_in_range;
   }
 
+  /// T and p of particle a from its U, and P = p/rho^2 where the pressure terms need it (one_pass
+  /// and grad_h); the arrays are sized by densities and thermo.
   void update_thermo(Particles<D>& p, std::size_t a, const std::vector<double>& U) {
     p.T[a] = eos_.temperature(U[a], p.rho_bar[a]);
     this->bad_density_[a] = !(p.rho[a] < eos_.density_limit());
     p.p[a] = eos_.repulsive_pressure(p.rho[a], p.T[a]);
+    if (keeps_P_) P_[a] = p.p[a] / (p.rho[a] * p.rho[a]);
   }
 
-  /// P = p/rho^2 of every particle, for the grad-h pressure terms.
-  void pressure_over_rho2(const Particles<D>& p) {
-    const std::size_t n = p.size();
-    P_.resize(n);
-    for_each_item(n, LoopCost::few_operations,
-                  [&](std::size_t a) { P_[a] = p.p[a] / (p.rho[a] * p.rho[a]); });
+  void size_thermo_outputs(std::size_t n) {
+    this->bad_density_.resize(n);
+    if (keeps_P_) P_.resize(n);
   }
 
   template <bool kGradH>
@@ -247,7 +251,6 @@ class PairPhysics final : public RightHandSide<D> {
     };
     if constexpr (kGradH) {
       const std::size_t n = p.size();
-      pressure_over_rho2(p);
       lambda_h_.resize(n);
       const bool symmetric = params.energy_form == EnergyForm::Symmetric;
       const PressureSensitivity<D> sensitivity{P_.data(), h_dot_.data(), symmetric};
@@ -295,7 +298,6 @@ class PairPhysics final : public RightHandSide<D> {
   void one_pass(Particles<D>& p, const std::vector<Vec>& v) {
     const PhysicsParams& params = this->params_;
     const std::size_t n = p.size();
-    pressure_over_rho2(p);
     const bool symmetric = params.energy_form == EnergyForm::Symmetric;
     const PressureForce<D> pressure{v.data(), P_.data(), symmetric};
     const PairViscosity<D> viscosity{
@@ -401,6 +403,7 @@ class PairPhysics final : public RightHandSide<D> {
 
   Eos eos_;
   AdaptiveKernel adke_;
+  bool keeps_P_ = false;  // P = p/rho^2 kept by update_thermo
   // grad-h state of the current evaluation
   PairLists pilot_pairs_;   // pairs within h0 with F(r, h0)
   ScalarLists short_dwdh_;  // dW/dh of the short pairs

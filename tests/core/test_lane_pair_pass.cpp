@@ -136,7 +136,7 @@ Result grad_h_density_pass(const Cloud<D>& c, bool lanes, int threads) {
   constexpr std::size_t width = 2 + D + 1 + 2;
   Result r;
   r.sums.resize(c.x.size() * width);
-  auto keep = [&](std::size_t a, const GradHOut& s) {
+  auto keep = [&](std::size_t a, const auto& s) {  // the lane pass gives it without padding
     std::memcpy(&r.sums[a * width], &s, width * sizeof(double));
   };
   PairAccumulator acc;

@@ -283,26 +283,70 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 }
                 std::size_t n_h = 0;
                 LaneOut sums_a{};
-                auto chunk = [&](std::size_t j, std::uint32_t b0, int lanes)
-                                 __attribute__((flatten)) {
-                  const Lanes r2 = detail::set_offsets(s, xs, xa, ms, b0);
+                // Stage 1, each chunk on its own: the geometry and the cohesive kernel, whose
+                // square root and division then overlap from chunk to chunk (in one loop with
+                // the terms, the terms waited for them). A chunk's slots: dx, m_b, r^2, r, 1/H_ab,
+                // the in_h mask, and the cohesive kernel's w, F and dW/dh (zero outside in_H).
+                constexpr std::size_t kMb = D, kR2 = D + 1, kR = D + 2, kInvH = D + 3;
+                constexpr std::size_t kInH = D + 4, kW = D + 5, kF = D + 6, kDWdh = D + 7;
+                constexpr std::size_t slots = D + 8;
+                Lanes* const stage = block.lane_stage(slots * count);
+                std::uint32_t* const chunk_j = block.indices(0);
+                std::uint32_t* const chunk_b0 = block.indices(1);
+                std::size_t n_chunks = 0;
+                auto geometry = [&](std::size_t j, std::uint32_t b0, int lanes)
+                                    __attribute__((flatten)) {
+                  Lanes* g = stage + slots * n_chunks;
+                  LanePairSample<D> k;
+                  k.n = n;
+                  k.dWdh = 0.0;
+                  const Lanes r2 = detail::set_offsets(k, xs, xa, ms, b0);
                   const Lanes hb = detail::load_lanes(hs, b0, n);
                   const Lanes hab = 0.5 * (ha + hb);
                   const Lanes Hab = c * hab;
                   const LaneMask in_H = (r2 < Hab * Hab) & LaneMask::first(lanes);
-                  s.r = sqrt(r2);
+                  k.r = sqrt(r2);
                   const Lanes inv_H = 1.0 / Hab;
                   mine += static_cast<std::size_t>(__builtin_popcount(in_H.to_bits()));
+                  const LaneMask in_h = cohesive ? in_H & (k.r < hab) : in_H;
+                  for (int d = 0; d < D; ++d) g[d] = k.dx[d];
+                  g[kMb] = k.mb;
+                  g[kR2] = r2;
+                  g[kR] = k.r;
+                  g[kInvH] = inv_H;
+                  g[kInH] = Lanes(reinterpret_cast<Lanes::Reals>(in_h.bits));
+                  if constexpr (cohesive) {
+                    detail::set_kernel<Kernel, cohesive_dWdh>(k, r2, inv_H, in_H);
+                    g[kW] = k.w;
+                    g[kF] = k.F;
+                    if constexpr (cohesive_dWdh) g[kDWdh] = k.dWdh;
+                  }
+                  chunk_j[n_chunks] = static_cast<std::uint32_t>(j);
+                  chunk_b0[n_chunks] = b0;
+                  ++n_chunks;
+                };
+                detail::for_each_chunk(nb, count, geometry);
+                // Stage 2: the terms and the sums, chunk after chunk.
+                auto chunk = [&](std::size_t k) __attribute__((flatten)) {
+                  const Lanes* g = stage + slots * k;
+                  const std::size_t j = chunk_j[k];
+                  const std::uint32_t b0 = chunk_b0[k];
+                  s.b0 = b0;
+                  for (int d = 0; d < D; ++d) s.dx[d] = g[d];
+                  s.mb = g[kMb];
+                  s.r = g[kR];
                   LaneOut terms_a{}, terms_b{};
                   if constexpr (cohesive) {
-                    detail::set_kernel<Kernel, cohesive_dWdh>(s, r2, inv_H, in_H);
+                    s.w = g[kW];
+                    s.F = g[kF];
+                    if constexpr (cohesive_dWdh) s.dWdh = g[kDWdh];
                     detail::apply_lane_terms<PairRange::Cohesive>(s, terms_a, terms_b, copies...);
                   }
-                  const LaneMask in_h = cohesive ? in_H & (s.r < hab) : in_H;
+                  const LaneMask in_h{reinterpret_cast<LaneMask::Bits>(g[kInH].v)};
                   const unsigned bits = in_h.to_bits();
                   if (bits) {  // a quarter of the pairs in 2-D, an eighth in 3-D
                     // 1/h_ab = c/H_ab
-                    detail::set_kernel<Kernel, smoothing_dWdh>(s, r2, c * inv_H, in_h);
+                    detail::set_kernel<Kernel, smoothing_dWdh>(s, g[kR2], c * g[kInvH], in_h);
                     detail::apply_lane_terms<PairRange::Smoothing>(s, terms_a, terms_b, copies...);
                   }
                   detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
@@ -321,7 +365,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                     n_h += static_cast<std::size_t>(__builtin_popcount(bits));
                   }
                 };
-                detail::for_each_chunk(nb, count, chunk);
+                for (std::size_t k = 0; k < n_chunks; ++k) chunk(k);
                 if (shorts) shorts->resize(shorts->size() - (count + 3 - n_h));
                 if (dwdh) dwdh->resize(dwdh->size() - (count + 3 - n_h));
                 mine_recorded += n_h;

@@ -6,8 +6,10 @@
 // run (a chunk) are one SIMD vector of each per-particle array (h, m, and the positions and
 // velocities with a shuffle), and, with each thread's sums stored by field
 // (PairAccumulator::accumulate_fields), their four sums are one vector read, added and
-// written: no gather and no scatter. So the kernels and the terms of a pass run in one loop
-// over chunks, lanes past a run's end or outside the range masked to zero.
+// written: no gather and no scatter. So the kernels and the terms of a pass run over chunks,
+// lanes past a run's end or outside the range masked to zero. The density pass takes each first
+// particle in two stages: every chunk's geometry and cohesive kernel (independent of each other,
+// so that their square roots and divisions overlap), then the terms and the sums.
 //
 // The same pairs as neighbor_pass (pair_loop.h) and the same kernel arithmetic, so the recorded
 // pairs within h_ab (stored or marked) with their F and dW/dh are the same as there, and b's

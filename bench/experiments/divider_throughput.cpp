@@ -4,7 +4,8 @@
 // latency. Compare with a density chunk (four pairs, one vsqrtpd for r and one vdivpd for
 // 1/H_ab): 5.1 ns a pair within H, about 14 ns a chunk, in the paper's run on 1 thread.
 // Not part of the build:
-//   g++ -O2 -march=x86-64-v3 bench/experiments/divider_throughput.cpp -o /tmp/divider && /tmp/divider
+//   g++ -O2 -march=x86-64-v3 bench/experiments/divider_throughput.cpp -o /tmp/divider \
+//     && /tmp/divider
 #include <immintrin.h>
 
 #include <chrono>
@@ -47,8 +48,8 @@ int main() {
   auto sqrt_ps = [&](__m256 x) { return _mm256_sqrt_ps(_mm256_add_ps(x, s_one)); };
   for (int rep = 0; rep < 2; ++rep) {
     const double add = ns_per_op<8>(pd, add_pd);
-    std::printf("throughput, ns a vector: vaddpd %.2f, vdivpd %.2f, vsqrtpd %.2f (less one vaddpd), "
-                "vdivps %.2f, vsqrtps %.2f (less one vaddps)\n",
+    std::printf("throughput, ns a vector: vaddpd %.2f, vdivpd %.2f, "
+                "vsqrtpd %.2f (less one vaddpd), vdivps %.2f, vsqrtps %.2f (less one vaddps)\n",
                 add, ns_per_op<8>(pd, div_pd), ns_per_op<8>(pd, sqrt_pd) - add,
                 ns_per_op<8>(ps, div_ps), ns_per_op<8>(ps, sqrt_ps) - add);
     std::printf("latency, ns: vaddpd %.2f, vdivpd %.2f, vsqrtpd %.2f (less one vaddpd)\n",

@@ -182,6 +182,47 @@ inline void add_first(const Lanes* sums_a, std::size_t a, double* __restrict sum
                       std::size_t stride) {
   for (std::size_t w = 0; w < width; ++w) sums[w * stride + a] += sum(sums_a[w]);
 }
+
+/// The slots of one chunk in the density pass's stage buffer (PairBlock::lane_stage): x_a - x_b,
+/// m_b, r^2, r, 1/H_ab, the in_h mask, and the cohesive kernel's w, F and dW/dh at H_ab.
+template <int D>
+struct ChunkSlots {
+  static constexpr std::size_t mb = D, r2 = D + 1, r = D + 2, inv_H = D + 3, in_h = D + 4,
+                               w = D + 5, F = D + 6, dWdh = D + 7, count = D + 8;
+};
+
+/// Stage 1 of the density pass for the chunk b0 .. b0 + lanes - 1 of first particle a (at xa
+/// with h_a = ha): its slots g (ChunkSlots), the cohesive kernel when `cohesive` (zero outside
+/// r < H_ab = c h_ab, with dW/dh when `cohesive_dWdh`). Returns the number of pairs within H_ab.
+template <class Kernel, bool cohesive, bool cohesive_dWdh, int D>
+inline unsigned stage_chunk(Lanes* g, const double* xs, const double* hs, const double* ms,
+                            std::size_t n, const double* xa, double ha, double c,
+                            std::uint32_t b0, int lanes) {
+  using Slot = ChunkSlots<D>;
+  LanePairSample<D> k;
+  k.n = n;
+  const Lanes r2 = set_offsets(k, xs, xa, ms, b0);
+  const Lanes hb = load_lanes(hs, b0, n);
+  const Lanes hab = 0.5 * (ha + hb);
+  const Lanes Hab = c * hab;
+  const LaneMask in_H = (r2 < Hab * Hab) & LaneMask::first(lanes);
+  k.r = sqrt(r2);
+  const Lanes inv_H = 1.0 / Hab;
+  const LaneMask in_h = cohesive ? in_H & (k.r < hab) : in_H;
+  for (int d = 0; d < D; ++d) g[d] = k.dx[d];
+  g[Slot::mb] = k.mb;
+  g[Slot::r2] = r2;
+  g[Slot::r] = k.r;
+  g[Slot::inv_H] = inv_H;
+  g[Slot::in_h] = Lanes(reinterpret_cast<Lanes::Reals>(in_h.bits));
+  if constexpr (cohesive) {
+    set_kernel<Kernel, cohesive_dWdh>(k, r2, inv_H, in_H);
+    g[Slot::w] = k.w;
+    g[Slot::F] = k.F;
+    if constexpr (cohesive_dWdh) g[Slot::dWdh] = k.dWdh;
+  }
+  return static_cast<unsigned>(__builtin_popcount(in_H.to_bits()));
+}
 }  // namespace detail
 
 /// A per-particle scalar f of a (broadcast) and of the four b.
@@ -287,42 +328,16 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 LaneOut sums_a{};
                 // Stage 1, each chunk on its own: the geometry and the cohesive kernel, whose
                 // square root and division then overlap from chunk to chunk (in one loop with
-                // the terms, the terms waited for them). A chunk's slots: dx, m_b, r^2, r, 1/H_ab,
-                // the in_h mask, and the cohesive kernel's w, F and dW/dh (zero outside in_H).
-                constexpr std::size_t kMb = D, kR2 = D + 1, kR = D + 2, kInvH = D + 3;
-                constexpr std::size_t kInH = D + 4, kW = D + 5, kF = D + 6, kDWdh = D + 7;
-                constexpr std::size_t slots = D + 8;
-                Lanes* const stage = block.lane_stage(slots * count);
+                // the terms, the terms waited for them).
+                using Slot = detail::ChunkSlots<D>;
+                Lanes* const stage = block.lane_stage(Slot::count * count);
                 std::uint32_t* const chunk_j = block.indices(0);
                 std::uint32_t* const chunk_b0 = block.indices(1);
                 std::size_t n_chunks = 0;
                 auto geometry = [&](std::size_t j, std::uint32_t b0, int lanes)
                                     __attribute__((flatten)) {
-                  Lanes* g = stage + slots * n_chunks;
-                  LanePairSample<D> k;
-                  k.n = n;
-                  k.dWdh = 0.0;
-                  const Lanes r2 = detail::set_offsets(k, xs, xa, ms, b0);
-                  const Lanes hb = detail::load_lanes(hs, b0, n);
-                  const Lanes hab = 0.5 * (ha + hb);
-                  const Lanes Hab = c * hab;
-                  const LaneMask in_H = (r2 < Hab * Hab) & LaneMask::first(lanes);
-                  k.r = sqrt(r2);
-                  const Lanes inv_H = 1.0 / Hab;
-                  mine += static_cast<std::size_t>(__builtin_popcount(in_H.to_bits()));
-                  const LaneMask in_h = cohesive ? in_H & (k.r < hab) : in_H;
-                  for (int d = 0; d < D; ++d) g[d] = k.dx[d];
-                  g[kMb] = k.mb;
-                  g[kR2] = r2;
-                  g[kR] = k.r;
-                  g[kInvH] = inv_H;
-                  g[kInH] = Lanes(reinterpret_cast<Lanes::Reals>(in_h.bits));
-                  if constexpr (cohesive) {
-                    detail::set_kernel<Kernel, cohesive_dWdh>(k, r2, inv_H, in_H);
-                    g[kW] = k.w;
-                    g[kF] = k.F;
-                    if constexpr (cohesive_dWdh) g[kDWdh] = k.dWdh;
-                  }
+                  mine += detail::stage_chunk<Kernel, cohesive, cohesive_dWdh, D>(
+                      stage + Slot::count * n_chunks, xs, hs, ms, n, xa, ha, c, b0, lanes);
                   chunk_j[n_chunks] = static_cast<std::uint32_t>(j);
                   chunk_b0[n_chunks] = b0;
                   ++n_chunks;
@@ -330,25 +345,26 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 detail::for_each_chunk(nb, count, geometry);
                 // Stage 2: the terms and the sums, chunk after chunk.
                 auto chunk = [&](std::size_t k) __attribute__((flatten)) {
-                  const Lanes* g = stage + slots * k;
+                  const Lanes* g = stage + Slot::count * k;
                   const std::size_t j = chunk_j[k];
                   const std::uint32_t b0 = chunk_b0[k];
                   s.b0 = b0;
                   for (int d = 0; d < D; ++d) s.dx[d] = g[d];
-                  s.mb = g[kMb];
-                  s.r = g[kR];
+                  s.mb = g[Slot::mb];
+                  s.r = g[Slot::r];
                   LaneOut terms_a{}, terms_b{};
                   if constexpr (cohesive) {
-                    s.w = g[kW];
-                    s.F = g[kF];
-                    if constexpr (cohesive_dWdh) s.dWdh = g[kDWdh];
+                    s.w = g[Slot::w];
+                    s.F = g[Slot::F];
+                    if constexpr (cohesive_dWdh) s.dWdh = g[Slot::dWdh];
                     detail::apply_lane_terms<PairRange::Cohesive>(s, terms_a, terms_b, copies...);
                   }
-                  const LaneMask in_h{reinterpret_cast<LaneMask::Bits>(g[kInH].v)};
+                  const LaneMask in_h{reinterpret_cast<LaneMask::Bits>(g[Slot::in_h].v)};
                   const unsigned bits = in_h.to_bits();
                   if (bits) {  // a quarter of the pairs in 2-D, an eighth in 3-D
                     // 1/h_ab = c/H_ab
-                    detail::set_kernel<Kernel, smoothing_dWdh>(s, g[kR2], c * g[kInvH], in_h);
+                    detail::set_kernel<Kernel, smoothing_dWdh>(s, g[Slot::r2],
+                                                               c * g[Slot::inv_H], in_h);
                     detail::apply_lane_terms<PairRange::Smoothing>(s, terms_a, terms_b, copies...);
                   }
                   detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),

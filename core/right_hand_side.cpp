@@ -28,7 +28,6 @@ class PairPhysics final : public RightHandSide<D> {
 
   PairPhysics(const PhysicsParams& params, const Eos& eos) : Base(params), eos_(eos) {
     adke_ = AdaptiveKernel{params.h0, params.adke_k, params.adke_eps, params.adke_inverted};
-    keeps_P_ = grad_h_active() || params.second_derivatives == SecondDerivatives::OnePass;
   }
 
   void densities(Particles<D>& p, const std::vector<Vec>& v,
@@ -113,6 +112,10 @@ class PairPhysics final : public RightHandSide<D> {
   /// The ADKE exponent s in h = k h0 (rho_hat/g)^s; grad-h terms only where h adapts.
   double adke_exponent() const { return this->params_.adke_inverted ? adke_.eps : -adke_.eps; }
   bool grad_h_active() const { return this->params_.adke_grad_h && adke_.eps != 0.0; }
+  /// Whether update_thermo keeps P = p/rho^2: the pressure terms of one_pass and grad_h use it.
+  bool keeps_P() const {
+    return grad_h_active() || this->params_.second_derivatives == SecondDerivatives::OnePass;
+  }
 
   void pilot_and_smoothing_lengths(Particles<D>& p, const std::vector<Vec>& v, bool grad_h) {
     const std::size_t n = p.size();
@@ -147,20 +150,18 @@ class PairPhysics final : public RightHandSide<D> {
     for (std::size_t a = 0; a < n; ++a) log_sum += std::log(p.rho_pilot[a]);
     this->g_ = std::exp(log_sum / static_cast<double>(n));
     const double g = this->g_;
-    if (grad_h) {  // dh_a/dt = s h_a (rho_hat_dot_a / rho_hat_a - <rho_hat_dot / rho_hat>)
-      double mean = 0.0;  // serial, as g
-      for (std::size_t a = 0; a < n; ++a) mean += rho_hat_dot_[a] / p.rho_pilot[a];
-      mean /= static_cast<double>(n);
+    // dh_a/dt = s h_a (rho_hat_dot_a / rho_hat_a - <rho_hat_dot / rho_hat>) where grad_h
+    double mean_rate = 0.0;  // serial, as g
+    if (grad_h) {
+      for (std::size_t a = 0; a < n; ++a) mean_rate += rho_hat_dot_[a] / p.rho_pilot[a];
+      mean_rate /= static_cast<double>(n);
       h_dot_.resize(n);
-      const double s = adke_exponent();
-      for_each_item(n, LoopCost::transcendental, [&](std::size_t a) {
-        p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g);
-        h_dot_[a] = s * p.h[a] * (rho_hat_dot_[a] / p.rho_pilot[a] - mean);
-      });
-    } else {
-      for_each_item(n, LoopCost::transcendental,
-                    [&](std::size_t a) { p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g); });
     }
+    const double s = adke_exponent();
+    for_each_item(n, LoopCost::transcendental, [&](std::size_t a) {
+      p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g);
+      if (grad_h) h_dot_[a] = s * p.h[a] * (rho_hat_dot_[a] / p.rho_pilot[a] - mean_rate);
+    });
     if (!list.still_valid(p.x, &p.h)) this->rebuild_neighbor_list(p);
   }
 
@@ -190,8 +191,8 @@ class PairPhysics final : public RightHandSide<D> {
       const double c = range_H.c;
       // padded to 8 doubles on a 64-byte grid: with 7 (56 bytes) most out[b] straddled two
       // cache lines (grad_h runs 4 % faster)
-      using Out =
-          PaddedPassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>, CohesiveRangeSensitivitySum>;
+      using Out = PaddedPassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>,
+                                    CohesiveRangeSensitivitySum>;
       counts = short_pair_recording_pass<Out>(
           geometry, true,
           [&](std::size_t a, const auto& s) {  // Out, or Out without its padding
@@ -221,12 +222,12 @@ class PairPhysics final : public RightHandSide<D> {
     p.T[a] = eos_.temperature(U[a], p.rho_bar[a]);
     this->bad_density_[a] = !(p.rho[a] < eos_.density_limit());
     p.p[a] = eos_.repulsive_pressure(p.rho[a], p.T[a]);
-    if (keeps_P_) P_[a] = p.p[a] / (p.rho[a] * p.rho[a]);
+    if (keeps_P()) P_[a] = p.p[a] / (p.rho[a] * p.rho[a]);
   }
 
   void size_thermo_outputs(std::size_t n) {
     this->bad_density_.resize(n);
-    if (keeps_P_) P_.resize(n);
+    if (keeps_P()) P_.resize(n);
   }
 
   template <bool kGradH>
@@ -403,7 +404,6 @@ class PairPhysics final : public RightHandSide<D> {
 
   Eos eos_;
   AdaptiveKernel adke_;
-  bool keeps_P_ = false;  // P = p/rho^2 kept by update_thermo
   // grad-h state of the current evaluation
   PairLists pilot_pairs_;   // pairs within h0 with F(r, h0)
   ScalarLists short_dwdh_;  // dW/dh of the short pairs

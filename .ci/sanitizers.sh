@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CI stages of issue 9 (about 6 of the 25 minutes on 2 cores with a warm ccache; each stage
+# CI stages of issue 9 (about 6 of the 25 minutes on 2 cores; each stage
 # prints what it took):
 #  1. one clang-14 build with AddressSanitizer + UndefinedBehaviorSanitizer (and libFuzzer's
 #     coverage) of the jobs and server tests and both fuzz harnesses;
@@ -19,13 +19,15 @@ if [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ] && command -v ccache >/dev/null; th
 fi
 export CC=clang-14 CXX=clang++-14
 took() { echo "ci: $1 took $(( $(date +%s) - $2 )) s"; }
-# -O1 and line tables only: the sanitizer builds compile about a sixth faster than at -O2 -g
-# (core/analysis/oscillation_fit.cpp, the slowest file after the pair loops: 33.0 -> 27.4 s),
-# and reports still name file and line
-sanitizer_flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG")
+# Line tables only: reports still name file and line. Optimisation, measured 2026-12-24 on 2 cores:
+# - ASan+UBSan at -O1, for the fuzzers: at -O0 fuzz_submit ran 326 inputs/s instead of 1948
+#   (705 with only the pair loops, diagnostics and oscillation fit at -O0, which saved 25 s);
+# - TSan at -O0: build and tests 58 s instead of 147 s (its tests run 8 s instead of 9).
 
 t=$(date +%s)
-cmake -S . -B build-asan "${sanitizer_flags[@]}" -DSPHDROP_SANITIZE=address,undefined \
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+  -DSPHDROP_SANITIZE=address,undefined \
   -DSPHDROP_FUZZ=ON -DSPHDROP_BENCH=OFF -DSPHDROP_WERROR=OFF >/dev/null
 cmake --build build-asan -j"$JOBS" --target test_jobs test_job_store_contract test_server \
   fuzz_submit fuzz_config
@@ -65,7 +67,8 @@ fi
 took "fuzzing (2 x $FUZZ_SECONDS s side by side)" "$t"
 
 t=$(date +%s)
-cmake -S . -B build-tsan "${sanitizer_flags[@]}" -DSPHDROP_SANITIZE=thread \
+cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O0 -gline-tables-only -DNDEBUG" -DSPHDROP_SANITIZE=thread \
   -DSPHDROP_BENCH=OFF -DSPHDROP_WERROR=OFF >/dev/null
 cmake --build build-tsan -j"$JOBS" --target test_jobs test_job_store_contract
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \

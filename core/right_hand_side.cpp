@@ -156,11 +156,16 @@ class PairPhysics final : public RightHandSide<D> {
       for (std::size_t a = 0; a < n; ++a) mean_rate += rho_hat_dot_[a] / p.rho_pilot[a];
       mean_rate /= static_cast<double>(n);
       h_dot_.resize(n);
+      cohesive_work_weight_.resize(n);
     }
-    const double s = adke_exponent();
+    const double s = adke_exponent(), attraction = eos_.attraction();
     for_each_item(n, LoopCost::transcendental, [&](std::size_t a) {
       p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g);
-      if (grad_h) h_dot_[a] = s * p.h[a] * (rho_hat_dot_[a] / p.rho_pilot[a] - mean_rate);
+      if (grad_h) {
+        h_dot_[a] = s * p.h[a] * (rho_hat_dot_[a] / p.rho_pilot[a] - mean_rate);
+        cohesive_work_weight_[a] =
+            CohesiveRangeWork<D>::weight(attraction, range_H.c, p.m[a], h_dot_[a]);
+      }
     });
     if (!list.still_valid(p.x, &p.h)) this->rebuild_neighbor_list(p);
   }
@@ -187,10 +192,11 @@ class PairPhysics final : public RightHandSide<D> {
     if constexpr (kSensitivity) {
       const std::size_t n = p.size();
       omega_.resize(n);
-      const CohesiveRangeSensitivity<D> sensitivity{h_dot_.data()};
+      const CohesiveRangeSensitivity<D> sensitivity;
+      const CohesiveRangeWork<D> range_work{cohesive_work_weight_.data()};
       const double c = range_H.c;
-      // padded to 8 doubles on a 64-byte grid: with 7 (56 bytes) most out[b] straddled two
-      // cache lines (grad_h runs 4 % faster)
+      // 6 doubles (2-D) or 7 (3-D) padded to 8 on a 64-byte grid for the scalar pass: with 7
+      // (56 bytes) most out[b] straddled two cache lines (grad_h ran 4 % faster padded)
       using Out = PaddedPassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>,
                                     CohesiveRangeSensitivitySum>;
       counts = short_pair_recording_pass<Out>(
@@ -201,10 +207,10 @@ class PairPhysics final : public RightHandSide<D> {
             const double dW0 = m[a] * Kernel::h_derivative(0.0, c * h[a]);
             const CohesiveRangeSensitivitySum& sens = s;
             omega_[a] = c * m[a] * (sens.dW + dW0);
-            // cohesive work -a d rho_bar_a/dt, its dh/dt part
-            p.dUdt[a] -= attraction * 0.5 * c * (sens.dW_hdot + 2.0 * dW0 * h_dot_[a]);
+            // cohesive work -a d rho_bar_a/dt, its dh_a/dt part (CohesiveRangeWork)
+            p.dUdt[a] -= attraction * 0.5 * c * h_dot_[a] * (sens.dW + 2.0 * dW0);
           },
-          cohesive_density, cohesion, density, sensitivity);
+          cohesive_density, cohesion, density, sensitivity, range_work);
     } else {
       using Out = PassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>>;
       const bool grad_h = grad_h_active();  // with a fixed H: dW/dh for the pressure only
@@ -408,7 +414,7 @@ class PairPhysics final : public RightHandSide<D> {
   PairLists pilot_pairs_;   // pairs within h0 with F(r, h0)
   ScalarLists short_dwdh_;  // dW/dh of the short pairs
   PairMarks short_marks_;   // or only marks for them (kernel.pair_records: marked)
-  std::vector<double> rho_hat_dot_, h_dot_, omega_, P_, lambda_h_, psi_;
+  std::vector<double> rho_hat_dot_, h_dot_, cohesive_work_weight_, omega_, P_, lambda_h_, psi_;
 };
 
 }  // namespace

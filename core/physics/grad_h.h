@@ -18,6 +18,7 @@
 #pragma once
 
 #include "core/pair_loop.h"
+#include "core/physics/rates.h"
 
 namespace sphdrop {
 
@@ -28,8 +29,7 @@ struct PilotDensityRateOf {
 using PilotDensityRateSum = PilotDensityRateOf<>;
 template <class R = double>
 struct CohesiveRangeSensitivityOf {
-  R dW;       // sum_b m_b dW(r_ab, H_ab)/dH
-  R dW_hdot;  // sum_b m_b dW(r_ab, H_ab)/dH (dh_a/dt + dh_b/dt)
+  R dW;  // sum_b m_b dW(r_ab, H_ab)/dH
 };
 using CohesiveRangeSensitivitySum = CohesiveRangeSensitivityOf<>;
 struct PressureSensitivitySum {
@@ -61,15 +61,36 @@ struct CohesiveRangeSensitivity {
   using Out = OutOf<double>;
   static constexpr PairRange range = PairRange::Cohesive;
   static constexpr bool uses_h_derivative = true;
-  const double* h_dot;
 
   template <class Sample, class O>
   void operator()(const Sample& s, O& a, O& b) const {
-    const auto hdot = of_a(h_dot, s) + of_b(h_dot, s);
     a.dW += s.mb * s.dWdh;
     b.dW += s.ma * s.dWdh;
-    a.dW_hdot += s.mb * s.dWdh * hdot;
-    b.dW_hdot += s.ma * s.dWdh * hdot;
+  }
+};
+
+/// The dh/dt part of the cohesive work -a d rho_bar_a/dt,
+///   -a c/2 sum_b m_b dW(r_ab, H_ab)/dH (dh_a/dt + dh_b/dt)   (b = a included),
+/// its dh_b/dt half, added to the pass's dU/dt: q_b dW/dH with q_b = -a c m_b (dh_b/dt) / 2. The
+/// dh_a/dt half is -a c/2 (dh_a/dt) times CohesiveRangeSensitivity's sum and the self term.
+template <int D>
+struct CohesiveRangeWork {
+  template <class R>
+  using OutOf = Rates<D, R>;
+  using Out = OutOf<double>;
+  static constexpr PairRange range = PairRange::Cohesive;
+  static constexpr bool uses_h_derivative = true;
+  const double* q;  // -a c m (dh/dt) / 2 of every particle
+
+  /// q_a of a particle of mass m with dh_a/dt = h_dot (attraction a, H = c h).
+  static double weight(double attraction, double c, double m, double h_dot) {
+    return -0.5 * attraction * c * m * h_dot;
+  }
+
+  template <class Sample, class O>
+  void operator()(const Sample& s, O& a, O& b) const {
+    a.dUdt += of_b(q, s) * s.dWdh;
+    b.dUdt += of_a(q, s) * s.dWdh;
   }
 };
 

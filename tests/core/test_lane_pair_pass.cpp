@@ -132,8 +132,12 @@ Result grad_h_density_pass(const Cloud<D>& c, bool lanes, int threads) {
   const SummationDensity<D> density{c.m.data()};
   const CohesiveDensity<D> cohesive_density{c.m.data()};
   const CohesiveForce<D> cohesion{2.0, c.v.data()};
-  const CohesiveRangeSensitivity<D> sensitivity{h_dot.data()};
-  constexpr std::size_t width = 2 + D + 1 + 2;
+  std::vector<double> work_weight(c.x.size());
+  for (std::size_t a = 0; a < h_dot.size(); ++a)
+    work_weight[a] = CohesiveRangeWork<D>::weight(2.0, range.c, c.m[a], h_dot[a]);
+  const CohesiveRangeSensitivity<D> sensitivity;
+  const CohesiveRangeWork<D> range_work{work_weight.data()};
+  constexpr std::size_t width = 2 + D + 1 + 1;
   Result r;
   r.sums.resize(c.x.size() * width);
   auto keep = [&](std::size_t a, const auto& s) {  // the lane pass gives it without padding
@@ -146,10 +150,10 @@ Result grad_h_density_pass(const Cloud<D>& c, bool lanes, int threads) {
   if (lanes)
     r.counts = lane_neighbor_pass<Kernel, GradHOut>(acc, list, geo, record, keep,
                                                     cohesive_density, cohesion, density,
-                                                    sensitivity);
+                                                    sensitivity, range_work);
   else
     r.counts = neighbor_pass<Kernel, GradHOut>(acc, list, geo, record, keep, cohesive_density,
-                                               cohesion, density, sensitivity);
+                                               cohesion, density, sensitivity, range_work);
   omp_set_num_threads(before);
   r.pairs = joined(pairs);
   r.dWdh = joined(dwdh);

@@ -286,7 +286,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
       decltype(recording_dWdh)::value;
   acc.accumulate_fields<typename detail::Unpadded<Out>::type>(
       n,
-      [&](int t, int nt, double* fields, std::size_t stride) {
+      [&](int t, int nt, double* fields, std::size_t stride) __attribute__((always_inline)) {
         UninitialisedVector<ListedPair>* shorts =
             record_pairs ? &(*record_pairs)[t].value : nullptr;
         UninitialisedVector<double>* dwdh =

@@ -127,14 +127,15 @@ class PairPhysics final : public RightHandSide<D> {
     const PilotDensity<D> pilot{p.m.data()};
     const PairGeometry<D> geometry{p.x, p.h, h0, range_H, p.m};
     if (grad_h) {
-      rho_hat_dot_.resize(n);
+      relative_pilot_rate_.resize(n);
       const PilotDensityRate<D> rate{v.data()};
       using Out = PassOutputs<PilotDensitySum, PilotDensityRateSum>;
       lane_pilot_pass<Kernel, Out>(
           this->pairs_, list, geometry, &pilot_pairs_,
           [&](std::size_t a, const Out& s) {
             p.rho_pilot[a] = pilot.total(a, self_w, s);
-            rho_hat_dot_[a] = static_cast<const PilotDensityRateSum&>(s).rho_hat_dot;
+            const double rho_hat_dot = static_cast<const PilotDensityRateSum&>(s).rho_hat_dot;
+            relative_pilot_rate_[a] = rho_hat_dot / p.rho_pilot[a];  // here, in parallel
           },
           pilot, rate);
     } else {
@@ -153,7 +154,7 @@ class PairPhysics final : public RightHandSide<D> {
     // dh_a/dt = s h_a (rho_hat_dot_a / rho_hat_a - <rho_hat_dot / rho_hat>) where grad_h
     double mean_rate = 0.0;  // serial, as g
     if (grad_h) {
-      for (std::size_t a = 0; a < n; ++a) mean_rate += rho_hat_dot_[a] / p.rho_pilot[a];
+      for (std::size_t a = 0; a < n; ++a) mean_rate += relative_pilot_rate_[a];
       mean_rate /= static_cast<double>(n);
       h_dot_.resize(n);
       cohesive_work_weight_.resize(n);
@@ -162,7 +163,7 @@ class PairPhysics final : public RightHandSide<D> {
     for_each_item(n, LoopCost::transcendental, [&](std::size_t a) {
       p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g);
       if (grad_h) {
-        h_dot_[a] = s * p.h[a] * (rho_hat_dot_[a] / p.rho_pilot[a] - mean_rate);
+        h_dot_[a] = s * p.h[a] * (relative_pilot_rate_[a] - mean_rate);
         cohesive_work_weight_[a] =
             CohesiveRangeWork<D>::weight(attraction, range_H.c, p.m[a], h_dot_[a]);
       }
@@ -414,7 +415,8 @@ class PairPhysics final : public RightHandSide<D> {
   PairLists pilot_pairs_;   // pairs within h0 with F(r, h0)
   ScalarLists short_dwdh_;  // dW/dh of the short pairs
   PairMarks short_marks_;   // or only marks for them (kernel.pair_records: marked)
-  std::vector<double> rho_hat_dot_, h_dot_, cohesive_work_weight_, omega_, P_, lambda_h_, psi_;
+  std::vector<double> relative_pilot_rate_;  // (d rho_hat_a/dt) / rho_hat_a
+  std::vector<double> h_dot_, cohesive_work_weight_, omega_, P_, lambda_h_, psi_;
 };
 
 }  // namespace

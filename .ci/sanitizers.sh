@@ -22,12 +22,14 @@ took() { echo "ci: $1 took $(( $(date +%s) - $2 )) s"; }
 # Line tables only: reports still name file and line. Optimisation, measured 2026-12-24 on 2 cores:
 # - ASan+UBSan at -O1, for the fuzzers: at -O0 fuzz_submit ran 326 inputs/s instead of 1948
 #   (705 with only the pair loops, diagnostics and oscillation fit at -O0, which saved 25 s);
+#   the test programs' own sources at -O0 (SPHDROP_TEST_COMPILE_OPTIONS): 142 of the build's
+#   560 compiler-seconds at -O1;
 # - TSan at -O0: build and tests 58 s instead of 147 s (its tests run 8 s instead of 9).
 
 t=$(date +%s)
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
-  -DSPHDROP_SANITIZE=address,undefined \
+  -DSPHDROP_SANITIZE=address,undefined -DSPHDROP_TEST_COMPILE_OPTIONS=-O0 \
   -DSPHDROP_FUZZ=ON -DSPHDROP_BENCH=OFF -DSPHDROP_WERROR=OFF >/dev/null
 cmake --build build-asan -j"$JOBS" --target test_jobs test_job_store_contract test_server \
   fuzz_submit fuzz_config

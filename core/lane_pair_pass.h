@@ -176,6 +176,41 @@ inline void add_chunk(const Lanes* terms_a, const Lanes* terms_b, std::uint32_t 
   }
 }
 
+/// The chunk's pairs (a, b0 + i, F_i) for the lanes i set in `bits`, written at recorded[0, k)
+/// with k = popcount(bits), returned: one 16-byte store a lane, in lane order, each at the
+/// number of set lanes before it, so that a lane not set is written over by the next (recorded
+/// has room for four).
+inline unsigned record_chunk(ListedPair* recorded, std::uint32_t a, std::uint32_t b0, Lanes F,
+                             unsigned bits) {
+  static_assert(sizeof(ListedPair) == 16 && offsetof(ListedPair, factor) == 8,
+                "a ListedPair is (a, b) in 8 bytes, then F");
+#if defined(__AVX2__)
+  // (b << 32) | a: a in the low 4 bytes, b in the next 4 (x86 is little-endian)
+  const __m256i b = _mm256_add_epi64(_mm256_set1_epi64x(b0), _mm256_set_epi64x(3, 2, 1, 0));
+  const __m256d ab = _mm256_castsi256_pd(_mm256_or_si256(_mm256_slli_epi64(b, 32),
+                                                         _mm256_set1_epi64x(a)));
+  const __m256d f = reinterpret_cast<__m256d>(F.v);
+  const __m256d even = _mm256_unpacklo_pd(ab, f), odd = _mm256_unpackhi_pd(ab, f);
+  double* const at = reinterpret_cast<double*>(recorded);
+  unsigned k = 0;
+  _mm_storeu_pd(at + 2 * k, _mm256_castpd256_pd128(even));  // lane 0
+  k += bits & 1u;
+  _mm_storeu_pd(at + 2 * k, _mm256_castpd256_pd128(odd));  // lane 1
+  k += (bits >> 1) & 1u;
+  _mm_storeu_pd(at + 2 * k, _mm256_extractf128_pd(even, 1));  // lane 2
+  k += (bits >> 2) & 1u;
+  _mm_storeu_pd(at + 2 * k, _mm256_extractf128_pd(odd, 1));  // lane 3
+  return k + ((bits >> 3) & 1u);
+#else
+  unsigned k = 0;
+  for (int i = 0; i < Lanes::width; ++i) {
+    recorded[k] = {a, b0 + static_cast<std::uint32_t>(i), F[i]};
+    k += (bits >> i) & 1u;
+  }
+  return k;
+#endif
+}
+
 /// Adds a's four lanes into its field sums.
 template <std::size_t width>
 inline void add_first(const Lanes* sums_a, std::size_t a, double* __restrict sums,
@@ -370,12 +405,14 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
                                            reinterpret_cast<const Lanes*>(&terms_b), b0,
                                            reinterpret_cast<Lanes*>(&sums_a), fields, stride);
-                  if (recorded && bits)  // each lane written, the next one over it if not in h
-                    for (int i = 0; i < Lanes::width; ++i) {
-                      recorded[n_h] = {s.a, b0 + i, s.F[i]};
-                      if constexpr (decltype(recording_dWdh)::value) recorded_dWdh[n_h] = s.dWdh[i];
-                      n_h += (bits >> i) & 1u;
-                    }
+                  if (recorded && bits) {  // each lane written, the next one over it if not in h
+                    if constexpr (decltype(recording_dWdh)::value)
+                      for (unsigned i = 0, at = 0; i < Lanes::width; ++i) {
+                        recorded_dWdh[n_h + at] = s.dWdh[static_cast<int>(i)];
+                        at += (bits >> i) & 1u;
+                      }
+                    n_h += detail::record_chunk(recorded + n_h, s.a, b0, s.F, bits);
+                  }
                   if (words) {  // lane i is entry j + i
                     const std::size_t bit = j % 64;
                     words[j / 64] |= static_cast<std::uint64_t>(bits) << bit;
@@ -469,10 +506,7 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
                                            reinterpret_cast<Lanes*>(&sums_a), fields, stride);
                   const unsigned bits = within.to_bits();
                   if (rec && bits)  // as in lane_neighbor_pass
-                    for (int i = 0; i < Lanes::width; ++i) {
-                      recorded[n_in] = {s.a, b0 + i, s.F[i]};
-                      n_in += (bits >> i) & 1u;
-                    }
+                    n_in += detail::record_chunk(recorded + n_in, s.a, b0, s.F, bits);
                 };
                 detail::for_each_chunk(nb, count, chunk);
                 if (pairs) pairs->resize(pairs->size() - (count + 3 - n_in));

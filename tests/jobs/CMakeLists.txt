@@ -8,6 +8,7 @@ sphdrop_add_test(test_jobs SOURCES test_worker_pool.cpp test_job_service.cpp
 # that the `postgresql` fixture starts (initdb + pg_ctl, tests/jobs/pg_cluster.sh) and stops.
 add_executable(test_job_store_contract job_store_contract.cpp $<TARGET_OBJECTS:sphdrop_catch_main>)
 target_link_libraries(test_job_store_contract PRIVATE Catch2::Catch2 sphdrop_jobs)
+target_compile_options(test_job_store_contract PRIVATE ${SPHDROP_TEST_COMPILE_OPTIONS})
 catch_discover_tests(test_job_store_contract TEST_SPEC "*- SqliteStore"
   TEST_PREFIX "test_job_store_contract: " PROPERTIES LABELS jobs)
 

@@ -35,7 +35,7 @@ class PairPhysics final : public RightHandSide<D> {
     const bool grad_h = grad_h_active();
     pilot_and_smoothing_lengths(p, v, grad_h);
     if (U) size_thermo_outputs(p.size());
-    if (grad_h && !this->params_.cohesive_range().fixed())
+    if (cohesive_range_sensitive())
       density_pass<true>(p, v, U);
     else
       density_pass<false>(p, v, U);
@@ -112,6 +112,10 @@ class PairPhysics final : public RightHandSide<D> {
   /// The ADKE exponent s in h = k h0 (rho_hat/g)^s; grad-h terms only where h adapts.
   double adke_exponent() const { return this->params_.adke_inverted ? adke_.eps : -adke_.eps; }
   bool grad_h_active() const { return this->params_.adke_grad_h && adke_.eps != 0.0; }
+  /// Whether the density pass has the cohesive range's dh terms (grad_h with H = c h_ab).
+  bool cohesive_range_sensitive() const {
+    return grad_h_active() && !this->params_.cohesive_range().fixed();
+  }
   /// Whether update_thermo keeps P = p/rho^2: the pressure terms of one_pass and grad_h use it.
   bool keeps_P() const {
     return grad_h_active() || this->params_.second_derivatives == SecondDerivatives::OnePass;
@@ -153,19 +157,21 @@ class PairPhysics final : public RightHandSide<D> {
     const double g = this->g_;
     // dh_a/dt = s h_a (rho_hat_dot_a / rho_hat_a - <rho_hat_dot / rho_hat>) where grad_h
     double mean_rate = 0.0;  // serial, as g
+    const bool range_work = cohesive_range_sensitive();  // CohesiveRangeWork's weights
     if (grad_h) {
       for (std::size_t a = 0; a < n; ++a) mean_rate += relative_pilot_rate_[a];
       mean_rate /= static_cast<double>(n);
       h_dot_.resize(n);
-      cohesive_work_weight_.resize(n);
+      if (range_work) cohesive_work_weight_.resize(n);
     }
     const double s = adke_exponent(), attraction = eos_.attraction();
     for_each_item(n, LoopCost::transcendental, [&](std::size_t a) {
       p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g);
       if (grad_h) {
         h_dot_[a] = s * p.h[a] * (relative_pilot_rate_[a] - mean_rate);
-        cohesive_work_weight_[a] =
-            CohesiveRangeWork<D>::weight(attraction, range_H.c, p.m[a], h_dot_[a]);
+        if (range_work)
+          cohesive_work_weight_[a] =
+              CohesiveRangeWork<D>::weight(attraction, range_H.c, p.m[a], h_dot_[a]);
       }
     });
     if (!list.still_valid(p.x, &p.h)) this->rebuild_neighbor_list(p);

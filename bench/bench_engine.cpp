@@ -1,8 +1,11 @@
 // Engine benchmark: particle-steps/s and pair evaluations/s of the fig1-adke-d3 model for
 // N = 900, 1e4, 1e5 (2-D) and a 3-D lattice, on 1 and 2 threads; optionally the full
-// 130,000-step paper run and the peak memory per particle. Not a test: it prints figures.
+// 130,000-step paper run and the peak memory per particle; or the cost of one configuration
+// against another, measured in one process (--versus). Not a test: it prints figures.
 //
 //   bench_engine [--steps N] [--full-run] [--memory N]
+//   bench_engine --versus CONFIG.json --set KEY=VALUE... [--threads T] [--bursts B]
+//                [--burst-steps S]
 #include "core/config/run_config.h"
 #include "core/diagnostics.h"
 #include "core/scenarios.h"
@@ -11,11 +14,15 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 using namespace sphdrop;
 using Clock = std::chrono::steady_clock;
@@ -91,11 +98,93 @@ int memory(int n) {
   return 0;
 }
 
+/// The q-quantile of v, linear between order statistics.
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double at = q * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(at);
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+double median(const std::vector<double>& v) { return quantile(v, 0.5); }
+
+/// Run A (the configuration) and run B (the same with the assignments) side by side: advanced
+/// in alternating bursts of burst_steps steps, each burst timed. Prints the best and the median
+/// burst of each and the median of the B/A ratios of the bursts taken one after the other: on a
+/// machine whose speed wanders over seconds (this project's), consecutive bursts a tenth of a
+/// second apart see the same speed, so that ratio is steadier than one of whole runs.
+template <int D>
+int versus(const RunConfig& a, const RunConfig& b, int bursts, int burst_steps) {
+  Simulation<D> sim_a(a.physics, make_lattice<D>(a.initial));
+  Simulation<D> sim_b(b.physics, make_lattice<D>(b.initial));
+  sim_a.set_uniform_temperature(a.initial.temperature);
+  sim_b.set_uniform_temperature(b.initial.temperature);
+  auto burst = [&](Simulation<D>& sim) {
+    const auto t0 = Clock::now();
+    for (int s = 0; s < burst_steps; ++s) sim.step();
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  burst(sim_a);  // warm-up: buffers reach their size
+  burst(sim_b);
+  std::vector<double> ta, tb, ratio;
+  for (int k = 0; k < bursts; ++k) {  // A then B, then B then A: neither always goes first
+    const bool a_first = k % 2 == 0;
+    const double first = burst(a_first ? sim_a : sim_b), second = burst(a_first ? sim_b : sim_a);
+    ta.push_back(a_first ? first : second);
+    tb.push_back(a_first ? second : first);
+    ratio.push_back(tb.back() / ta.back());
+  }
+  const double per_step = 1e6 / burst_steps;
+  std::printf("%d threads, %d bursts of %d steps: A best %.1f us a step, median %.1f; B best %.1f, "
+              "median %.1f; B/A: median of burst ratios %.3f (quartiles %.3f, %.3f), of best "
+              "bursts %.3f\n",
+              omp_get_max_threads(), bursts, burst_steps, per_step * *std::min_element(ta.begin(), ta.end()),
+              per_step * median(ta), per_step * *std::min_element(tb.begin(), tb.end()),
+              per_step * median(tb), median(ratio),
+              quantile(ratio, 0.25), quantile(ratio, 0.75),
+              *std::min_element(tb.begin(), tb.end()) / *std::min_element(ta.begin(), ta.end()));
+  return 0;
+}
+
+int versus_main(int argc, char** argv) {
+  std::string path;
+  std::vector<std::string> sets;
+  int bursts = 40, burst_steps = 200;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--versus") path = value();
+    else if (arg == "--set") sets.push_back(value());
+    else if (arg == "--threads") omp_set_num_threads(std::max(1, std::atoi(value().c_str())));
+    else if (arg == "--bursts") bursts = std::max(2, std::atoi(value().c_str()));
+    else if (arg == "--burst-steps") burst_steps = std::max(1, std::atoi(value().c_str()));
+    else throw std::runtime_error("unknown option " + arg);
+  }
+  const config::json doc = config::read_json_file(path);
+  config::json changed = doc;
+  for (const auto& s : sets) config::apply_override(changed, s);
+  const RunConfig a = RunConfig::from_json(doc), b = RunConfig::from_json(changed);
+  if (a.physics.dimension != b.physics.dimension) throw std::runtime_error("--set may not change the dimension");
+  return a.physics.dimension == 3 ? versus<3>(a, b, bursts, burst_steps)
+                          : versus<2>(a, b, bursts, burst_steps);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int steps = 200;
   for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--versus")) {
+      try {
+        return versus_main(argc, argv);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_engine --versus: %s\n", e.what());
+        return 2;
+      }
+    }
     if (!std::strcmp(argv[i], "--full-run")) return full_run();
     if (!std::strcmp(argv[i], "--memory") && i + 1 < argc) return memory(std::atoi(argv[i + 1]));
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoi(argv[++i]);

@@ -2,7 +2,8 @@
 # The cost of kernel.adke.grad_h against the same run without it, under each energy form (the
 # product's default, asymmetric, and symmetric, which bench/ab-speed.sh pins): fig1-adke-d3 for
 # STEPS steps with no files, the four runs alternating so that a slow spell of the machine hits
-# all alike; prints the best of REPS of each and the ratio. Run it on a quiet machine.
+# all alike; prints the best of REPS of each (run.json's summary.wall_seconds: the run without
+# the process start) and the ratio. Run it on a quiet machine.
 #
 #   bench/grad-h-ratio.sh [SPHDROP_BINARY] [THREADS] [STEPS] [REPS]
 set -euo pipefail
@@ -18,16 +19,15 @@ for _ in $(seq "$reps"); do
   for form in asymmetric symmetric; do
     for grad_h in false true; do
       rm -rf "$work/out"
-      s=$(date +%s.%N)
       "$bin" run "$root/examples/fig1-adke-d3.json" --out "$work/out" "${args[@]}" \
         --set physics.energy_form=$form --set kernel.adke.grad_h=$grad_h >/dev/null 2>&1
-      e=$(date +%s.%N)
+      t=$(python3 -c "import json, sys; print(json.load(open(sys.argv[1]))['summary']['wall_seconds'])" "$work/out/run.json")
       key=$form/$grad_h
-      best[$key]=$(python3 -c "b='${best[$key]:-}'; t=$e - $s; print(t if not b else min(t, float(b)))")
+      best[$key]=$(python3 -c "b='${best[$key]:-}'; t=$t; print(t if not b else min(t, float(b)))")
     done
   done
 done
 for form in asymmetric symmetric; do
   python3 -c "d, g = ${best[$form/false]}, ${best[$form/true]}
-print('| %d threads | %s | default %.2f s | grad_h %.2f s | ratio %.3f |' % ($threads, '$form', d, g, g / d))"
+print('| %d threads | %s | default %.3f s | grad_h %.3f s | ratio %.3f |' % ($threads, '$form', d, g, g / d))"
 done

@@ -135,14 +135,13 @@ int versus(const RunConfig& a, const RunConfig& b, int bursts, int burst_steps) 
     ratio.push_back(tb.back() / ta.back());
   }
   const double per_step = 1e6 / burst_steps;
+  const double best_a = quantile(ta, 0.0), best_b = quantile(tb, 0.0);
   std::printf("%d threads, %d bursts of %d steps: A best %.1f us a step, median %.1f; B best %.1f, "
               "median %.1f; B/A: median of burst ratios %.3f (quartiles %.3f, %.3f), of best "
               "bursts %.3f\n",
-              omp_get_max_threads(), bursts, burst_steps, per_step * *std::min_element(ta.begin(), ta.end()),
-              per_step * median(ta), per_step * *std::min_element(tb.begin(), tb.end()),
-              per_step * median(tb), median(ratio),
-              quantile(ratio, 0.25), quantile(ratio, 0.75),
-              *std::min_element(tb.begin(), tb.end()) / *std::min_element(ta.begin(), ta.end()));
+              omp_get_max_threads(), bursts, burst_steps, per_step * best_a, per_step * median(ta),
+              per_step * best_b, per_step * median(tb), median(ratio), quantile(ratio, 0.25),
+              quantile(ratio, 0.75), best_b / best_a);
   return 0;
 }
 
@@ -167,9 +166,10 @@ int versus_main(int argc, char** argv) {
   config::json changed = doc;
   for (const auto& s : sets) config::apply_override(changed, s);
   const RunConfig a = RunConfig::from_json(doc), b = RunConfig::from_json(changed);
-  if (a.physics.dimension != b.physics.dimension) throw std::runtime_error("--set may not change the dimension");
+  if (a.physics.dimension != b.physics.dimension)
+    throw std::runtime_error("--set may not change the dimension");
   return a.physics.dimension == 3 ? versus<3>(a, b, bursts, burst_steps)
-                          : versus<2>(a, b, bursts, burst_steps);
+                                  : versus<2>(a, b, bursts, burst_steps);
 }
 
 }  // namespace

@@ -53,6 +53,17 @@ if(SPHDROP_FUZZ)
   target_compile_options(sphdrop_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 target_include_directories(sphdrop_options INTERFACE ${PROJECT_SOURCE_DIR})
+
+# Precompiled headers: the external headers that a target with many sources parses in every one
+# of them (Eigen, nlohmann/json, cpp-httplib, Catch2: about 1-2 s each a source). Per target, so
+# that each header is compiled with that target's own flags and definitions. The server library
+# built in 44 s instead of 80 (docs/performance.md, "Build time").
+option(SPHDROP_PCH "Precompile the heavy headers of the targets with many sources" ON)
+function(sphdrop_precompile target)
+  if(SPHDROP_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 target_compile_definitions(sphdrop_options INTERFACE SPHDROP_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(core)

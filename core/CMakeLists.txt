@@ -27,3 +27,5 @@ add_library(sphdrop_core
 target_link_libraries(sphdrop_core PUBLIC sphdrop_options Eigen3::Eigen nlohmann_json::nlohmann_json
   OpenMP::OpenMP_CXX Threads::Threads)
 add_library(sphdrop::core ALIAS sphdrop_core)
+sphdrop_precompile(sphdrop_core <Eigen/Core> <nlohmann/json.hpp> <vector> <string> <cmath>
+  <algorithm>)

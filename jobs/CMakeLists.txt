@@ -28,3 +28,5 @@ add_library(sphdrop_jobs
 )
 target_link_libraries(sphdrop_jobs PUBLIC sphdrop_core sphdrop_sweep_plan PRIVATE SQLite::SQLite3 PkgConfig::LIBPQ PkgConfig::LIBZIP)
 add_library(sphdrop::jobs ALIAS sphdrop_jobs)
+sphdrop_precompile(sphdrop_jobs <nlohmann/json.hpp> <string> <vector> <mutex> <filesystem> <chrono>
+  <functional> <thread>)

@@ -46,3 +46,5 @@ target_link_libraries(sphdrop_render PUBLIC sphdrop_core Threads::Threads
   PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype)
 target_compile_definitions(sphdrop_render PRIVATE SPHDROP_FONT_PATH="${SPHDROP_FONT}")
 add_library(sphdrop::render ALIAS sphdrop_render)
+sphdrop_precompile(sphdrop_render <nlohmann/json.hpp> <string> <vector> <cmath> <algorithm>
+  <stdexcept> <filesystem>)

@@ -38,3 +38,5 @@ add_library(sphdrop_server
 )
 target_link_libraries(sphdrop_server PUBLIC sphdrop_jobs PkgConfig::HTTPLIB)
 add_library(sphdrop::server ALIAS sphdrop_server)
+sphdrop_precompile(sphdrop_server <nlohmann/json.hpp> <httplib.h> <string> <vector> <functional>
+  <filesystem> <map> <optional>)

@@ -17,6 +17,10 @@ function(sphdrop_add_test name)
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:sphdrop_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${T_LIBS})
   target_compile_options(${name} PRIVATE ${SPHDROP_TEST_COMPILE_OPTIONS})
+  list(LENGTH T_SOURCES source_count)
+  if(source_count GREATER 1)  # one source gains nothing from a header compiled for it alone
+    sphdrop_precompile(${name} <catch2/catch.hpp> <vector> <string> <cmath>)
+  endif()
   # the checkout's path only where tests need it (keeps other objects path-independent)
   target_compile_definitions(${name} PRIVATE SPHDROP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # one OpenMP thread unless a test asks for more: CTest runs tests side by side, and spinning

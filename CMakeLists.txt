@@ -53,18 +53,18 @@ if(SPHDROP_FUZZ)
   target_compile_options(sphdrop_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 target_include_directories(sphdrop_options INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sphdrop_options INTERFACE SPHDROP_VERSION="${PROJECT_VERSION}")
 
 # Precompiled headers: the external headers that a target with many sources parses in every one
 # of them (Eigen, nlohmann/json, cpp-httplib, Catch2: about 1-2 s each a source). Per target, so
 # that each header is compiled with that target's own flags and definitions. The server library
-# built in 44 s instead of 80 (docs/performance.md, "Build time").
+# built in 44 s instead of 80 (docs/performance.md, "Build time: precompiled headers").
 option(SPHDROP_PCH "Precompile the heavy headers of the targets with many sources" ON)
 function(sphdrop_precompile target)
   if(SPHDROP_PCH)
     target_precompile_headers(${target} PRIVATE ${ARGN})
   endif()
 endfunction()
-target_compile_definitions(sphdrop_options INTERFACE SPHDROP_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(core)
 add_subdirectory(render)

@@ -27,5 +27,12 @@ add_library(sphdrop_core
 target_link_libraries(sphdrop_core PUBLIC sphdrop_options Eigen3::Eigen nlohmann_json::nlohmann_json
   OpenMP::OpenMP_CXX Threads::Threads)
 add_library(sphdrop::core ALIAS sphdrop_core)
+# glibc's vector math library (part of libc6): e^x and log x four lanes at a time for the
+# smoothing lengths (core/lanes.h); without it each lane takes std::exp and std::log
+find_library(SPHDROP_LIBMVEC mvec)
+if(SPHDROP_LIBMVEC)
+  target_link_libraries(sphdrop_core PUBLIC ${SPHDROP_LIBMVEC})
+  target_compile_definitions(sphdrop_core PUBLIC SPHDROP_LIBMVEC=1)
+endif()
 sphdrop_precompile(sphdrop_core <Eigen/Core> <nlohmann/json.hpp> <vector> <string> <cmath>
   <algorithm>)

@@ -82,6 +82,29 @@ inline Lanes sqrt(Lanes x) {
 #endif
 }
 
+#if defined(__AVX2__) && defined(SPHDROP_LIBMVEC)
+// glibc's libmvec, AVX2 variants (the x86_64 vector ABI names of exp and log, 4 lanes)
+extern "C" __m256d _ZGVdN4v_exp(__m256d);
+extern "C" __m256d _ZGVdN4v_log(__m256d);
+#endif
+
+/// e^x and log x lane by lane: glibc's vector math library where the build has it (within
+/// 4 ulp; each lane's result depends on that lane's input only), else std::exp and std::log.
+inline Lanes exp(Lanes x) {
+#if defined(__AVX2__) && defined(SPHDROP_LIBMVEC)
+  return Lanes(reinterpret_cast<Lanes::Reals>(_ZGVdN4v_exp(reinterpret_cast<__m256d>(x.v))));
+#else
+  return Lanes::of(std::exp(x[0]), std::exp(x[1]), std::exp(x[2]), std::exp(x[3]));
+#endif
+}
+inline Lanes log(Lanes x) {
+#if defined(__AVX2__) && defined(SPHDROP_LIBMVEC)
+  return Lanes(reinterpret_cast<Lanes::Reals>(_ZGVdN4v_log(reinterpret_cast<__m256d>(x.v))));
+#else
+  return Lanes::of(std::log(x[0]), std::log(x[1]), std::log(x[2]), std::log(x[3]));
+#endif
+}
+
 /// x with lane i moved to lane (i + k) mod 4 (k < 4).
 inline Lanes rotated(Lanes x, unsigned k) {
 #if defined(__AVX2__)

@@ -109,8 +109,7 @@ class PairPhysics final : public RightHandSide<D> {
   }
 
  private:
-  /// The ADKE exponent s in h = k h0 (rho_hat/g)^s; grad-h terms only where h adapts.
-  double adke_exponent() const { return this->params_.adke_inverted ? adke_.eps : -adke_.eps; }
+  /// grad-h terms only where h adapts.
   bool grad_h_active() const { return this->params_.adke_grad_h && adke_.eps != 0.0; }
   /// Whether the density pass has the cohesive range's dh terms (grad_h with H = c h_ab).
   bool cohesive_range_sensitive() const {
@@ -150,11 +149,17 @@ class PairPhysics final : public RightHandSide<D> {
           },
           pilot);
     }
-    // geometric mean over all particles (a serial sum: the same for every thread count)
+    // the logs of the pilot densities four at a time (libmvec: a fifth of the time of std::log),
+    // and their mean, log g (a serial sum: the same for every thread count)
+    const std::size_t blocks = (n + 3) / 4;
+    log_rho_pilot_.resize(4 * blocks);
     double log_sum = 0.0;
-    for (std::size_t a = 0; a < n; ++a) log_sum += std::log(p.rho_pilot[a]);
-    this->g_ = std::exp(log_sum / static_cast<double>(n));
-    const double g = this->g_;
+    for (std::size_t k = 0; k < blocks; ++k) {
+      log(detail::load_lanes(p.rho_pilot.data(), 4 * k, n)).store(&log_rho_pilot_[4 * k]);
+      for (std::size_t a = 4 * k; a < std::min(n, 4 * k + 4); ++a) log_sum += log_rho_pilot_[a];
+    }
+    const double log_g = log_sum / static_cast<double>(n);
+    this->g_ = std::exp(log_g);
     // dh_a/dt = s h_a (rho_hat_dot_a / rho_hat_a - <rho_hat_dot / rho_hat>) where grad_h
     double mean_rate = 0.0;  // serial, as g
     const bool range_work = cohesive_range_sensitive();  // CohesiveRangeWork's weights
@@ -164,16 +169,20 @@ class PairPhysics final : public RightHandSide<D> {
       h_dot_.resize(n);
       if (range_work) cohesive_work_weight_.resize(n);
     }
-    const double s = adke_exponent(), attraction = eos_.attraction();
-    for_each_item(n, LoopCost::transcendental, [&](std::size_t a) {
-      p.h[a] = adke_.smoothing_length(p.rho_pilot[a], g);
-      if (grad_h) {
+    // h = k h0 (rho_hat / g)^s four at a time (libmvec's exp: a twelfth of the time of std::pow)
+    for_each_item(blocks, LoopCost::few_operations, [&](std::size_t k) {
+      const Lanes h = adke_.smoothing_length_from_logs(Lanes::load(&log_rho_pilot_[4 * k]), log_g);
+      for (std::size_t i = 0; i < 4 && 4 * k + i < n; ++i) p.h[4 * k + i] = h[static_cast<int>(i)];
+    });
+    if (grad_h) {
+      const double s = adke_.exponent(), attraction = eos_.attraction();
+      for_each_item(n, LoopCost::few_operations, [&](std::size_t a) {
         h_dot_[a] = s * p.h[a] * (relative_pilot_rate_[a] - mean_rate);
         if (range_work)
           cohesive_work_weight_[a] =
               CohesiveRangeWork<D>::weight(attraction, range_H.c, p.m[a], h_dot_[a]);
-      }
-    });
+      });
+    }
     if (!list.still_valid(p.x, &p.h)) this->rebuild_neighbor_list(p);
   }
 
@@ -402,7 +411,7 @@ class PairPhysics final : public RightHandSide<D> {
     for (std::size_t a = 0; a < n; ++a) mean += lambda_h_[a];
     mean /= static_cast<double>(n);
     psi_.resize(n);
-    const double s = adke_exponent();
+    const double s = adke_.exponent();
     for (std::size_t a = 0; a < n; ++a) psi_[a] = s * (lambda_h_[a] - mean) / p.rho_pilot[a];
     const GradHForce<D> force{psi_.data()};
     using Out = PassOutputs<GradHForceSum<D>>;
@@ -421,6 +430,7 @@ class PairPhysics final : public RightHandSide<D> {
   PairLists pilot_pairs_;   // pairs within h0 with F(r, h0)
   ScalarLists short_dwdh_;  // dW/dh of the short pairs
   PairMarks short_marks_;   // or only marks for them (kernel.pair_records: marked)
+  std::vector<double> log_rho_pilot_;        // log rho_hat_a
   std::vector<double> relative_pilot_rate_;  // (d rho_hat_a/dt) / rho_hat_a
   std::vector<double> h_dot_, cohesive_work_weight_, omega_, P_, lambda_h_, psi_;
 };

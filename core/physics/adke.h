@@ -16,9 +16,19 @@ struct AdaptiveKernel {
 
   double smoothing_length(double rho_hat, double g) const {
     if (eps == 0.0) return k * h0;
-    const double exponent = inverted ? eps : -eps;
-    return k * std::pow(rho_hat / g, exponent) * h0;
+    return k * std::pow(rho_hat / g, exponent()) * h0;
   }
+  /// The same from log rho_hat and log g, k h0 exp(s (log rho_hat - log g)): one exp in place of
+  /// a pow, with the logs the geometric mean takes anyway. Equal to round-off (~1e-15). R: double,
+  /// or Lanes for four particles at once (core/lanes.h's exp).
+  template <class R>
+  R smoothing_length_from_logs(R log_rho_hat, double log_g) const {
+    if (eps == 0.0) return R(k * h0);
+    using std::exp;
+    return k * exp(exponent() * (log_rho_hat - log_g)) * h0;
+  }
+  /// s in (rho_hat / g)^s.
+  double exponent() const { return inverted ? eps : -eps; }
 };
 
 }  // namespace sphdrop

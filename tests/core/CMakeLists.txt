@@ -1,8 +1,8 @@
 sphdrop_add_test(test_core_kernels SOURCES kernels/test_kernels.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_eos SOURCES eos/test_van_der_waals.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_neighbors SOURCES neighbors/test_neighbor_list.cpp neighbors/test_unit_arena.cpp LIBS sphdrop_core LABELS core)
-sphdrop_add_test(test_core_physics SOURCES physics/test_lattice_state.cpp physics/test_pair_forces.cpp
-  physics/test_conservation.cpp physics/test_force_consistency.cpp
+sphdrop_add_test(test_core_physics SOURCES physics/test_adke.cpp physics/test_lattice_state.cpp
+  physics/test_pair_forces.cpp physics/test_conservation.cpp physics/test_force_consistency.cpp
   physics/test_second_derivatives.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_config SOURCES config/test_schema.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_analysis SOURCES analysis/test_analysis.cpp analysis/test_final_state.cpp

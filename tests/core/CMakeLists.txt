@@ -13,6 +13,6 @@ sphdrop_add_test(test_core_run SOURCES run/test_run_driver.cpp run/test_work_est
 sphdrop_add_test(test_core_scenarios SOURCES test_scenarios.cpp test_diagnostics.cpp test_pair_loop.cpp
   test_lane_pair_pass.cpp LIBS sphdrop_core LABELS core)
 # the lane primitives with the engine's instruction set, and without any (their portable code)
-sphdrop_add_test(test_core_lanes SOURCES test_lanes.cpp LIBS sphdrop_options LABELS core)
+sphdrop_add_test(test_core_lanes SOURCES test_lanes.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_lanes_generic SOURCES test_lanes.cpp LABELS core)
 target_include_directories(test_core_lanes_generic PRIVATE ${PROJECT_SOURCE_DIR})

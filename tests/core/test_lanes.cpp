@@ -1,11 +1,13 @@
 // The SIMD lanes of core/lanes.h against the same arithmetic lane by lane. Built twice: as
 // test_core_lanes with the engine's instruction set (AVX2 and FMA in a Release build), and as
 // test_core_lanes_generic without any -march (SSE2), which compiles the portable branches of
-// lanes.h; both must give the same results.
+// lanes.h; both must give the same results (exp and log to within 4 ulp: the engine's build
+// takes them from glibc's libmvec, the generic one from std::exp and std::log).
 #include "core/lanes.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -52,4 +54,33 @@ TEST_CASE("lanes: masks, rotation and the sum of the lanes", "[lanes]") {
   double stored[5] = {0, 0, 0, 0, 9};
   (Lanes::load(stored) + x).store(stored);
   CHECK((stored[0] == 1.0 && stored[3] == 4.0 && stored[4] == 9.0));
+}
+
+TEST_CASE("lanes: exp and log within 4 ulp of std::exp and std::log, each lane its own",
+          "[lanes]") {
+  // log: pilot densities from a sparse surface to a dense core and beyond; exp: their
+  // exponents s (log rho_hat - log g) and wider
+  double worst_log = 0.0, worst_exp = 0.0;
+  for (double x = 1e-3; x < 1e3; x *= 1.013) {
+    const Lanes xs = Lanes::of(x, 1.5 * x, 0.75 * x, 3.0 * x), ls = log(xs);
+    const Lanes args = Lanes::of(std::log(x), -std::log(x), 0.1 * std::log(x), 0.0);
+    const Lanes es = exp(args);
+    for (int i = 0; i < 4; ++i) {
+      const double want_log = std::log(xs[i]);
+      if (want_log != 0.0)
+        worst_log = std::max(worst_log, std::abs(ls[i] - want_log) / std::abs(want_log));
+      const double want_exp = std::exp(args[i]);
+      worst_exp = std::max(worst_exp, std::abs(es[i] - want_exp) / want_exp);
+    }
+  }
+  CHECK(worst_log < 4 * 2.2e-16);
+  CHECK(worst_exp < 4 * 2.2e-16);
+  CHECK(exp(Lanes(0.0))[2] == 1.0);
+  CHECK(log(Lanes(1.0))[3] == 0.0);
+  // a lane's result depends on its input only, not on the lane or its neighbours: the
+  // engine's results do not depend on how particles fall into groups of four
+  const double v = 0.8137;
+  const Lanes in_0 = Lanes::of(v, 2.0, 3.0, 4.0), in_3 = Lanes::of(-9.0, 0.5, 7.0, v);
+  CHECK(same_bits(exp(in_0)[0], exp(in_3)[3]));
+  CHECK(same_bits(log(in_0)[0], log(Lanes::of(5.0, 1e-3, 11.0, v))[3]));
 }

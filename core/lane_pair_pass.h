@@ -322,11 +322,11 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
   acc.accumulate_fields<typename detail::Unpadded<Out>::type>(
       n,
       [&](int t, int nt, double* fields, std::size_t stride) __attribute__((always_inline)) {
-        UninitialisedVector<ListedPair>* shorts =
+        RecordVector<ListedPair>* shorts =
             record_pairs ? &(*record_pairs)[t].value : nullptr;
-        UninitialisedVector<double>* dwdh =
+        RecordVector<double>* dwdh =
             record_h_derivatives ? &(*record_h_derivatives)[t].value : nullptr;
-        UninitialisedVector<std::uint64_t>* marks =
+        RecordVector<std::uint64_t>* marks =
             record_marks ? &(*record_marks)[t].value : nullptr;
         const ThreadRange range = list.balanced_range(t, nt);
         const double c = cohesive ? geo.cohesive.c : 1.0;
@@ -466,7 +466,7 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
   acc.accumulate_fields<typename detail::Unpadded<Out>::type>(
       n,
       [&](int t, int nt, double* fields, std::size_t stride) {
-        UninitialisedVector<ListedPair>* pairs = rec ? &(*record)[t].value : nullptr;
+        RecordVector<ListedPair>* pairs = rec ? &(*record)[t].value : nullptr;
         const ThreadRange range = list.balanced_range(t, nt);
         const double* xs = reinterpret_cast<const double*>(geo.x.data());
         const double* ms = geo.m.data();

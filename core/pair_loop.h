@@ -27,6 +27,7 @@
 #include "core/neighbors/neighbor_list.h"
 #include "core/parallel.h"
 #include "core/physics_params.h"
+#include "core/record_vector.h"
 
 #include <omp.h>
 
@@ -268,11 +269,11 @@ struct ListedPair {
   std::uint32_t a, b;
   double factor;
 };
-using PairLists = std::vector<PerThread<UninitialisedVector<ListedPair>>>;
-using ScalarLists = std::vector<PerThread<UninitialisedVector<double>>>;
+using PairLists = std::vector<PerThread<RecordVector<ListedPair>>>;
+using ScalarLists = std::vector<PerThread<RecordVector<double>>>;
 /// Per thread, one bit for each listed pair of its first particles, set for the pairs within
 /// h_ab; each particle's bits start on a 64-bit word (`kernel.pair_records: marked`).
-using PairMarks = std::vector<PerThread<UninitialisedVector<std::uint64_t>>>;
+using PairMarks = std::vector<PerThread<RecordVector<std::uint64_t>>>;
 
 /// Where a neighbour pass records its pairs within h0 (pilot pass) or h_ab (otherwise): the
 /// pairs with F, and, when `h_derivatives` is given, dW/dh of each in the same order.
@@ -342,7 +343,7 @@ inline void add_into(Out& dst, const Out& src) {
 
 /// Appends n elements for the caller to write to v and returns where they start.
 template <class T>
-inline T* extend(UninitialisedVector<T>& v, std::size_t n) {
+inline T* extend(RecordVector<T>& v, std::size_t n) {
   const std::size_t old = v.size();
   v.resize(old + n);
   return v.data() + old;
@@ -359,7 +360,7 @@ inline PairMarks* recorded_marks(const PairMarkRecord& r) { return r.marks; }
 
 /// Appends one particle's marks: bit k of its words set where within[k]. Out of line: inlined,
 /// it made GCC outline the density pass's body from its parallel region (+54 % time).
-[[gnu::noinline]] inline void append_marks(UninitialisedVector<std::uint64_t>& marks,
+[[gnu::noinline]] inline void append_marks(RecordVector<std::uint64_t>& marks,
                                            const std::int64_t* within, std::size_t count) {
   const std::size_t n_words = (count + 63) / 64;
   std::uint64_t* words = extend(marks, n_words);
@@ -378,8 +379,8 @@ inline PairMarks* recorded_marks(const PairMarkRecord& r) { return r.marks; }
 /// and then get trimmed (the two copies side by side were the peak of a 3-D run's memory).
 template <int D>
 void reserve_records(const NeighborList<D>& list, ThreadRange range, const CohesiveRange& cohesive,
-                     UninitialisedVector<ListedPair>* pairs, UninitialisedVector<double>* dwdh,
-                     UninitialisedVector<std::uint64_t>* marks) {
+                     RecordVector<ListedPair>* pairs, RecordVector<double>* dwdh,
+                     RecordVector<std::uint64_t>* marks) {
   const std::size_t listed = list.pairs_in(range.lo, range.hi);
   if (marks) marks->reserve(listed / 64 + (range.hi - range.lo));
   const double c = cohesive.fixed() ? 1.0 : cohesive.c;
@@ -449,10 +450,10 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
   acc.accumulate<Out>(
       n,
       [&](int t, int nt, Out* out) {
-        UninitialisedVector<ListedPair>* shorts = record_pairs ? &(*record_pairs)[t].value : nullptr;
-        UninitialisedVector<double>* dwdh =
+        RecordVector<ListedPair>* shorts = record_pairs ? &(*record_pairs)[t].value : nullptr;
+        RecordVector<double>* dwdh =
             record_h_derivatives ? &(*record_h_derivatives)[t].value : nullptr;
-        UninitialisedVector<std::uint64_t>* marks =
+        RecordVector<std::uint64_t>* marks =
             record_marks ? &(*record_marks)[t].value : nullptr;
         std::size_t mine = 0, mine_recorded = 0;
         const ThreadRange range = list.balanced_range(t, nt);
@@ -722,7 +723,7 @@ void listed_pair_pass(PairAccumulator& acc, ListedPairs listed,
       [&](int t, int, Out* out) {
         PairSample<D> s;
         s.r = s.w = s.dWdh = 0.0;
-        const UninitialisedVector<ListedPair>& pairs = listed.pairs[t].value;
+        const RecordVector<ListedPair>& pairs = listed.pairs[t].value;
         const double* dwdh =
             listed.h_derivatives ? (*listed.h_derivatives)[t].value.data() : nullptr;
         // the pairs come grouped by first particle: its sum stays in registers until the

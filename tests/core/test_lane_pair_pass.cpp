@@ -64,7 +64,7 @@ struct Result {
 };
 
 template <class T>
-std::vector<T> joined(const std::vector<PerThread<UninitialisedVector<T>>>& lists) {
+std::vector<T> joined(const std::vector<PerThread<RecordVector<T>>>& lists) {
   std::vector<T> all;
   for (const auto& t : lists) all.insert(all.end(), t.value.begin(), t.value.end());
   return all;

@@ -26,7 +26,8 @@ class PairPhysics final : public RightHandSide<D> {
   using typename Base::Mat;
   using typename Base::Vec;
 
-  PairPhysics(const PhysicsParams& params, const Eos& eos) : Base(params), eos_(eos) {
+  PairPhysics(const PhysicsParams& params, const Eos& eos)
+      : Base(params), eos_(eos), density_limit_(eos.density_limit()) {
     adke_ = AdaptiveKernel{params.h0, params.adke_k, params.adke_eps, params.adke_inverted};
   }
 
@@ -242,7 +243,7 @@ class PairPhysics final : public RightHandSide<D> {
   /// and grad_h); the arrays are sized by densities and thermo.
   void update_thermo(Particles<D>& p, std::size_t a, const std::vector<double>& U) {
     p.T[a] = eos_.temperature(U[a], p.rho_bar[a]);
-    this->bad_density_[a] = !(p.rho[a] < eos_.density_limit());
+    this->bad_density_[a] = !(p.rho[a] < density_limit_);
     p.p[a] = eos_.repulsive_pressure(p.rho[a], p.T[a]);
     if (keeps_P()) P_[a] = p.p[a] / (p.rho[a] * p.rho[a]);
   }
@@ -425,6 +426,7 @@ class PairPhysics final : public RightHandSide<D> {
   }
 
   Eos eos_;
+  double density_limit_;  // the EOS's, once (van der Waals: 1/b, a division each particle)
   AdaptiveKernel adke_;
   // grad-h state of the current evaluation
   PairLists pilot_pairs_;   // pairs within h0 with F(r, h0)

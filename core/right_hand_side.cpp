@@ -150,7 +150,7 @@ class PairPhysics final : public RightHandSide<D> {
           },
           pilot);
     }
-    // the logs of the pilot densities four at a time (libmvec: a fifth of the time of std::log),
+    // the logs of the pilot densities four at a time (libmvec: a third of the time of std::log),
     // and their mean, log g (a serial sum: the same for every thread count)
     const std::size_t blocks = (n + 3) / 4;
     log_rho_pilot_.resize(4 * blocks);
@@ -170,7 +170,7 @@ class PairPhysics final : public RightHandSide<D> {
       h_dot_.resize(n);
       if (range_work) cohesive_work_weight_.resize(n);
     }
-    // h = k h0 (rho_hat / g)^s four at a time (libmvec's exp: a twelfth of the time of std::pow)
+    // h = k h0 (rho_hat / g)^s four at a time (libmvec's exp: a tenth of the time of std::pow)
     for_each_item(blocks, LoopCost::few_operations, [&](std::size_t k) {
       const Lanes h = adke_.smoothing_length_from_logs(Lanes::load(&log_rho_pilot_[4 * k]), log_g);
       for (std::size_t i = 0; i < 4 && 4 * k + i < n; ++i) p.h[4 * k + i] = h[static_cast<int>(i)];

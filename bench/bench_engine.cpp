@@ -6,8 +6,12 @@
 //   bench_engine [--steps N] [--full-run] [--memory N]
 //   bench_engine --versus CONFIG.json --set KEY=VALUE... [--threads T] [--bursts B]
 //                [--burst-steps S]
+//
+// It waits at OpenMP barriers as `sphdrop run` does (core/run/openmp_waiting.h: the short spin
+// unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set), so its 2-thread figures are the product's.
 #include "core/config/run_config.h"
 #include "core/diagnostics.h"
+#include "core/run/openmp_waiting.h"
 #include "core/scenarios.h"
 #include "core/simulation.h"
 
@@ -175,6 +179,7 @@ int versus_main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sphdrop::choose_openmp_waiting(argv);  // the product's short spin (sphdrop run does the same)
   int steps = 200;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--versus")) {

@@ -429,8 +429,8 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
               }
             },
             local_terms);
-        if (shorts) trim_capacity(*shorts);
-        if (dwdh) trim_capacity(*dwdh);
+        if (shorts) shorts->trim();
+        if (dwdh) dwdh->trim();
 #pragma omp atomic
         in_range += mine;
 #pragma omp atomic
@@ -515,7 +515,7 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
               }
             },
             local_terms);
-        if (pairs) trim_capacity(*pairs);
+        if (pairs) pairs->trim();
       },
       finish, list.write_windows());
   };

@@ -28,6 +28,7 @@
 #include "core/parallel.h"
 #include "core/physics_params.h"
 #include "core/record_vector.h"
+#include "core/uninitialised_allocator.h"
 
 #include <omp.h>
 
@@ -688,8 +689,8 @@ PassCounts neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
           else
             visit_recording(std::false_type{});
         }
-        if (shorts) trim_capacity(*shorts);
-        if (dwdh) trim_capacity(*dwdh);
+        if (shorts) shorts->trim();
+        if (dwdh) dwdh->trim();
         if (shorts) mine_recorded = shorts->size();
 #pragma omp atomic
         in_range += mine;

@@ -1,13 +1,10 @@
 // Helpers for the engine's OpenMP loops: thread shares, per-thread objects on their own cache
-// lines, reused buffers.
+// lines.
 #pragma once
-
-#include "core/uninitialised_allocator.h"
 
 #include <omp.h>
 
 #include <cstddef>
-#include <vector>
 
 namespace sphdrop {
 
@@ -28,8 +25,8 @@ struct WriteWindows {
 /// How long a loop over particles must be before it runs on the OpenMP threads: waking them
 /// costs about 2.3 us a parallel region on this machine's 2 threads, and 1.2 us even with one
 /// (bench/experiments/fork_join.cpp); a loop of a few operations an item pays for that from
-/// some thousands of items, one with a transcendental function from some hundreds.
-enum class LoopCost : std::size_t { few_operations = 4096, transcendental = 256 };
+/// some thousands of items.
+enum class LoopCost : std::size_t { few_operations = 4096 };
 
 /// Whether a loop over n items of this cost runs in the calling thread: below the cost's
 /// threshold, or with one OpenMP thread.
@@ -56,16 +53,5 @@ template <class T>
 struct alignas(64) PerThread {
   T value;
 };
-
-/// Keeps a reused buffer's capacity near its need: after growth by doubling (or a spike) it is
-/// cut back to 1.15 x its size, so later small growth does not reallocate.
-template <class T, class Alloc>
-void trim_capacity(std::vector<T, Alloc>& v) {
-  if (v.capacity() <= v.size() + v.size() / 2 + 1024) return;
-  std::vector<T, Alloc> trimmed;
-  trimmed.reserve(v.size() + v.size() / 8 + 64);
-  trimmed.assign(v.begin(), v.end());
-  v.swap(trimmed);
-}
 
 }  // namespace sphdrop

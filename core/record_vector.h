@@ -72,24 +72,17 @@ class RecordVector {
 
  private:
   [[gnu::noinline]] void grow(std::size_t n) { reallocate(std::max(n, capacity_ + capacity_ / 2)); }
-  void reallocate(std::size_t n) {
+  void reallocate(std::size_t n) {  // n >= size_
     T* fresh = static_cast<T*>(std::malloc(n * sizeof(T)));
     if (!fresh) throw std::bad_alloc();
-    if (size_) std::memcpy(fresh, data_, std::min(size_, n) * sizeof(T));
+    if (size_) std::memcpy(fresh, data_, size_ * sizeof(T));
     std::free(data_);
     data_ = fresh;
     capacity_ = n;
-    size_ = std::min(size_, n);
   }
 
   T* data_ = nullptr;
   std::size_t size_ = 0, capacity_ = 0;
 };
-
-/// trim_capacity (core/parallel.h) of a RecordVector.
-template <class T>
-void trim_capacity(RecordVector<T>& v) {
-  v.trim();
-}
 
 }  // namespace sphdrop

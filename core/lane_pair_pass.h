@@ -49,6 +49,17 @@ struct LanePairSample {
   Lanes r, w, F, dWdh;
 };
 
+/// A chunk of pairs recorded by lane_pilot_pass for a later pass over the same pairs four at a
+/// time (lane_listed_chunk_pass): the first particle a, the chunk's first neighbour b0, and F of
+/// the pairs (a, b0 + i), zero in the lanes outside the recorded range (so that they contribute
+/// +-0, as in the pass itself). Only chunks with a pair in range are recorded.
+struct ListedChunk {
+  std::uint32_t a, b0;
+  double factor[4];
+};
+/// Per thread, the chunks of its first particles, in the order of the pass.
+using ChunkLists = std::vector<PerThread<RecordVector<ListedChunk>>>;
+
 namespace detail {
 /// f[b0 + i][d] of an array of D-vectors, for the four lanes (clamped to particle n - 1).
 template <int D>
@@ -449,10 +460,11 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
 }
 
 /// neighbor_pass for Pilot terms: the pairs within h0, from the near sub-list where it holds
-/// them all, with the kernel at h0, four at a time; recording them with F in `record` if given.
+/// them all, with the kernel at h0, four at a time; recording their chunks with F in `record`
+/// if given (for lane_listed_chunk_pass).
 template <class Kernel, class Out, int D, class Finish, class... Terms>
 void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
-                     const PairGeometry<D>& geo, PairLists* record, Finish&& finish,
+                     const PairGeometry<D>& geo, ChunkLists* record, Finish&& finish,
                      const Terms&... terms) {
   static_assert(lane_pilot_available<Out, Terms...>, "Pilot terms with a lane form");
   constexpr bool gradient = detail::gradient_in_range<PairRange::Pilot, Terms...>;
@@ -466,7 +478,7 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
   acc.accumulate_fields<typename detail::Unpadded<Out>::type>(
       n,
       [&](int t, int nt, double* fields, std::size_t stride) {
-        RecordVector<ListedPair>* pairs = rec ? &(*record)[t].value : nullptr;
+        RecordVector<ListedChunk>* chunks = rec ? &(*record)[t].value : nullptr;
         const ThreadRange range = list.balanced_range(t, nt);
         const double* xs = reinterpret_cast<const double*>(geo.x.data());
         const double* ms = geo.m.data();
@@ -488,7 +500,8 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 s.a = static_cast<std::uint32_t>(a);
                 s.ma = ms[a];
                 const double* xa = xs + D * a;
-                ListedPair* recorded = pairs ? detail::extend(*pairs, count + 3) : nullptr;
+                // at most one chunk a listed neighbour; each written, kept if it has a pair in h0
+                ListedChunk* recorded = chunks ? detail::extend(*chunks, count) : nullptr;
                 std::size_t n_in = 0;
                 LaneOut sums_a{};
                 auto chunk = [&](std::size_t, std::uint32_t b0, int lanes)
@@ -504,18 +517,22 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
                   detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
                                            reinterpret_cast<const Lanes*>(&terms_b), b0,
                                            reinterpret_cast<Lanes*>(&sums_a), fields, stride);
-                  const unsigned bits = within.to_bits();
-                  if (rec && bits)  // as in lane_neighbor_pass
-                    n_in += detail::record_chunk(recorded + n_in, s.a, b0, s.F, bits);
+                  if constexpr (rec) {
+                    ListedChunk& c = recorded[n_in];
+                    c.a = s.a;
+                    c.b0 = b0;
+                    s.F.store(c.factor);
+                    n_in += within.to_bits() != 0;
+                  }
                 };
                 detail::for_each_chunk(nb, count, chunk);
-                if (pairs) pairs->resize(pairs->size() - (count + 3 - n_in));
+                if (chunks) chunks->resize(chunks->size() - (count - n_in));
                 detail::add_first<width>(reinterpret_cast<const Lanes*>(&sums_a), a, fields,
                                          stride);
               }
             },
             local_terms);
-        if (pairs) pairs->trim();
+        if (chunks) chunks->trim();
       },
       finish, list.write_windows());
   };
@@ -523,6 +540,60 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
     visit(std::true_type{});
   else
     visit(std::false_type{});
+}
+
+/// One pass of Pilot terms over the chunks lane_pilot_pass recorded, four pairs at a time with
+/// the recorded F (no distances, no kernel): each thread takes the chunks it recorded, a's sums
+/// kept by b mod 4 and b's added by field as in the pilot pass. No write windows: the list may
+/// have been rebuilt since, so each thread's sums span every particle.
+template <class Out, int D, class Finish, class... Terms>
+void lane_listed_chunk_pass(PairAccumulator& acc, const ChunkLists& listed,
+                            const std::vector<Eigen::Matrix<double, D, 1>>& x,
+                            const std::vector<double>& m, Finish&& finish,
+                            const Terms&... terms) {
+  static_assert(lane_pilot_available<Out, Terms...>, "Pilot terms with a lane form");
+  using LaneOut = typename detail::LanesOf<Out>::type;
+  constexpr std::size_t width = sizeof(LaneOut) / sizeof(Lanes);
+  static_assert(width * sizeof(double) <= sizeof(Out), "the lane form of every field");
+  const std::size_t n = x.size();
+  acc.accumulate_fields<typename detail::Unpadded<Out>::type>(
+      n,
+      [&](int t, int, double* fields, std::size_t stride) {
+        const RecordVector<ListedChunk>& chunks = listed[t].value;
+        if (chunks.empty()) return;
+        const double* xs = reinterpret_cast<const double*>(x.data());
+        const double* ms = m.data();
+        const std::tuple<Terms...> local_terms{terms...};  // as in lane_neighbor_pass
+        std::apply(
+            [&](const auto&... copies) {
+              LanePairSample<D> s;
+              s.n = n;
+              s.r = s.w = s.dWdh = 0.0;
+              LaneOut sums_a{};
+              std::uint32_t current = chunks[0].a;
+              for (const ListedChunk& c : chunks) {
+                if (c.a != current) {
+                  detail::add_first<width>(reinterpret_cast<const Lanes*>(&sums_a), current,
+                                           fields, stride);
+                  sums_a = LaneOut{};
+                  current = c.a;
+                }
+                s.a = c.a;
+                s.ma = ms[c.a];
+                detail::set_offsets(s, xs, xs + D * c.a, ms, c.b0);
+                s.F = Lanes::load(c.factor);
+                LaneOut terms_a{}, terms_b{};
+                detail::apply_lane_terms<PairRange::Pilot>(s, terms_a, terms_b, copies...);
+                detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
+                                         reinterpret_cast<const Lanes*>(&terms_b), c.b0,
+                                         reinterpret_cast<Lanes*>(&sums_a), fields, stride);
+              }
+              detail::add_first<width>(reinterpret_cast<const Lanes*>(&sums_a), current, fields,
+                                       stride);
+            },
+            local_terms);
+      },
+      finish);
 }
 
 }  // namespace sphdrop

@@ -135,7 +135,7 @@ class PairPhysics final : public RightHandSide<D> {
       const PilotDensityRate<D> rate{v.data()};
       using Out = PassOutputs<PilotDensitySum, PilotDensityRateSum>;
       lane_pilot_pass<Kernel, Out>(
-          this->pairs_, list, geometry, &pilot_pairs_,
+          this->pairs_, list, geometry, &pilot_chunks_,
           [&](std::size_t a, const Out& s) {
             p.rho_pilot[a] = pilot.total(a, self_w, s);
             const double rho_hat_dot = static_cast<const PilotDensityRateSum&>(s).rho_hat_dot;
@@ -416,9 +416,9 @@ class PairPhysics final : public RightHandSide<D> {
     for (std::size_t a = 0; a < n; ++a) psi_[a] = s * (lambda_h_[a] - mean) / p.rho_pilot[a];
     const GradHForce<D> force{psi_.data()};
     using Out = PassOutputs<GradHForceSum<D>>;
-    listed_pair_pass<PairRange::Pilot, Out>(
-        this->pairs_, ListedPairs{pilot_pairs_}, p.x, p.m,  // no windows: the list may be newer
-        [&](std::size_t a, const Out& sum) {
+    lane_listed_chunk_pass<Out>(
+        this->pairs_, pilot_chunks_, p.x, p.m,
+        [&](std::size_t a, const GradHForceSum<D>& sum) {
           const double inv_m = 1.0 / p.m[a];
           for (int d = 0; d < D; ++d) p.acc[a][d] += sum.force[d] * inv_m;
         },
@@ -429,7 +429,7 @@ class PairPhysics final : public RightHandSide<D> {
   double density_limit_;  // the EOS's, once (van der Waals: 1/b, a division each particle)
   AdaptiveKernel adke_;
   // grad-h state of the current evaluation
-  PairLists pilot_pairs_;   // pairs within h0 with F(r, h0)
+  ChunkLists pilot_chunks_;  // the pilot pass's chunks of pairs within h0 with F(r, h0)
   ScalarLists short_dwdh_;  // dW/dh of the short pairs
   PairMarks short_marks_;   // or only marks for them (kernel.pair_records: marked)
   std::vector<double> log_rho_pilot_;        // log rho_hat_a

@@ -120,19 +120,24 @@ struct PressureSensitivity {
 };
 
 /// The dh/dx force (not yet divided by the mass: the pass's finish does that once per particle).
-template <int D>
-struct GradHForceSum {
-  double force[D];
+template <int D, class R = double>  // double, or Lanes for four pairs at once
+struct GradHForceOf {
+  R force[D];
 };
+template <int D>
+using GradHForceSum = GradHForceOf<D>;
 
 template <int D>
 struct GradHForce {
-  using Out = GradHForceSum<D>;
+  template <class R>
+  using OutOf = GradHForceOf<D, R>;
+  using Out = OutOf<double>;
   static constexpr PairRange range = PairRange::Pilot;
   const double* psi;
 
-  void operator()(const PairSample<D>& s, Out& a, Out& b) const {
-    const double f = (psi[s.a] * s.mb + psi[s.b] * s.ma) * s.F;
+  template <class Sample, class O>
+  void operator()(const Sample& s, O& a, O& b) const {
+    const auto f = (of_a(psi, s) * s.mb + of_b(psi, s) * s.ma) * s.F;
     for (int d = 0; d < D; ++d) {
       a.force[d] -= f * s.dx[d];
       b.force[d] += f * s.dx[d];

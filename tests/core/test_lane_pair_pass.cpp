@@ -70,6 +70,21 @@ std::vector<T> joined(const std::vector<PerThread<RecordVector<T>>>& lists) {
   return all;
 }
 
+/// The pairs of recorded chunks: the lanes with F != 0 (F(r < h0) is never 0 for these kernels).
+std::vector<ListedPair> pairs_of(const std::vector<ListedChunk>& chunks) {
+  std::vector<ListedPair> pairs;
+  for (const ListedChunk& c : chunks) {
+    bool any = false;
+    for (std::uint32_t i = 0; i < 4; ++i) {
+      if (c.factor[i] == 0.0) continue;
+      pairs.push_back({c.a, c.b0 + i, c.factor[i]});
+      any = true;
+    }
+    if (!any) pairs.push_back({c.a, c.b0, -1.0});  // a chunk without pairs: never recorded
+  }
+  return pairs;
+}
+
 
 template <int D>
 using Out = PassOutputs<SmoothedDensitySum, CohesiveDensitySum, Rates<D>>;
@@ -175,13 +190,53 @@ Result grad_h_pilot_pass(const Cloud<D>& c, bool lanes) {
   r.sums.resize(2 * c.x.size());
   auto keep = [&](std::size_t a, const PilotOut& s) { std::memcpy(&r.sums[2 * a], &s, sizeof(s)); };
   PairAccumulator acc;
-  PairLists pairs;
-  if (lanes)
-    lane_pilot_pass<Kernel, PilotOut>(acc, list, geo, &pairs, keep, pilot, rate);
-  else
+  if (lanes) {
+    ChunkLists chunks;
+    lane_pilot_pass<Kernel, PilotOut>(acc, list, geo, &chunks, keep, pilot, rate);
+    r.pairs = pairs_of(joined(chunks));
+  } else {
+    PairLists pairs;
     neighbor_pass<Kernel, PilotOut>(acc, list, geo, PairRecord{&pairs}, keep, pilot, rate);
-  r.pairs = joined(pairs);
+    r.pairs = joined(pairs);
+  }
   return r;
+}
+
+/// grad_h's force over the pilot pairs: recorded as pairs by the scalar pilot pass and passed
+/// over one at a time, or recorded as chunks by the lane pilot pass and passed over four at a
+/// time. The force on each particle, D values each.
+template <int D>
+std::vector<double> grad_h_force(const Cloud<D>& c, bool lanes, int threads) {
+  using Kernel = LucyKernel<D>;
+  using PilotOut = PassOutputs<PilotDensitySum>;
+  const double h0 = 2.25;
+  NeighborList<D> list;
+  list.build(c.x, c.h, h0, 2.0, 0.3, h0);
+  const PairGeometry<D> geo{c.x, c.h, h0, CohesiveRange{2.0, 0.0}, c.m};
+  const PilotDensity<D> pilot{c.m.data()};
+  std::vector<double> psi(c.x.size());
+  for (std::size_t a = 0; a < psi.size(); ++a) psi[a] = std::sin(0.37 * a) * c.m[a];
+  const GradHForce<D> force{psi.data()};
+  std::vector<double> out(D * c.x.size());
+  auto keep = [&](std::size_t a, const GradHForceSum<D>& s) {
+    std::memcpy(&out[D * a], &s, sizeof(s));
+  };
+  auto ignore = [](std::size_t, const PilotOut&) {};
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  PairAccumulator acc;
+  using Out = PassOutputs<GradHForceSum<D>>;
+  if (lanes) {
+    ChunkLists chunks;
+    lane_pilot_pass<Kernel, PilotOut>(acc, list, geo, &chunks, ignore, pilot);
+    lane_listed_chunk_pass<Out>(acc, chunks, c.x, c.m, keep, force);
+  } else {
+    PairLists pairs;
+    neighbor_pass<Kernel, PilotOut>(acc, list, geo, PairRecord{&pairs}, ignore, pilot);
+    listed_pair_pass<PairRange::Pilot, Out>(acc, ListedPairs{pairs}, c.x, c.m, keep, force);
+  }
+  omp_set_num_threads(before);
+  return out;
 }
 
 template <class Kernel, int D>
@@ -301,6 +356,24 @@ TEMPLATE_TEST_CASE_SIG("grad_h's lane passes give the scalar passes' sums and re
   REQUIRE(scalar.pairs.size() > 2 * cloud.x.size());
   CHECK(same_pairs(lanes.pairs, scalar.pairs));
   CHECK(worst_relative_difference(lanes.sums, scalar.sums, 2) < 1e-12);
+}
+
+TEMPLATE_TEST_CASE_SIG("grad_h's force over the recorded chunks is the force over the pairs",
+                       "[pair_loop][lanes]", ((int D), D), 2, 3) {
+  const Cloud<D> cloud = jittered_lattice<D>(D == 2 ? 24 : 9, 23);
+  const std::vector<double> scalar = grad_h_force<D>(cloud, false, 1);
+  double largest = 0.0;
+  for (double f : scalar) largest = std::max(largest, std::abs(f));
+  REQUIRE(largest > 1e-3);
+  for (int threads : {1, 2}) {
+    CAPTURE(threads);
+    const std::vector<double> lanes = grad_h_force<D>(cloud, true, threads);
+    REQUIRE(lanes.size() == scalar.size());
+    double worst = 0.0;  // relative to the largest: a force's components can cancel
+    for (std::size_t k = 0; k < lanes.size(); ++k)
+      worst = std::max(worst, std::abs(lanes[k] - scalar[k]) / largest);
+    CHECK(worst < 1e-13);
+  }
 }
 
 TEST_CASE("lanes: the loads at the end of the arrays read nothing past them", "[lanes]") {

@@ -418,10 +418,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                                            reinterpret_cast<Lanes*>(&sums_a), fields, stride);
                   if (recorded && bits) {  // each lane written, the next one over it if not in h
                     if constexpr (decltype(recording_dWdh)::value)
-                      for (unsigned i = 0, at = 0; i < Lanes::width; ++i) {
-                        recorded_dWdh[n_h + at] = s.dWdh[static_cast<int>(i)];
-                        at += (bits >> i) & 1u;
-                      }
+                      store_selected(recorded_dWdh + n_h, s.dWdh, bits);
                     n_h += detail::record_chunk(recorded + n_h, s.a, b0, s.F, bits);
                   }
                   if (words) {  // lane i is entry j + i

@@ -120,6 +120,34 @@ inline Lanes rotated(Lanes x, unsigned k) {
 #endif
 }
 
+/// The lanes i set in `bits` (bit i for lane i), in lane order, stored at at[0, popcount):
+/// one permutation and one 32-byte store, so at[0, 4) must be writable (the slots past the
+/// count get the other lanes).
+inline unsigned store_selected(double* at, Lanes x, unsigned bits) {
+#if defined(__AVX2__)
+  // for each mask, the 32-bit halves of the set lanes first, then those of lane 3
+  alignas(32) static constexpr std::int32_t pack[16][8] = {
+      {6, 7, 6, 7, 6, 7, 6, 7}, {0, 1, 6, 7, 6, 7, 6, 7}, {2, 3, 6, 7, 6, 7, 6, 7},
+      {0, 1, 2, 3, 6, 7, 6, 7}, {4, 5, 6, 7, 6, 7, 6, 7}, {0, 1, 4, 5, 6, 7, 6, 7},
+      {2, 3, 4, 5, 6, 7, 6, 7}, {0, 1, 2, 3, 4, 5, 6, 7}, {6, 7, 6, 7, 6, 7, 6, 7},
+      {0, 1, 6, 7, 6, 7, 6, 7}, {2, 3, 6, 7, 6, 7, 6, 7}, {0, 1, 2, 3, 6, 7, 6, 7},
+      {4, 5, 6, 7, 6, 7, 6, 7}, {0, 1, 4, 5, 6, 7, 6, 7}, {2, 3, 4, 5, 6, 7, 6, 7},
+      {0, 1, 2, 3, 4, 5, 6, 7}};
+  const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(pack[bits & 15u]));
+  Lanes::Reals packed = reinterpret_cast<Lanes::Reals>(
+      _mm256_permutevar8x32_epi32(reinterpret_cast<__m256i>(x.v), index));
+  std::memcpy(at, &packed, sizeof(packed));
+  return static_cast<unsigned>(__builtin_popcount(bits & 15u));
+#else
+  unsigned k = 0;
+  for (int i = 0; i < Lanes::width; ++i) {
+    at[k] = x[i];
+    k += (bits >> i) & 1u;
+  }
+  return k;
+#endif
+}
+
 /// a b + c with one rounding, lane by lane.
 inline Lanes fma(Lanes a, Lanes b, Lanes c) {
 #if defined(__FMA__)

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 using namespace sphdrop;
 
@@ -83,4 +84,18 @@ TEST_CASE("lanes: exp and log within 4 ulp of std::exp and std::log, each lane i
   const Lanes in_0 = Lanes::of(v, 2.0, 3.0, 4.0), in_3 = Lanes::of(-9.0, 0.5, 7.0, v);
   CHECK(same_bits(exp(in_0)[0], exp(in_3)[3]));
   CHECK(same_bits(log(in_0)[0], log(Lanes::of(5.0, 1e-3, 11.0, v))[3]));
+}
+
+TEST_CASE("lanes: store_selected packs the chosen lanes in lane order", "[lanes]") {
+  const Lanes x = Lanes::of(10.0, 11.0, 12.0, 13.0);
+  for (unsigned bits = 0; bits < 16; ++bits) {
+    CAPTURE(bits);
+    double out[4] = {-1.0, -1.0, -1.0, -1.0};
+    const unsigned k = store_selected(out, x, bits);
+    std::vector<double> want;
+    for (int i = 0; i < 4; ++i)
+      if ((bits >> i) & 1u) want.push_back(x[i]);
+    REQUIRE(k == want.size());
+    for (unsigned i = 0; i < k; ++i) CHECK(out[i] == want[i]);
+  }
 }

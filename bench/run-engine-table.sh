@@ -3,7 +3,8 @@
 # (fig1-adke-d3, 130,000 steps, frames on) on 1 and 2 threads with its energy error,
 # particle-steps/s from 10^3 to 10^6 particles in 2-D (1 and 2 threads), peak memory per particle
 # of a 3-D run of 10^6 particles, the cost ratios of kernel.adke.grad_h and
-# physics.second_derivatives=one_pass, and 1 vs 2 threads beside busy loops. Run it on a quiet
+# physics.second_derivatives=one_pass (from whole runs, and in one process where the build has
+# bench_engine --versus), and 1 vs 2 threads beside busy loops. Run it on a quiet
 # machine, once per binary, e.g. for the baseline and this build:
 #
 #   bench/run-engine-table.sh /work/baseline/build/app/sphdrop > before.md
@@ -107,6 +108,26 @@ for opt in kernel.adke.grad_h=true physics.second_derivatives=one_pass physics.s
   echo "| $opt | $r | $ratio |"
 done
 echo
+# The same ratios measured in one process, alternating bursts of both configurations, where the
+# binary's build has bench_engine --versus (whole runs one after the other spread by ±20 % on a
+# noisy machine; the bursts' ratio by about ±2 %).
+versus=$(dirname "$bin")/../bench/bench_engine
+if [ -x "$versus" ] && "$versus" --versus "$root/examples/fig1-adke-d3.json" --set time.steps=1 \
+     --bursts 2 --burst-steps 1 >/dev/null 2>&1; then
+  bursts=20; [ "$quick" = 1 ] && bursts=2
+  echo "| option against the defaults, in one process (bench_engine --versus, $bursts bursts of 200 steps) | 1 thread | 2 threads |"
+  echo "|---|---|---|"
+  for opt in kernel.adke.grad_h=true physics.second_derivatives=one_pass; do
+    row="| $opt |"
+    for t in 1 2; do
+      r=$("$versus" --versus "$root/examples/fig1-adke-d3.json" --set "$opt" --threads "$t" \
+            --bursts "$bursts" 2>/dev/null | grep -o 'median of burst ratios [0-9.]*' | awk '{print $5}')
+      row="$row ${r:-n/a} |"
+    done
+    echo "$row"
+  done
+  echo
+fi
 
 if [ "$mem" = 1 ]; then
   side=100; [ "$quick" = 1 ] && side=20

@@ -34,22 +34,28 @@ struct PairViscosity {
   const double* rho;
   PairViscosityCoefficients k;
 
-  /// The force of b on a.
-  Vec force_on_a(const PairSample<D>& s) const {
-    const Vec v_ba = v[s.b] - v[s.a];
-    const double weight = -s.F * s.ma * s.mb / (rho[s.a] * rho[s.b]);
+  /// The force of b on a over m_a m_b: -F/(rho_a rho_b) [A v_ba + B e (e . v_ba)].
+  Vec force_per_masses(const PairSample<D>& s, const Vec& v_ba) const {
+    const double weight = -s.F / (rho[s.a] * rho[s.b]);
     const double along = s.dx.dot(v_ba) / s.dx.squaredNorm();
     return weight * (k.A * v_ba + (k.B * along) * s.dx);
   }
+  /// The force of b on a.
+  Vec force_on_a(const PairSample<D>& s) const {
+    return (s.ma * s.mb) * force_per_masses(s, v[s.b] - v[s.a]);
+  }
+  /// Two divisions a pair (the densities, r^2); the masses multiply (with the force divided by
+  /// them, six more divisions a pair in 2-D made one_pass slower than two_pass).
   void operator()(const PairSample<D>& s, Out& a, Out& b) const {
-    const Vec force = force_on_a(s);
-    const double heat = 0.5 * force.dot(v[s.b] - v[s.a]);  // half of Q_ab each
+    const Vec v_ba = v[s.b] - v[s.a];
+    const Vec f = force_per_masses(s, v_ba);
+    const double heat = 0.5 * f.dot(v_ba);  // half of Q_ab each, over m_a m_b
     for (int d = 0; d < D; ++d) {
-      a.acc[d] += force[d] / s.ma;
-      b.acc[d] -= force[d] / s.mb;
+      a.acc[d] += s.mb * f[d];
+      b.acc[d] -= s.ma * f[d];
     }
-    a.dUdt += heat / s.ma;
-    b.dUdt += heat / s.mb;
+    a.dUdt += s.mb * heat;
+    b.dUdt += s.ma * heat;
   }
 };
 

@@ -3,6 +3,8 @@
 // alternation that only one pass sees, exact conservation per pair, non-negative heating.
 #include "core/config/run_config.h"
 #include "core/diagnostics.h"
+#include "core/kernels/lucy.h"
+#include "core/physics/pair_viscosity.h"
 #include "lattice_fixture.h"
 
 #include <catch2/catch.hpp>
@@ -251,4 +253,39 @@ TEST_CASE("one_pass is refused where its pair dissipation could be negative", "[
   CHECK(problems[0].pointer == "/physics/second_derivatives");
   j["fluid"]["bulk_viscosity"] = 0.02;
   CHECK(config::validate(j).empty());
+}
+
+TEST_CASE("the pair viscosity of two particles of unequal mass", "[conservation]") {
+  // one pair, every factor distinct: the force of Espanol & Revenga's eq. 22 written out
+  // here, equal and opposite; its power given to the two particles as heat, half each
+  using Vec = Eigen::Vector2d;
+  const std::vector<Vec> v{Vec(0.3, -0.2), Vec(-0.1, 0.45)};
+  const std::vector<double> rho{1.3, 0.7};
+  const PairViscosityCoefficients k = PairViscosityCoefficients::of(2, 1.1, 0.2);
+  const PairViscosity<2> viscosity{v.data(), rho.data(), k};
+  PairSample<2> s;
+  s.a = 0;
+  s.b = 1;
+  s.ma = 0.8;
+  s.mb = 1.7;
+  s.dx = Vec(0.6, -0.35);
+  s.r = s.dx.norm();
+  s.F = LucyKernel<2>::gradient_factor(s.r, 1.9);
+  REQUIRE(s.F < 0.0);
+  Rates<2> a{}, b{};
+  viscosity(s, a, b);
+
+  const Vec e = s.dx / s.r, v_ba = v[1] - v[0];
+  const Vec force_on_a =
+      s.ma * s.mb / (rho[0] * rho[1]) * (-s.F) * (k.A * v_ba + k.B * e.dot(v_ba) * e);
+  const Vec acc_a(a.acc[0], a.acc[1]), acc_b(b.acc[0], b.acc[1]);
+  CHECK((acc_a - force_on_a / s.ma).norm() < 1e-14 * force_on_a.norm());
+  CHECK((acc_b + force_on_a / s.mb).norm() < 1e-14 * force_on_a.norm());
+  CHECK((viscosity.force_on_a(s) - force_on_a).norm() < 1e-14 * force_on_a.norm());
+  const double power = force_on_a.dot(v_ba);  // Q_ab, taken from the motion
+  REQUIRE(power > 0.0);
+  CHECK(s.ma * a.dUdt == Approx(0.5 * power).epsilon(1e-14));
+  CHECK(s.mb * b.dUdt == Approx(0.5 * power).epsilon(1e-14));
+  const double kinetic = s.ma * acc_a.dot(v[0]) + s.mb * acc_b.dot(v[1]);
+  CHECK(std::abs(kinetic + s.ma * a.dUdt + s.mb * b.dUdt) < 1e-14 * power);
 }

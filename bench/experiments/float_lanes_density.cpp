@@ -109,6 +109,21 @@ inline __m256d rotated4(__m256d x, unsigned k) {
   return _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(_mm256_castpd_si256(x), index));
 }
 
+/// Lucy's W and F (core/kernels/lucy.h) for eight pairs at 1/h = inv_h, zero outside `within`.
+struct Lucy8 {
+  __m256 w, F;
+};
+inline Lucy8 lucy8(__m256 r, __m256 inv_h, __m256 within) {
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 q = _mm256_mul_ps(r, inv_h), s = _mm256_sub_ps(one, q), s2 = _mm256_mul_ps(s, s);
+  const __m256 c = _mm256_mul_ps(_mm256_set1_ps(float(Kernel::norm)), _mm256_mul_ps(inv_h, inv_h));
+  const __m256 w = _mm256_mul_ps(_mm256_mul_ps(c, _mm256_fmadd_ps(_mm256_set1_ps(3.0f), q, one)),
+                                 _mm256_mul_ps(s2, s));
+  const __m256 F = _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(-12.0f), c),
+                                 _mm256_mul_ps(_mm256_mul_ps(inv_h, inv_h), s2));
+  return {_mm256_and_ps(w, within), _mm256_and_ps(F, within)};
+}
+
 /// Chunk lengths: lane i of the chunk at j is in when nb[j + i] = nb[j] + i.
 template <class Chunk>
 inline void for_each_chunk8(const std::uint32_t* nb, std::size_t count, Chunk&& chunk) {
@@ -151,10 +166,7 @@ void float_pass(const NeighborList<D>& list, const FloatState& f, double attract
   shorts.resize(list.pair_count() + 8);
   ListedPair* const recorded = shorts.data();
   std::size_t n_h = 0;
-  const float norm = float(Kernel::norm);
-  const __m256 one = _mm256_set1_ps(1.0f), three = _mm256_set1_ps(3.0f),
-               half = _mm256_set1_ps(0.5f), two = _mm256_set1_ps(2.0f),
-               c_norm = _mm256_set1_ps(norm), minus12 = _mm256_set1_ps(-12.0f);
+  const __m256 one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f), two = _mm256_set1_ps(2.0f);
   const __m256i lane_index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const float af = float(attraction);
   for (std::size_t a = 0; a < n; ++a) {
@@ -180,16 +192,8 @@ void float_pass(const NeighborList<D>& list, const FloatState& f, double attract
       if (_mm256_movemask_ps(in_H) == 0) return;
       const __m256 r = _mm256_sqrt_ps(r2);
       const __m256 inv_H = _mm256_div_ps(one, Hab);
-      const __m256 q = _mm256_mul_ps(r, inv_H), s = _mm256_sub_ps(one, q);
-      const __m256 c = _mm256_mul_ps(c_norm, _mm256_mul_ps(inv_H, inv_H));
-      const __m256 s2 = _mm256_mul_ps(s, s);
-      const __m256 w =
-          _mm256_and_ps(_mm256_mul_ps(_mm256_mul_ps(c, _mm256_fmadd_ps(three, q, one)),
-                                      _mm256_mul_ps(s2, s)),
-                        in_H);
-      const __m256 F = _mm256_and_ps(
-          _mm256_mul_ps(_mm256_mul_ps(minus12, c), _mm256_mul_ps(_mm256_mul_ps(inv_H, inv_H), s2)),
-          in_H);
+      const Lucy8 kH = lucy8(r, inv_H, in_H);
+      const __m256 w = kH.w, F = kH.F;
       const __m256 v_dx =
           _mm256_fmadd_ps(_mm256_sub_ps(_mm256_loadu_ps(&f.vy[b0]), vya), dy,
                           _mm256_mul_ps(_mm256_sub_ps(_mm256_loadu_ps(&f.vx[b0]), vxa), dx));
@@ -234,15 +238,8 @@ void float_pass(const NeighborList<D>& list, const FloatState& f, double attract
       const int bits = _mm256_movemask_ps(in_h);
       if (bits) {  // the kernel at h_ab = H_ab / 2: 1/h = 2/H
         const __m256 inv_h = _mm256_mul_ps(two, inv_H);
-        const __m256 qh = _mm256_mul_ps(r, inv_h), sh = _mm256_sub_ps(one, qh);
-        const __m256 ch = _mm256_mul_ps(c_norm, _mm256_mul_ps(inv_h, inv_h));
-        const __m256 sh2 = _mm256_mul_ps(sh, sh);
-        const __m256 wh =
-            _mm256_and_ps(_mm256_mul_ps(_mm256_mul_ps(ch, _mm256_fmadd_ps(three, qh, one)),
-                                        _mm256_mul_ps(sh2, sh)),
-                          in_h);
-        const __m256 Fh = _mm256_mul_ps(_mm256_mul_ps(minus12, ch),
-                                        _mm256_mul_ps(_mm256_mul_ps(inv_h, inv_h), sh2));
+        const Lucy8 kh = lucy8(r, inv_h, in_h);
+        const __m256 wh = kh.w, Fh = kh.F;
         a_rho = _mm256_add_ps(a_rho, into_a(_mm256_mul_ps(mb, wh)));
         add_b(s_rho + b0, _mm256_mul_ps(ma, wh));
         alignas(32) float Fl[8];

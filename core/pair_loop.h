@@ -102,22 +102,20 @@ class PairAccumulator {
   /// pages are never made resident (a 3-D run of 10^6 particles on 2 threads: 95 B a particle).
   template <class Out, class Body, class Finish>
   void accumulate(std::size_t n, Body&& body, Finish&& finish, WriteWindows windows = {}) {
-    static_assert(std::is_trivially_copyable_v<Out> && sizeof(Out) % sizeof(double) == 0 &&
-                      alignof(Out) % alignof(double) == 0,
-                  "a pass output is a struct of doubles");
+    check_output<Out>();
     const int max_threads = omp_get_max_threads();
     fit_threads(max_threads);
     if (max_threads == 1) {  // no parallel region: it costs 1.2 us even with one thread
-      body(0, 1, zeroed_scratch<Out>(0, 1, n, windows));
-      reduce<Out>(ThreadRange(n, 0, 1), 1, finish);
+      body(0, 1, zeroed_scratch<Out>(main_, 0, 1, n, windows));
+      reduce<Out>(main_, ThreadRange(n, 0, 1), 1, finish);
       return;
     }
 #pragma omp parallel num_threads(max_threads)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-      body(t, nt, zeroed_scratch<Out>(t, nt, n, windows));
+      body(t, nt, zeroed_scratch<Out>(main_, t, nt, n, windows));
 #pragma omp barrier
-      reduce<Out>(ThreadRange(n, t, nt), nt, finish);
+      reduce<Out>(main_, ThreadRange(n, t, nt), nt, finish);
     }
   }
 
@@ -128,72 +126,135 @@ class PairAccumulator {
   /// them; they are not summed). body(t, nt, fields, stride); finish(a, sum) as there.
   template <class Out, class Body, class Finish>
   void accumulate_fields(std::size_t n, Body&& body, Finish&& finish, WriteWindows windows = {}) {
-    static_assert(std::is_trivially_copyable_v<Out> && sizeof(Out) % sizeof(double) == 0,
-                  "a pass output is a struct of doubles");
-    constexpr std::size_t width = sizeof(Out) / sizeof(double);
-    const std::size_t stride = (n + 3 + 7) / 8 * 8;
+    check_field_output<Out>();
+    const std::size_t stride = field_stride(n);
     const int max_threads = omp_get_max_threads();
     fit_threads(max_threads);
-    auto run = [&](int t, int nt) {
-      UninitialisedVector<double>& mine = scratch_[t].value;
-      if (mine.size() < width * stride + 8) mine.resize(width * stride + 8);
-      double* base = bases_[t] = aligned(mine);
-      const bool windowed = windows.threads == nt;
-      const std::size_t lo = lo_[t] = windowed ? std::min(windows.lo[t], n) : 0;
-      const std::size_t end = end_[t] = std::max(lo, windowed ? std::min(windows.end[t], n) : n);
-      const std::size_t from = lo < 3 ? 0 : lo - 3, to = std::min(end + 3, stride);
-      for (std::size_t w = 0; w < width; ++w)
-        std::memset(static_cast<void*>(base + w * stride + from), 0, (to - from) * sizeof(double));
-      body(t, nt, base, stride);
-    };
     if (max_threads == 1) {
-      run(0, 1);
-      reduce_fields<Out>(ThreadRange(n, 0, 1), 1, stride, finish);
+      run_by_fields<Out>(main_, 0, 1, n, windows, body);
+      reduce_fields<Out>(main_, ThreadRange(n, 0, 1), 1, stride, finish);
       return;
     }
 #pragma omp parallel num_threads(max_threads)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-      run(t, nt);
+      run_by_fields<Out>(main_, t, nt, n, windows, body);
 #pragma omp barrier
-      reduce_fields<Out>(ThreadRange(n, t, nt), nt, stride, finish);
+      reduce_fields<Out>(main_, ThreadRange(n, t, nt), nt, stride, finish);
+    }
+  }
+
+  /// accumulate (body, finish, windows) and accumulate_fields (field_body, field_finish, no
+  /// windows) in one parallel region with one barrier: two passes over different pairs whose
+  /// inputs are ready together. For each particle finish runs before field_finish, so where both
+  /// add to the same quantity the sums are the same as those of the two passes one after the
+  /// other. On two threads this saves a region's start and end and a barrier (about 5 us).
+  template <class Out, class FieldOut, class Body, class Finish, class FieldBody,
+            class FieldFinish>
+  void accumulate_with_fields(std::size_t n, Body&& body, Finish&& finish, WriteWindows windows,
+                              FieldBody&& field_body, FieldFinish&& field_finish) {
+    check_output<Out>();
+    check_field_output<FieldOut>();
+    const std::size_t stride = field_stride(n);
+    const int max_threads = omp_get_max_threads();
+    fit_threads(max_threads);
+    if (max_threads == 1) {
+      body(0, 1, zeroed_scratch<Out>(main_, 0, 1, n, windows));
+      run_by_fields<FieldOut>(companion_, 0, 1, n, {}, field_body);
+      reduce<Out>(main_, ThreadRange(n, 0, 1), 1, finish);
+      reduce_fields<FieldOut>(companion_, ThreadRange(n, 0, 1), 1, stride, field_finish);
+      return;
+    }
+#pragma omp parallel num_threads(max_threads)
+    {
+      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+      body(t, nt, zeroed_scratch<Out>(main_, t, nt, n, windows));
+      run_by_fields<FieldOut>(companion_, t, nt, n, {}, field_body);
+#pragma omp barrier
+      const ThreadRange range(n, t, nt);
+      reduce<Out>(main_, range, nt, finish);
+      reduce_fields<FieldOut>(companion_, range, nt, stride, field_finish);
     }
   }
 
  private:
+  /// Each thread's scratch of a pass and the particles it holds (zeroed, summed).
+  struct Scratch {
+    std::vector<PerThread<UninitialisedVector<double>>> buffers;
+    std::vector<double*> bases;          // each thread's aligned scratch of the current pass
+    std::vector<std::size_t> lo, end;
+    void fit(int max_threads) {
+      if (static_cast<int>(buffers.size()) < max_threads) buffers.resize(max_threads);
+      if (static_cast<int>(bases.size()) < max_threads) bases.resize(max_threads);
+      if (static_cast<int>(lo.size()) < max_threads) lo.resize(max_threads);
+      if (static_cast<int>(end.size()) < max_threads) end.resize(max_threads);
+    }
+  };
+
+  template <class Out>
+  static constexpr void check_output() {
+    static_assert(std::is_trivially_copyable_v<Out> && sizeof(Out) % sizeof(double) == 0 &&
+                      alignof(Out) % alignof(double) == 0,
+                  "a pass output is a struct of doubles");
+  }
+  template <class Out>
+  static constexpr void check_field_output() {
+    static_assert(std::is_trivially_copyable_v<Out> && sizeof(Out) % sizeof(double) == 0,
+                  "a pass output is a struct of doubles");
+  }
+  static std::size_t field_stride(std::size_t n) { return (n + 3 + 7) / 8 * 8; }
+
   void fit_threads(int max_threads) {
-    if (static_cast<int>(scratch_.size()) < max_threads) scratch_.resize(max_threads);
+    main_.fit(max_threads);
+    companion_.fit(max_threads);
     if (static_cast<int>(blocks_.size()) < max_threads) blocks_.resize(max_threads);
-    if (static_cast<int>(bases_.size()) < max_threads) bases_.resize(max_threads);
-    if (static_cast<int>(lo_.size()) < max_threads) lo_.resize(max_threads);
-    if (static_cast<int>(end_.size()) < max_threads) end_.resize(max_threads);
   }
 
   /// Thread t's scratch for n Out, zeroed in its window.
   template <class Out>
-  Out* zeroed_scratch(int t, int nt, std::size_t n, WriteWindows windows) {
+  static Out* zeroed_scratch(Scratch& sc, int t, int nt, std::size_t n, WriteWindows windows) {
     constexpr std::size_t width = sizeof(Out) / sizeof(double);
     const std::size_t len = n * width;
-    UninitialisedVector<double>& mine = scratch_[t].value;
+    UninitialisedVector<double>& mine = sc.buffers[t].value;
     if (mine.size() < len + 8) mine.resize(len + 8);  // grows once; pages untouched until used
-    bases_[t] = aligned(mine);
+    sc.bases[t] = aligned(mine);
     const bool windowed = windows.threads == nt;
-    lo_[t] = windowed ? std::min(windows.lo[t], n) : 0;
-    end_[t] = windowed ? std::min(windows.end[t], n) : n;
-    std::memset(static_cast<void*>(bases_[t] + lo_[t] * width), 0,
-                (end_[t] - std::min(lo_[t], end_[t])) * sizeof(Out));
-    return std::launder(reinterpret_cast<Out*>(bases_[t]));
+    sc.lo[t] = windowed ? std::min(windows.lo[t], n) : 0;
+    sc.end[t] = windowed ? std::min(windows.end[t], n) : n;
+    std::memset(static_cast<void*>(sc.bases[t] + sc.lo[t] * width), 0,
+                (sc.end[t] - std::min(sc.lo[t], sc.end[t])) * sizeof(Out));
+    return std::launder(reinterpret_cast<Out*>(sc.bases[t]));
+  }
+
+  /// Thread t's scratch by field for n Out, zeroed in its window, then body(t, nt, fields,
+  /// stride).
+  template <class Out, class Body>
+  static void run_by_fields(Scratch& sc, int t, int nt, std::size_t n, WriteWindows windows,
+                            Body& body) {
+    constexpr std::size_t width = sizeof(Out) / sizeof(double);
+    const std::size_t stride = field_stride(n);
+    UninitialisedVector<double>& mine = sc.buffers[t].value;
+    if (mine.size() < width * stride + 8) mine.resize(width * stride + 8);
+    double* base = sc.bases[t] = aligned(mine);
+    const bool windowed = windows.threads == nt;
+    const std::size_t lo = sc.lo[t] = windowed ? std::min(windows.lo[t], n) : 0;
+    const std::size_t end = sc.end[t] = std::max(lo, windowed ? std::min(windows.end[t], n) : n);
+    const std::size_t from = lo < 3 ? 0 : lo - 3, to = std::min(end + 3, stride);
+    for (std::size_t w = 0; w < width; ++w)
+      std::memset(static_cast<void*>(base + w * stride + from), 0, (to - from) * sizeof(double));
+    body(t, nt, base, stride);
   }
 
   /// finish(a, sum) for a in `range`, with a's Out summed over the threads whose window holds
   /// it. Out of line: in the parallel region with the pair loop it changed GCC's code for the
   /// loop (grad_h 34 % slower).
   template <class Out, class Finish>
-  [[gnu::noinline]] void reduce(ThreadRange range, int nt, Finish& finish) const {
+  [[gnu::noinline]] static void reduce(const Scratch& sc, ThreadRange range, int nt,
+                                       Finish& finish) {
     constexpr std::size_t width = sizeof(Out) / sizeof(double);
-    const double* const* base = bases_.data();
-    const std::size_t* lo = lo_.data();
-    const std::size_t* end = end_.data();
+    const double* const* base = sc.bases.data();
+    const std::size_t* lo = sc.lo.data();
+    const std::size_t* end = sc.end.data();
     Out sum;
     double* sums = reinterpret_cast<double*>(&sum);
     for (std::size_t a = range.lo; a < range.hi; ++a) {
@@ -208,16 +269,16 @@ class PairAccumulator {
   }
 
   template <class Out, class Finish>
-  [[gnu::noinline]] void reduce_fields(ThreadRange range, int nt, std::size_t stride,
-                                       Finish& finish) const {
+  [[gnu::noinline]] static void reduce_fields(const Scratch& sc, ThreadRange range, int nt,
+                                              std::size_t stride, Finish& finish) {
     constexpr std::size_t width = sizeof(Out) / sizeof(double);
     Out sum;
     double* sums = reinterpret_cast<double*>(&sum);
     for (std::size_t a = range.lo; a < range.hi; ++a) {
       for (std::size_t w = 0; w < width; ++w) sums[w] = 0.0;
       for (int k = 0; k < nt; ++k) {
-        if (a < lo_[k] || a >= end_[k]) continue;
-        for (std::size_t w = 0; w < width; ++w) sums[w] += bases_[k][w * stride + a];
+        if (a < sc.lo[k] || a >= sc.end[k]) continue;
+        for (std::size_t w = 0; w < width; ++w) sums[w] += sc.bases[k][w * stride + a];
       }
       finish(a, static_cast<const Out&>(sum));
     }
@@ -228,10 +289,25 @@ class PairAccumulator {
     const auto p = reinterpret_cast<std::uintptr_t>(v.data());
     return reinterpret_cast<double*>((p + 63) & ~static_cast<std::uintptr_t>(63));
   }
-  std::vector<PerThread<UninitialisedVector<double>>> scratch_;
-  std::vector<double*> bases_;  // each thread's aligned scratch of the current pass
-  std::vector<std::size_t> lo_, end_;  // and the particles it holds (zeroed, summed)
+  Scratch main_;
+  Scratch companion_;  // accumulate_with_fields's pass by field
   std::vector<PerThread<PairBlock>> blocks_;
+};
+
+/// A pass by field (a body and finish of PairAccumulator::accumulate_fields, no write windows) to
+/// run in the parallel region of a pass by particle: listed_pair_pass and marked_pair_pass given
+/// this in place of the PairAccumulator run both (PairAccumulator::accumulate_with_fields).
+template <class FieldOut, class FieldBody, class FieldFinish>
+struct WithFieldPass {
+  PairAccumulator& acc;
+  FieldBody& field_body;
+  FieldFinish& field_finish;
+
+  PairBlock& block(int t) { return acc.block(t); }
+  template <class Out, class Body, class Finish>
+  void accumulate(std::size_t n, Body&& body, Finish&& finish, WriteWindows windows = {}) {
+    acc.accumulate_with_fields<Out, FieldOut>(n, body, finish, windows, field_body, field_finish);
+  }
 };
 
 /// The kernel range a pair term is evaluated at: the pilot kernel h0, the cohesive kernel
@@ -713,13 +789,13 @@ struct ListedPairs {
 
 /// One pass over pairs recorded by neighbor_pass: every term (all of the recorded range R)
 /// gets dx and F of the pair, and dW/dh when recorded. Each thread takes the pairs it recorded.
-template <PairRange R, class Out, int D, class Finish, class... Terms>
-void listed_pair_pass(PairAccumulator& acc, ListedPairs listed,
+template <PairRange R, class Out, class Acc, int D, class Finish, class... Terms>
+void listed_pair_pass(Acc& acc, ListedPairs listed,
                       const std::vector<Eigen::Matrix<double, D, 1>>& x,
                       const std::vector<double>& m, Finish&& finish,
                       const Terms&... terms) {
   static_assert(((Terms::range == R) && ...), "the terms' range is the recorded pairs' range");
-  acc.accumulate<Out>(
+  acc.template accumulate<Out>(
       x.size(),
       [&](int t, int, Out* out) {
         PairSample<D> s;
@@ -759,13 +835,13 @@ void listed_pair_pass(PairAccumulator& acc, ListedPairs listed,
 /// Smoothing) over them in index order; dW/dh too when `h_derivatives`. The same pairs, the
 /// same F and the same order as listed_pair_pass over stored pairs, so the same sums to the
 /// bit, without 16 bytes a pair kept between the passes.
-template <class Kernel, class Out, int D, class Finish, class... Terms>
-void marked_pair_pass(PairAccumulator& acc, const NeighborList<D>& list,
+template <class Kernel, class Out, class Acc, int D, class Finish, class... Terms>
+void marked_pair_pass(Acc& acc, const NeighborList<D>& list,
                       const PairGeometry<D>& geo, const PairMarks& marks, bool h_derivatives,
                       Finish&& finish, const Terms&... terms) {
   static_assert(((Terms::range == PairRange::Smoothing) && ...),
                 "marks are kept for the pairs within h_ab");
-  acc.accumulate<Out>(
+  acc.template accumulate<Out>(
       geo.x.size(),
       [&](int t, int nt, Out* out) {
         const ThreadRange range = list.balanced_range(t, nt);

@@ -56,11 +56,14 @@ class PairPhysics final : public RightHandSide<D> {
       else
         one_pass<false>(p, v);
     } else {
-      if (grad_h)
+      if (grad_h) {
         gradients<true>(p, v);
-      else
+        rates<true>(p, v);  // with the dh/dx force in the same parallel region
+      } else {
         gradients<false>(p, v);
-      rates(p, v);
+        rates<false>(p, v);
+      }
+      return;
     }
     if (grad_h) grad_h_force(p);
   }
@@ -282,7 +285,7 @@ class PairPhysics final : public RightHandSide<D> {
       using Out =
           PassOutputs<VelocityGradientSum<D>, TemperatureGradientSum<D>, PressureSensitivitySum>;
       short_pair_pass<Out>(
-          p, true,
+          this->pairs_, p, true,
           [&](std::size_t a, const Out& s) {
             finish_gradients(a, s);
             const PressureSensitivitySum& ps = s;
@@ -295,26 +298,37 @@ class PairPhysics final : public RightHandSide<D> {
           velocity_gradient, temperature_gradient, sensitivity);
     } else {
       using Out = PassOutputs<VelocityGradientSum<D>, TemperatureGradientSum<D>>;
-      short_pair_pass<Out>(p, false, finish_gradients, velocity_gradient, temperature_gradient);
+      short_pair_pass<Out>(this->pairs_, p, false, finish_gradients, velocity_gradient,
+                           temperature_gradient);
     }
   }
 
+  /// The stress and heat-flux rates; with kGradHForce, in the same parallel region, the dh/dx
+  /// force over the pilot pairs (grad_h_force's pass: both need only the gradients pass).
+  template <bool kGradHForce>
   void rates(Particles<D>& p, const std::vector<Vec>& v) {
     const bool symmetric = this->params_.energy_form == EnergyForm::Symmetric;
     const StressMomentumFlux<D> stress{v.data(), p.stress_over_rho2.data(), symmetric};
     const HeatFlux<D> heat{p.heat_over_rho2.data()};
     using Out = PassOutputs<Rates<D>>;
-    short_pair_pass<Out>(
-        p, false,
-        [&](std::size_t a, const Out& s) {
-          const Rates<D>& r = s;
-          for (int d = 0; d < D; ++d) p.acc[a][d] += r.acc[d];
-          p.dUdt[a] += r.dUdt;
-          if (!symmetric)
-            p.dUdt[a] += StressMomentumFlux<D>::asymmetric_work(p.rho[a], p.stress_over_rho2[a],
-                                                                p.grad_v[a]);
-        },
-        stress, heat);
+    auto finish = [&](std::size_t a, const Out& s) {
+      const Rates<D>& r = s;
+      for (int d = 0; d < D; ++d) p.acc[a][d] += r.acc[d];
+      p.dUdt[a] += r.dUdt;
+      if (!symmetric)
+        p.dUdt[a] += StressMomentumFlux<D>::asymmetric_work(p.rho[a], p.stress_over_rho2[a],
+                                                            p.grad_v[a]);
+    };
+    if constexpr (kGradHForce) {
+      const GradHForce<D> force = grad_h_force_term(p);
+      auto force_body = detail::listed_chunk_body<GradHForceOut, D>(pilot_chunks_, p.x, p.m, force);
+      auto force_finish = grad_h_force_finish(p);
+      WithFieldPass<GradHForceOut, decltype(force_body), decltype(force_finish)> with_force{
+          this->pairs_, force_body, force_finish};
+      short_pair_pass<Out>(with_force, p, false, finish, stress, heat);
+    } else {
+      short_pair_pass<Out>(this->pairs_, p, false, finish, stress, heat);
+    }
   }
 
   /// Pressure, viscosity and conduction in one pass over the short pairs (one_pass).
@@ -345,7 +359,7 @@ class PairPhysics final : public RightHandSide<D> {
       const double attraction = eos_.attraction();
       using Out = PassOutputs<Rates<D>, PressureSensitivitySum>;
       short_pair_pass<Out>(
-          p, true,
+          this->pairs_, p, true,
           [&](std::size_t a, const Out& s) {
             add_rates(a, s);
             const PressureSensitivitySum& ps = s;
@@ -358,8 +372,8 @@ class PairPhysics final : public RightHandSide<D> {
     } else {
       using Out = PassOutputs<Rates<D>>;
       short_pair_pass<Out>(
-          p, false, [&](std::size_t a, const Out& s) { add_rates(a, s); }, pressure, viscosity,
-          conduction);
+          this->pairs_, p, false, [&](std::size_t a, const Out& s) { add_rates(a, s); }, pressure,
+          viscosity, conduction);
     }
   }
 
@@ -387,26 +401,29 @@ class PairPhysics final : public RightHandSide<D> {
   }
 
   /// A pass of Smoothing terms over the pairs the density pass left, stored or marked, with
-  /// dW/dh when h_derivatives (then the density pass recorded them with h_derivatives).
-  template <class Out, class Finish, class... Terms>
-  void short_pair_pass(const Particles<D>& p, bool h_derivatives, Finish&& finish,
+  /// dW/dh when h_derivatives (then the density pass recorded them with h_derivatives); acc is
+  /// the PairAccumulator, or a WithFieldPass to run another pass in the same region.
+  template <class Out, class Acc, class Finish, class... Terms>
+  void short_pair_pass(Acc& acc, const Particles<D>& p, bool h_derivatives, Finish&& finish,
                        const Terms&... terms) {
     if (this->params_.marked_pair_records) {
       const PairGeometry<D> geometry{p.x, p.h, this->params_.h0, this->params_.cohesive_range(),
                                      p.m};
-      marked_pair_pass<Kernel, Out>(this->pairs_, this->list_, geometry, short_marks_,
-                                    h_derivatives, std::forward<Finish>(finish), terms...);
+      marked_pair_pass<Kernel, Out>(acc, this->list_, geometry, short_marks_, h_derivatives,
+                                    std::forward<Finish>(finish), terms...);
     } else {
       listed_pair_pass<PairRange::Smoothing, Out>(
-          this->pairs_,
+          acc,
           ListedPairs{this->short_pairs_, h_derivatives ? &short_dwdh_ : nullptr,
                       this->list_.write_windows()},
           p.x, p.m, std::forward<Finish>(finish), terms...);
     }
   }
 
-  /// The force of the dh/dx terms over the pilot pairs (grad_h.h).
-  void grad_h_force(Particles<D>& p) {
+  using GradHForceOut = PassOutputs<GradHForceSum<D>>;
+
+  /// The dh/dx force's term, with psi_a = s (Lambda_a h_a - <Lambda h>) / rho_hat_a (grad_h.h).
+  GradHForce<D> grad_h_force_term(const Particles<D>& p) {
     const std::size_t n = p.size();
     double mean = 0.0;  // serial: the same for every thread count
     for (std::size_t a = 0; a < n; ++a) mean += lambda_h_[a];
@@ -414,15 +431,20 @@ class PairPhysics final : public RightHandSide<D> {
     psi_.resize(n);
     const double s = adke_.exponent();
     for (std::size_t a = 0; a < n; ++a) psi_[a] = s * (lambda_h_[a] - mean) / p.rho_pilot[a];
-    const GradHForce<D> force{psi_.data()};
-    using Out = PassOutputs<GradHForceSum<D>>;
-    lane_listed_chunk_pass<Out>(
-        this->pairs_, pilot_chunks_, p.x, p.m,
-        [&](std::size_t a, const GradHForceSum<D>& sum) {
-          const double inv_m = 1.0 / p.m[a];
-          for (int d = 0; d < D; ++d) p.acc[a][d] += sum.force[d] * inv_m;
-        },
-        force);
+    return GradHForce<D>{psi_.data()};
+  }
+  auto grad_h_force_finish(Particles<D>& p) {
+    return [&p](std::size_t a, const GradHForceSum<D>& sum) {
+      const double inv_m = 1.0 / p.m[a];
+      for (int d = 0; d < D; ++d) p.acc[a][d] += sum.force[d] * inv_m;
+    };
+  }
+
+  /// The dh/dx force over the pilot pairs, a pass of its own (after one_pass).
+  void grad_h_force(Particles<D>& p) {
+    const GradHForce<D> force = grad_h_force_term(p);
+    lane_listed_chunk_pass<GradHForceOut>(this->pairs_, pilot_chunks_, p.x, p.m,
+                                          grad_h_force_finish(p), force);
   }
 
   Eos eos_;

@@ -376,6 +376,75 @@ TEMPLATE_TEST_CASE_SIG("grad_h's force over the recorded chunks is the force ove
   }
 }
 
+/// The pilot pass's pairs passed over twice, as pairs (by particle) and as chunks (by field),
+/// in two passes or in one region (WithFieldPass): each particle's two forces, D values each,
+/// and whether every particle's pair finish ran before its chunk finish.
+template <int D>
+std::pair<std::vector<double>, bool> pairs_and_chunks(const Cloud<D>& c, bool one_region,
+                                                      int threads) {
+  using Kernel = LucyKernel<D>;
+  using PilotOut = PassOutputs<PilotDensitySum>;
+  using Out = PassOutputs<GradHForceSum<D>>;
+  const double h0 = 2.25;
+  NeighborList<D> list;
+  list.build(c.x, c.h, h0, 2.0, 0.3, h0);
+  const PairGeometry<D> geo{c.x, c.h, h0, CohesiveRange{2.0, 0.0}, c.m};
+  const PilotDensity<D> pilot{c.m.data()};
+  std::vector<double> psi(c.x.size()), other(c.x.size());
+  for (std::size_t a = 0; a < psi.size(); ++a) {
+    psi[a] = std::sin(0.37 * a) * c.m[a];
+    other[a] = std::cos(0.23 * a);
+  }
+  const GradHForce<D> force{psi.data()}, other_force{other.data()};
+  const std::size_t n = c.x.size();
+  std::vector<double> out(2 * D * n);
+  std::vector<int> pair_finished(n, 0);
+  bool in_order = true;
+  auto keep_pairs = [&](std::size_t a, const GradHForceSum<D>& s) {
+    std::memcpy(&out[2 * D * a], &s, sizeof(s));
+    pair_finished[a] = 1;
+  };
+  auto keep_chunks = [&](std::size_t a, const GradHForceSum<D>& s) {
+    std::memcpy(&out[2 * D * a + D], &s, sizeof(s));
+    if (one_region && !pair_finished[a]) in_order = false;
+  };
+  auto ignore = [](std::size_t, const PilotOut&) {};
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  PairAccumulator acc;
+  ChunkLists chunks;
+  lane_pilot_pass<Kernel, PilotOut>(acc, list, geo, &chunks, ignore, pilot);
+  PairLists pairs;
+  neighbor_pass<Kernel, PilotOut>(acc, list, geo, PairRecord{&pairs}, ignore, pilot);
+  if (one_region) {
+    auto body = detail::listed_chunk_body<Out, D>(chunks, c.x, c.m, other_force);
+    WithFieldPass<Out, decltype(body), decltype(keep_chunks)> both{acc, body, keep_chunks};
+    listed_pair_pass<PairRange::Pilot, Out>(both, ListedPairs{pairs}, c.x, c.m, keep_pairs,
+                                            force);
+  } else {
+    listed_pair_pass<PairRange::Pilot, Out>(acc, ListedPairs{pairs}, c.x, c.m, keep_pairs,
+                                            force);
+    lane_listed_chunk_pass<Out>(acc, chunks, c.x, c.m, keep_chunks, other_force);
+  }
+  omp_set_num_threads(before);
+  return {out, in_order};
+}
+
+TEMPLATE_TEST_CASE_SIG("a pass by particle and one by field in one region give the two passes' "
+                       "sums, the first finish first", "[pair_loop][lanes]", ((int D), D), 2, 3) {
+  const Cloud<D> cloud = jittered_lattice<D>(D == 2 ? 24 : 9, 29);
+  for (int threads : {1, 2}) {
+    CAPTURE(threads);
+    const auto apart = pairs_and_chunks<D>(cloud, false, threads);
+    const auto together = pairs_and_chunks<D>(cloud, true, threads);
+    double largest = 0.0;
+    for (double f : apart.first) largest = std::max(largest, std::abs(f));
+    REQUIRE(largest > 1e-3);
+    CHECK(together.first == apart.first);  // bit for bit
+    CHECK(together.second);
+  }
+}
+
 TEST_CASE("lanes: the loads at the end of the arrays read nothing past them", "[lanes]") {
   // four lanes from b0 = n - 2: the last two read particle n - 1
   const std::vector<double> h{1.0, 2.0, 3.0, 4.0, 5.0};

@@ -7,9 +7,8 @@
 // velocities with a shuffle), and, with each thread's sums stored by field
 // (PairAccumulator::accumulate_fields), their four sums are one vector read, added and
 // written: no gather and no scatter. So the kernels and the terms of a pass run over chunks,
-// lanes past a run's end or outside the range masked to zero. The density pass takes each first
-// particle in two stages: every chunk's geometry and cohesive kernel (independent of each other,
-// so that their square roots and divisions overlap), then the terms and the sums.
+// lanes past a run's end or outside the range masked to zero. The density pass takes each chunk
+// in turn: its geometry, then (when a pair is within H_ab) its cohesive kernel, terms and sums.
 //
 // The same pairs as neighbor_pass (pair_loop.h) and the same kernel arithmetic, so the recorded
 // pairs within h_ab (stored or marked) with their F and dW/dh are the same as there, and b's
@@ -229,21 +228,22 @@ inline void add_first(const Lanes* sums_a, std::size_t a, double* __restrict sum
   for (std::size_t w = 0; w < width; ++w) sums[w * stride + a] += sum(sums_a[w]);
 }
 
-/// The slots of one chunk in the density pass's stage buffer (PairBlock::lane_stage): x_a - x_b,
-/// m_b, r^2, r, 1/H_ab, the in_h mask, and the cohesive kernel's w, F and dW/dh at H_ab.
+/// The slots of one chunk in the density pass (chunk_geometry): x_a - x_b, m_b, r^2, r, 1/H_ab,
+/// the in_h mask, and the cohesive kernel's w, F and dW/dh at H_ab.
 template <int D>
 struct ChunkSlots {
   static constexpr std::size_t mb = D, r2 = D + 1, r = D + 2, inv_H = D + 3, in_h = D + 4,
                                w = D + 5, F = D + 6, dWdh = D + 7, count = D + 8;
 };
 
-/// Stage 1 of the density pass for the chunk b0 .. b0 + lanes - 1 of first particle a (at xa
+/// The density pass's geometry for the chunk b0 .. b0 + lanes - 1 of first particle a (at xa
 /// with h_a = ha): its slots g (ChunkSlots), the cohesive kernel when `cohesive` (zero outside
-/// r < H_ab = c h_ab, with dW/dh when `cohesive_dWdh`). Returns the number of pairs within H_ab.
+/// r < H_ab = c h_ab, with dW/dh when `cohesive_dWdh`). Returns the number of pairs within H_ab;
+/// when there are none, the slots are not written (nothing of the chunk is used).
 template <class Kernel, bool cohesive, bool cohesive_dWdh, int D>
-inline unsigned stage_chunk(Lanes* g, const double* xs, const double* hs, const double* ms,
-                            std::size_t n, const double* xa, double ha, double c,
-                            std::uint32_t b0, int lanes) {
+inline unsigned chunk_geometry(Lanes* g, const double* xs, const double* hs, const double* ms,
+                               std::size_t n, const double* xa, double ha, double c,
+                               std::uint32_t b0, int lanes) {
   using Slot = ChunkSlots<D>;
   LanePairSample<D> k;
   k.n = n;
@@ -252,6 +252,8 @@ inline unsigned stage_chunk(Lanes* g, const double* xs, const double* hs, const 
   const Lanes hab = 0.5 * (ha + hb);
   const Lanes Hab = c * hab;
   const LaneMask in_H = (r2 < Hab * Hab) & LaneMask::first(lanes);
+  const unsigned in_H_bits = in_H.to_bits();
+  if (!in_H_bits) return 0;  // nothing of this chunk is used: no square root, no division
   k.r = sqrt(r2);
   const Lanes inv_H = 1.0 / Hab;
   const LaneMask in_h = cohesive ? in_H & (k.r < hab) : in_H;
@@ -267,7 +269,7 @@ inline unsigned stage_chunk(Lanes* g, const double* xs, const double* hs, const 
     g[Slot::F] = k.F;
     if constexpr (cohesive_dWdh) g[Slot::dWdh] = k.dWdh;
   }
-  return static_cast<unsigned>(__builtin_popcount(in_H.to_bits()));
+  return static_cast<unsigned>(__builtin_popcount(in_H_bits));
 }
 }  // namespace detail
 
@@ -372,28 +374,14 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 }
                 std::size_t n_h = 0;
                 LaneOut sums_a{};
-                // Stage 1, each chunk on its own: the geometry and the cohesive kernel, whose
-                // square root and division then overlap from chunk to chunk (in one loop with
-                // the terms, the terms waited for them).
+                // Each chunk in one go: its geometry and, when a pair is within H_ab, its kernel,
+                // terms and sums. (Until 2026-12-25 every chunk's geometry and kernel came first
+                // for the divider's latency to overlap; on this session's machine one loop that
+                // skips the chunks with no pair within H is 2-5 % faster: docs/performance.md.)
                 using Slot = detail::ChunkSlots<D>;
-                Lanes* const stage = block.lane_stage(Slot::count * count);
-                std::uint32_t* const chunk_j = block.indices(0);
-                std::uint32_t* const chunk_b0 = block.indices(1);
-                std::size_t n_chunks = 0;
-                auto geometry = [&](std::size_t j, std::uint32_t b0, int lanes)
-                                    __attribute__((flatten)) {
-                  mine += detail::stage_chunk<Kernel, cohesive, cohesive_dWdh, D>(
-                      stage + Slot::count * n_chunks, xs, hs, ms, n, xa, ha, c, b0, lanes);
-                  chunk_j[n_chunks] = static_cast<std::uint32_t>(j);
-                  chunk_b0[n_chunks] = b0;
-                  ++n_chunks;
-                };
-                detail::for_each_chunk(nb, count, geometry);
-                // Stage 2: the terms and the sums, chunk after chunk.
-                auto chunk = [&](std::size_t k) __attribute__((flatten)) {
-                  const Lanes* g = stage + Slot::count * k;
-                  const std::size_t j = chunk_j[k];
-                  const std::uint32_t b0 = chunk_b0[k];
+                Lanes g[Slot::count];
+                auto terms_and_sums = [&](std::size_t j, std::uint32_t b0)
+                                          __attribute__((always_inline)) {
                   s.b0 = b0;
                   for (int d = 0; d < D; ++d) s.dx[d] = g[d];
                   s.mb = g[Slot::mb];
@@ -428,7 +416,14 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                     n_h += static_cast<std::size_t>(__builtin_popcount(bits));
                   }
                 };
-                for (std::size_t k = 0; k < n_chunks; ++k) chunk(k);
+                auto chunk = [&](std::size_t j, std::uint32_t b0, int lanes)
+                                 __attribute__((flatten)) {
+                  const unsigned in_H = detail::chunk_geometry<Kernel, cohesive, cohesive_dWdh, D>(
+                      g, xs, hs, ms, n, xa, ha, c, b0, lanes);
+                  mine += in_H;
+                  if (in_H) terms_and_sums(j, b0);
+                };
+                detail::for_each_chunk(nb, count, chunk);
                 if (shorts) shorts->resize(shorts->size() - (count + 3 - n_h));
                 if (dwdh) dwdh->resize(dwdh->size() - (count + 3 - n_h));
                 mine_recorded += n_h;

@@ -72,11 +72,6 @@ class PairBlock {
   std::int64_t* flags(int i) { return flags_.data() + i * cap_; }
   std::uint32_t* indices(int i) { return indices_.data() + i * cap_; }
   std::uint32_t* neighbors() { return neighbors_.data(); }
-  /// At least `count` vectors, for the lane passes' chunk stage (core/lane_pair_pass.h).
-  Lanes* lane_stage(std::size_t count) {
-    if (lane_stage_.size() < count) lane_stage_.resize(count);
-    return lane_stage_.data();
-  }
 
  private:
   std::size_t cap_ = 0;
@@ -85,7 +80,6 @@ class PairBlock {
   std::vector<std::int64_t> flags_;  // as wide as a double: the kernel loop's vector length stays 4
   std::vector<std::uint32_t> indices_;
   std::vector<std::uint32_t> neighbors_;  // the first particle's, decoded from a coded list
-  std::vector<Lanes> lane_stage_;
 };
 
 class PairAccumulator {

@@ -37,6 +37,39 @@
 
 namespace sphdrop {
 
+/// The positions (by component), smoothing lengths and masses that the density and pilot passes
+/// read four at a time, copied into arrays padded with copies of the last particle, so that the
+/// four lanes at any b0 < n are one unaligned load each: no shuffles of interleaved components,
+/// no test of the array's end (load_lanes). In a hand-written density pass, reading them as
+/// load_lanes does cost a third of its time (bench/experiments/avx512_density.cpp). The same
+/// for the velocities gained nothing.
+template <int D>
+struct LaneArrays {
+  using Vec = Eigen::Matrix<double, D, 1>;
+  std::size_t n = 0;
+  std::vector<double> x[D], h, m;
+
+  void set_positions_and_masses(const std::vector<Vec>& xs, const std::vector<double>& ms) {
+    n = xs.size();
+    for (int d = 0; d < D; ++d) copy_component(xs, d, x[d]);
+    copy(ms, m);
+  }
+  void set_smoothing_lengths(const std::vector<double>& hs) { copy(hs, h); }
+
+ private:
+  std::size_t padded() const { return n + 4; }
+  void copy(const std::vector<double>& from, std::vector<double>& to) const {
+    to.resize(padded());
+    std::copy(from.begin(), from.begin() + static_cast<std::ptrdiff_t>(n), to.begin());
+    std::fill(to.begin() + static_cast<std::ptrdiff_t>(n), to.end(), n ? from[n - 1] : 0.0);
+  }
+  void copy_component(const std::vector<Vec>& from, int d, std::vector<double>& to) const {
+    to.resize(padded());
+    for (std::size_t a = 0; a < n; ++a) to[a] = from[a][d];
+    for (std::size_t a = n; a < padded(); ++a) to[a] = n ? from[n - 1][d] : 0.0;
+  }
+};
+
 /// Four pairs (a, b0 + i), i < 4, as the lane form of a term sees them (see PairSample); lanes
 /// outside the pass's pairs have w = F = dW/dh = 0.
 template <int D>
@@ -123,11 +156,13 @@ struct has_lanes_of : std::false_type {};
 template <class T>
 struct has_lanes_of<T, std::void_t<typename LanesOf<T>::type>> : std::true_type {};
 
+/// Inlined by force, with the terms: left to GCC, grad_h's density pass (the largest) called
+/// it, or its cohesive force, out of line and took 1.9 times as long.
 template <PairRange R, class LaneOut, int D, class... Terms>
-inline void apply_lane_terms(const LanePairSample<D>& s, LaneOut& oa, LaneOut& ob,
-                             const Terms&... terms) {
+[[gnu::always_inline]] inline void apply_lane_terms(const LanePairSample<D>& s, LaneOut& oa,
+                                                    LaneOut& ob, const Terms&... terms) {
   (
-      [&] {
+      [&]() __attribute__((always_inline)) {
         if constexpr (Terms::range == R) {
           using O = typename Terms::template OutOf<Lanes>;
           terms(s, static_cast<O&>(oa), static_cast<O&>(ob));
@@ -149,6 +184,36 @@ inline Lanes set_offsets(LanePairSample<D>& s, const double* xs, const double* x
   Lanes r2 = s.dx[0] * s.dx[0];
   for (int d = 1; d < D; ++d) r2 = r2 + s.dx[d] * s.dx[d];
   return r2;
+}
+/// Raw pointers to a LaneArrays' copies, taken once in a pass (its loops then read them from
+/// registers).
+template <int D>
+struct LanePointers {
+  const double* x[D];
+  const double* h;
+  const double* m;
+  explicit LanePointers(const LaneArrays<D>& copies) : h(copies.h.data()), m(copies.m.data()) {
+    for (int d = 0; d < D; ++d) x[d] = copies.x[d].data();
+  }
+};
+/// The same from the padded copies (the same values: the padding repeats particle n - 1).
+template <int D>
+inline Lanes set_offsets(LanePairSample<D>& s, const LanePointers<D>& copies, const double* xa,
+                         std::uint32_t b0) {
+  s.b0 = b0;
+  s.mb = Lanes::load(copies.m + b0);
+  for (int d = 0; d < D; ++d) s.dx[d] = xa[d] - Lanes::load(copies.x[d] + b0);
+  Lanes r2 = s.dx[0] * s.dx[0];
+  for (int d = 1; d < D; ++d) r2 = r2 + s.dx[d] * s.dx[d];
+  return r2;
+}
+/// The copies a pass reads: the geometry's, or `own` filled from it.
+template <int D>
+inline const LaneArrays<D>& lane_arrays(const PairGeometry<D>& geo, LaneArrays<D>& own) {
+  if (geo.lanes) return *geo.lanes;
+  own.set_positions_and_masses(geo.x, geo.m);
+  own.set_smoothing_lengths(geo.h);
+  return own;
 }
 
 /// The sample's w, F and, when asked, dW/dh of the kernel at 1/h = inv_h, zero outside `within`.
@@ -241,14 +306,14 @@ struct ChunkSlots {
 /// r < H_ab = c h_ab, with dW/dh when `cohesive_dWdh`). Returns the number of pairs within H_ab;
 /// when there are none, the slots are not written (nothing of the chunk is used).
 template <class Kernel, bool cohesive, bool cohesive_dWdh, int D>
-inline unsigned chunk_geometry(Lanes* g, const double* xs, const double* hs, const double* ms,
-                               std::size_t n, const double* xa, double ha, double c,
-                               std::uint32_t b0, int lanes) {
+inline unsigned chunk_geometry(Lanes* g, const LanePointers<D>& copies, std::size_t n,
+                               const double* xa, double ha, double c, std::uint32_t b0,
+                               int lanes) {
   using Slot = ChunkSlots<D>;
   LanePairSample<D> k;
   k.n = n;
-  const Lanes r2 = set_offsets(k, xs, xa, ms, b0);
-  const Lanes hb = load_lanes(hs, b0, n);
+  const Lanes r2 = set_offsets(k, copies, xa, b0);
+  const Lanes hb = Lanes::load(copies.h + b0);
   const Lanes hab = 0.5 * (ha + hb);
   const Lanes Hab = c * hab;
   const LaneMask in_H = (r2 < Hab * Hab) & LaneMask::first(lanes);
@@ -319,6 +384,8 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
   static_assert(width * sizeof(double) <= sizeof(Out), "the lane form of every field");
   if (geo.cohesive.fixed()) throw std::logic_error("lane_neighbor_pass: a fixed cohesion length");
   const std::size_t n = geo.x.size();
+  LaneArrays<D> own;
+  const LaneArrays<D>& arrays = detail::lane_arrays(geo, own);
   PairLists* const record_pairs = detail::recorded_pairs(record);
   ScalarLists* const record_h_derivatives = detail::recorded_h_derivatives(record);
   PairMarks* const record_marks = detail::recorded_marks(record);
@@ -347,6 +414,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
         const double* xs = reinterpret_cast<const double*>(geo.x.data());
         const double* hs = geo.h.data();
         const double* ms = geo.m.data();
+        const detail::LanePointers<D> copied(arrays);
         PairBlock& block = acc.block(t);
         std::size_t mine = 0, mine_recorded = 0;
         // the terms copied here: the stores to the sums cannot change them, so their members
@@ -419,7 +487,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 auto chunk = [&](std::size_t j, std::uint32_t b0, int lanes)
                                  __attribute__((flatten)) {
                   const unsigned in_H = detail::chunk_geometry<Kernel, cohesive, cohesive_dWdh, D>(
-                      g, xs, hs, ms, n, xa, ha, c, b0, lanes);
+                      g, copied, n, xa, ha, c, b0, lanes);
                   mine += in_H;
                   if (in_H) terms_and_sums(j, b0);
                 };
@@ -464,6 +532,8 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
   constexpr std::size_t width = sizeof(LaneOut) / sizeof(Lanes);
   static_assert(width * sizeof(double) <= sizeof(Out), "the lane form of every field");
   const std::size_t n = geo.x.size();
+  LaneArrays<D> own;
+  const LaneArrays<D>& arrays = detail::lane_arrays(geo, own);
   detail::prepare(record, omp_get_max_threads());
   auto visit = [&](auto recording) {  // decided once per pass, as in lane_neighbor_pass
   constexpr bool rec = decltype(recording)::value;
@@ -476,6 +546,7 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
         const double* ms = geo.m.data();
         const double h0_sq = geo.h0 * geo.h0, inv_h0 = 1.0 / geo.h0;
         const bool near = list.near_reach() >= geo.h0;
+        const detail::LanePointers<D> copied(arrays);
         PairBlock& block = acc.block(t);
         const std::tuple<Terms...> local_terms{terms...};  // as in lane_neighbor_pass
         std::apply(
@@ -498,7 +569,7 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 LaneOut sums_a{};
                 auto chunk = [&](std::size_t, std::uint32_t b0, int lanes)
                                  __attribute__((flatten)) {
-                  const Lanes r2 = detail::set_offsets(s, xs, xa, ms, b0);
+                  const Lanes r2 = detail::set_offsets(s, copied, xa, b0);
                   const LaneMask within = (r2 < h0_sq) & LaneMask::first(lanes);
                   s.r = sqrt(r2);
                   const auto k0 = Kernel::value_and_factor_inv(s.r, Lanes(inv_h0));

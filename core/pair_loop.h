@@ -471,6 +471,9 @@ void prepare(Lists* lists, int threads) {
 }
 }  // namespace detail
 
+template <int D>
+struct LaneArrays;  // core/lane_pair_pass.h
+
 /// Positions and smoothing lengths of a neighbour pass, with the pilot length h0 and the
 /// cohesive range.
 template <int D>
@@ -480,6 +483,8 @@ struct PairGeometry {
   double h0;
   CohesiveRange cohesive;
   const std::vector<double>& m;  // masses
+  /// The same x, h and m copied for the lane passes, or null (then a lane pass copies them).
+  const LaneArrays<D>* lanes = nullptr;
 };
 
 /// What a neighbour pass reports besides its sums.

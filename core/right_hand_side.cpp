@@ -132,7 +132,8 @@ class PairPhysics final : public RightHandSide<D> {
     if (list.empty() || !list.still_valid(p.x, nullptr)) this->rebuild_neighbor_list(p);
     const double self_w = Kernel::value_inv(0.0, 1.0 / h0);
     const PilotDensity<D> pilot{p.m.data()};
-    const PairGeometry<D> geometry{p.x, p.h, h0, range_H, p.m};
+    lane_arrays_.set_positions_and_masses(p.x, p.m);  // h after the pilot pass
+    const PairGeometry<D> geometry{p.x, p.h, h0, range_H, p.m, &lane_arrays_};
     if (grad_h) {
       relative_pilot_rate_.resize(n);
       const PilotDensityRate<D> rate{v.data()};
@@ -187,6 +188,7 @@ class PairPhysics final : public RightHandSide<D> {
               CohesiveRangeWork<D>::weight(attraction, range_H.c, p.m[a], h_dot_[a]);
       });
     }
+    lane_arrays_.set_smoothing_lengths(p.h);
     if (!list.still_valid(p.x, &p.h)) this->rebuild_neighbor_list(p);
   }
 
@@ -199,7 +201,7 @@ class PairPhysics final : public RightHandSide<D> {
     const SummationDensity<D> density{m.data()};
     const CohesiveDensity<D> cohesive_density{m.data()};
     const CohesiveForce<D> cohesion{attraction, v.data()};
-    const PairGeometry<D> geometry{p.x, h, this->params_.h0, range_H, m};
+    const PairGeometry<D> geometry{p.x, h, this->params_.h0, range_H, m, &lane_arrays_};
     auto finish_densities = [&](std::size_t a, const auto& s) {
       p.rho[a] = density.total(a, Kernel::value(0.0, h[a]), s);
       p.rho_bar[a] = cohesive_density.total(a, Kernel::value(0.0, range_H.of_particle(h[a])), s);
@@ -451,6 +453,7 @@ class PairPhysics final : public RightHandSide<D> {
   double density_limit_;  // the EOS's, once (van der Waals: 1/b, a division each particle)
   AdaptiveKernel adke_;
   // grad-h state of the current evaluation
+  LaneArrays<D> lane_arrays_;  // x, h and m for the lane passes, set by densities
   ChunkLists pilot_chunks_;  // the pilot pass's chunks of pairs within h0 with F(r, h0)
   ScalarLists short_dwdh_;  // dW/dh of the short pairs
   PairMarks short_marks_;   // or only marks for them (kernel.pair_records: marked)

@@ -24,7 +24,7 @@ struct CohesiveForce {
 
   /// For one pair (PairSample) or four (LanePairSample).
   template <class Sample, class O>
-  void operator()(const Sample& s, O& out_a, O& out_b) const {
+  [[gnu::always_inline]] void operator()(const Sample& s, O& out_a, O& out_b) const {
     // force 2a m_b F_H dx on a and its reaction on b; work a m F_H v_ba.dx on both
     const auto force_a = 2.0 * a * s.mb * s.F, force_b = 2.0 * a * s.ma * s.F;
     const auto work_a = a * s.mb * s.F, work_b = a * s.ma * s.F;

@@ -47,7 +47,7 @@ struct PilotDensityRate {
   const Vec* v;
 
   template <class Sample, class O>
-  void operator()(const Sample& s, O& a, O& b) const {
+  [[gnu::always_inline]] void operator()(const Sample& s, O& a, O& b) const {
     const auto rate = -s.F * difference_dot(v, s);  // F (x_a - x_b).(v_a - v_b), symmetric
     a.rho_hat_dot += s.mb * rate;
     b.rho_hat_dot += s.ma * rate;
@@ -63,7 +63,7 @@ struct CohesiveRangeSensitivity {
   static constexpr bool uses_h_derivative = true;
 
   template <class Sample, class O>
-  void operator()(const Sample& s, O& a, O& b) const {
+  [[gnu::always_inline]] void operator()(const Sample& s, O& a, O& b) const {
     a.dW += s.mb * s.dWdh;
     b.dW += s.ma * s.dWdh;
   }
@@ -88,7 +88,7 @@ struct CohesiveRangeWork {
   }
 
   template <class Sample, class O>
-  void operator()(const Sample& s, O& a, O& b) const {
+  [[gnu::always_inline]] void operator()(const Sample& s, O& a, O& b) const {
     a.dUdt += of_b(q, s) * s.dWdh;
     b.dUdt += of_a(q, s) * s.dWdh;
   }
@@ -136,7 +136,7 @@ struct GradHForce {
   const double* psi;
 
   template <class Sample, class O>
-  void operator()(const Sample& s, O& a, O& b) const {
+  [[gnu::always_inline]] void operator()(const Sample& s, O& a, O& b) const {
     const auto f = (of_a(psi, s) * s.mb + of_b(psi, s) * s.ma) * s.F;
     for (int d = 0; d < D; ++d) {
       a.force[d] -= f * s.dx[d];

@@ -25,7 +25,7 @@ struct PilotDensity {
   const double* m;
 
   template <class Sample, class O>
-  void operator()(const Sample& s, O& a, O& b) const {
+  [[gnu::always_inline]] void operator()(const Sample& s, O& a, O& b) const {
     a.rho_hat += s.mb * s.w;
     b.rho_hat += s.ma * s.w;
   }

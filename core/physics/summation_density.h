@@ -31,7 +31,7 @@ struct SummationDensity {
   const double* m;
 
   template <class Sample, class O>
-  void operator()(const Sample& s, O& a, O& b) const {
+  [[gnu::always_inline]] void operator()(const Sample& s, O& a, O& b) const {
     a.rho += s.mb * s.w;
     b.rho += s.ma * s.w;
   }
@@ -48,7 +48,7 @@ struct CohesiveDensity {
   const double* m;
 
   template <class Sample, class O>
-  void operator()(const Sample& s, O& a, O& b) const {
+  [[gnu::always_inline]] void operator()(const Sample& s, O& a, O& b) const {
     a.rho_bar += s.mb * s.w;
     b.rho_bar += s.ma * s.w;
   }

@@ -14,6 +14,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -308,6 +309,49 @@ TEMPLATE_TEST_CASE_SIG("the lane density pass gives the scalar pass's sums, pair
     CHECK(lane_marks.marks == scalar_marks.marks);
     CHECK(lane_marks.sums == lanes.sums);
   }
+}
+
+TEMPLATE_TEST_CASE_SIG("the lane passes read the same from the caller's padded copies as from "
+                       "the particle arrays", "[pair_loop][lanes]", ((int D), D), 2, 3) {
+  // n = 529 or 729, not a multiple of 4: the last chunk's lanes reach the padding
+  const Cloud<D> cloud = jittered_lattice<D>(D == 2 ? 23 : 9, 5);
+  REQUIRE(cloud.x.size() % 4 == 1);
+  LaneArrays<D> copies;
+  copies.set_positions_and_masses(cloud.x, cloud.m);
+  copies.set_smoothing_lengths(cloud.h);
+  const std::size_t n = cloud.x.size();
+  for (std::size_t a = n; a < n + 4; ++a) {  // the padding repeats the last particle
+    CHECK(copies.h[a] == cloud.h[n - 1]);
+    CHECK(copies.m[a] == cloud.m[n - 1]);
+    for (int d = 0; d < D; ++d) CHECK(copies.x[d][a] == cloud.x[n - 1][d]);
+  }
+  const double h0 = 2.25;
+  const CohesiveRange range{2.0, 0.0};
+  NeighborList<D> list;
+  list.build(cloud.x, cloud.h, h0, range.c, 0.3, h0);
+  const SummationDensity<D> density{cloud.m.data()};
+  const CohesiveDensity<D> cohesive_density{cloud.m.data()};
+  const CohesiveForce<D> cohesion{2.0, cloud.v.data()};
+  const PilotDensity<D> pilot{cloud.m.data()};
+  constexpr std::size_t width = sizeof(Out<D>) / sizeof(double);
+  auto run = [&](const LaneArrays<D>* lanes) {
+    const PairGeometry<D> geo{cloud.x, cloud.h, h0, range, cloud.m, lanes};
+    std::vector<double> sums(n * width), rho_hat(n);
+    PairAccumulator acc;
+    PairLists pairs;
+    lane_neighbor_pass<LucyKernel<D>, Out<D>>(
+        acc, list, geo, PairRecord{&pairs},
+        [&](std::size_t a, const Out<D>& s) { std::memcpy(&sums[a * width], &s, sizeof(s)); },
+        cohesive_density, cohesion, density);
+    lane_pilot_pass<LucyKernel<D>, PassOutputs<PilotDensitySum>>(
+        acc, list, geo, nullptr,
+        [&](std::size_t a, const PilotDensitySum& s) { rho_hat[a] = s.rho_hat; }, pilot);
+    return std::make_pair(sums, rho_hat);
+  };
+  const auto own = run(nullptr), given = run(&copies);
+  REQUIRE(*std::max_element(own.second.begin(), own.second.end()) > 0.0);
+  CHECK(given.first == own.first);  // bit for bit
+  CHECK(given.second == own.second);
 }
 
 TEMPLATE_TEST_CASE_SIG("the lane passes do not depend on the listed pairs beyond the range",

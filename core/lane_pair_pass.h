@@ -207,10 +207,17 @@ inline Lanes set_offsets(LanePairSample<D>& s, const LanePointers<D>& copies, co
   for (int d = 1; d < D; ++d) r2 = r2 + s.dx[d] * s.dx[d];
   return r2;
 }
-/// The copies a pass reads: the geometry's, or `own` filled from it.
+/// The copies a pass reads: the geometry's (which must be of its particles: the loads trust
+/// their length), or `own` filled from it.
 template <int D>
 inline const LaneArrays<D>& lane_arrays(const PairGeometry<D>& geo, LaneArrays<D>& own) {
-  if (geo.lanes) return *geo.lanes;
+  if (geo.lanes) {
+    const std::size_t padded = geo.x.size() + 4;
+    bool fits = geo.lanes->n == geo.x.size() && geo.lanes->m.size() == padded;
+    for (int d = 0; d < D; ++d) fits = fits && geo.lanes->x[d].size() == padded;
+    if (!fits) throw std::logic_error("lane pass: the copies are not of these particles");
+    return *geo.lanes;
+  }
   own.set_positions_and_masses(geo.x, geo.m);
   own.set_smoothing_lengths(geo.h);
   return own;
@@ -386,6 +393,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
   const std::size_t n = geo.x.size();
   LaneArrays<D> own;
   const LaneArrays<D>& arrays = detail::lane_arrays(geo, own);
+  if (arrays.h.size() != n + 4) throw std::logic_error("lane_neighbor_pass: no copies of h");
   PairLists* const record_pairs = detail::recorded_pairs(record);
   ScalarLists* const record_h_derivatives = detail::recorded_h_derivatives(record);
   PairMarks* const record_marks = detail::recorded_marks(record);

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <random>
 #include <vector>
 
@@ -352,6 +353,15 @@ TEMPLATE_TEST_CASE_SIG("the lane passes read the same from the caller's padded c
   REQUIRE(*std::max_element(own.second.begin(), own.second.end()) > 0.0);
   CHECK(given.first == own.first);  // bit for bit
   CHECK(given.second == own.second);
+  // copies of other particles, or without h for the density pass, are refused, not read
+  const Cloud<D> other = jittered_lattice<D>(D == 2 ? 22 : 8, 5);
+  LaneArrays<D> wrong;
+  wrong.set_positions_and_masses(other.x, other.m);
+  wrong.set_smoothing_lengths(other.h);
+  CHECK_THROWS_AS(run(&wrong), std::logic_error);
+  LaneArrays<D> without_h;
+  without_h.set_positions_and_masses(cloud.x, cloud.m);
+  CHECK_THROWS_AS(run(&without_h), std::logic_error);
 }
 
 TEMPLATE_TEST_CASE_SIG("the lane passes do not depend on the listed pairs beyond the range",

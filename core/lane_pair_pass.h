@@ -3,10 +3,10 @@
 // as a drop forms): in the paper's run a particle's 44 listed neighbours come in about 7 runs
 // of consecutive indices, 6.6 on average, the same at step 60,000 as at the start
 // (bench/experiments/neighbor_runs.cpp). Up to four consecutive neighbours b0 .. b0 + 3 of a
-// run (a chunk) are one SIMD vector of each per-particle array (h, m, and the positions and
-// velocities with a shuffle), and, with each thread's sums stored by field
-// (PairAccumulator::accumulate_fields), their four sums are one vector read, added and
-// written: no gather and no scatter. So the kernels and the terms of a pass run over chunks,
+// run (a chunk) are one SIMD vector of each per-particle array (x, h and m from padded copies,
+// LaneArrays, in the density and pilot passes; velocities with a shuffle), and, with each
+// thread's sums stored by field (PairAccumulator::accumulate_fields), their four sums are one
+// vector read, added and written: no gather and no scatter. So the kernels and the terms of a pass run over chunks,
 // lanes past a run's end or outside the range masked to zero. The density pass takes each chunk
 // in turn: its geometry, then (when a pair is within H_ab) its cohesive kernel, terms and sums.
 //
@@ -313,12 +313,10 @@ struct ChunkSlots {
 /// r < H_ab = c h_ab, with dW/dh when `cohesive_dWdh`). Returns the number of pairs within H_ab;
 /// when there are none, the slots are not written (nothing of the chunk is used).
 template <class Kernel, bool cohesive, bool cohesive_dWdh, int D>
-inline unsigned chunk_geometry(Lanes* g, const LanePointers<D>& copies, std::size_t n,
-                               const double* xa, double ha, double c, std::uint32_t b0,
-                               int lanes) {
+inline unsigned chunk_geometry(Lanes* g, const LanePointers<D>& copies, const double* xa,
+                               double ha, double c, std::uint32_t b0, int lanes) {
   using Slot = ChunkSlots<D>;
-  LanePairSample<D> k;
-  k.n = n;
+  LanePairSample<D> k;  // reads only the copies: its n is not used
   const Lanes r2 = set_offsets(k, copies, xa, b0);
   const Lanes hb = Lanes::load(copies.h + b0);
   const Lanes hab = 0.5 * (ha + hb);
@@ -495,7 +493,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
                 auto chunk = [&](std::size_t j, std::uint32_t b0, int lanes)
                                  __attribute__((flatten)) {
                   const unsigned in_H = detail::chunk_geometry<Kernel, cohesive, cohesive_dWdh, D>(
-                      g, copied, n, xa, ha, c, b0, lanes);
+                      g, copied, xa, ha, c, b0, lanes);
                   mine += in_H;
                   if (in_H) terms_and_sums(j, b0);
                 };

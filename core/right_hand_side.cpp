@@ -51,21 +51,19 @@ class PairPhysics final : public RightHandSide<D> {
   void stress_and_heat(Particles<D>& p, const std::vector<Vec>& v) override {
     const bool grad_h = grad_h_active();
     if (this->params_.second_derivatives == SecondDerivatives::OnePass) {
-      if (grad_h)
-        one_pass<true>(p, v);
-      else
-        one_pass<false>(p, v);
-    } else {
       if (grad_h) {
-        gradients<true>(p, v);
-        rates<true>(p, v);  // with the dh/dx force in the same parallel region
+        one_pass<true>(p, v);
+        grad_h_force(p);  // a pass of its own: one_pass's finish gives Lambda
       } else {
-        gradients<false>(p, v);
-        rates<false>(p, v);
+        one_pass<false>(p, v);
       }
-      return;
+    } else if (grad_h) {
+      gradients<true>(p, v);
+      rates<true>(p, v);  // with the dh/dx force in the same parallel region
+    } else {
+      gradients<false>(p, v);
+      rates<false>(p, v);
     }
-    if (grad_h) grad_h_force(p);
   }
 
   double pair_virial(const Particles<D>& p,

@@ -612,33 +612,43 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
 }
 
 namespace detail {
+/// The copies a listed chunk pass reads (positions and masses: its chunks' F are recorded): they
+/// must be of n particles, with their padding.
+template <int D>
+inline const LaneArrays<D>& checked_chunk_copies(const LaneArrays<D>& copies) {
+  bool fits = copies.m.size() == copies.n + 4;
+  for (int d = 0; d < D; ++d) fits = fits && copies.x[d].size() == copies.n + 4;
+  if (!fits) throw std::logic_error("lane chunk pass: the copies lack x or m");
+  return copies;
+}
+
 /// The body of lane_listed_chunk_pass (for PairAccumulator::accumulate_fields): each thread
 /// takes the chunks it recorded, a's sums kept by b mod 4 and b's added by field as in the pilot
-/// pass. The terms are copied into it.
+/// pass, x_b and m_b from the padded copies (those of the pass that recorded the chunks, or of
+/// the same particles). The terms are copied into it.
 template <class Out, int D, class... Terms>
-auto listed_chunk_body(const ChunkLists& listed,
-                       const std::vector<Eigen::Matrix<double, D, 1>>& x,
-                       const std::vector<double>& m, const Terms&... terms) {
+auto listed_chunk_body(const ChunkLists& listed, const LaneArrays<D>& copies,
+                       const Terms&... terms) {
   static_assert(lane_pilot_available<Out, Terms...>, "Pilot terms with a lane form");
   using LaneOut = typename detail::LanesOf<Out>::type;
   constexpr std::size_t width = sizeof(LaneOut) / sizeof(Lanes);
   static_assert(width * sizeof(double) <= sizeof(Out), "the lane form of every field");
+  checked_chunk_copies(copies);
   // flatten: with std::apply's call out of line the loop ran 21 % more instructions
-  return [&listed, &x, &m, &terms...](int t, int, double* fields, std::size_t stride)
+  return [&listed, &copies, &terms...](int t, int, double* fields, std::size_t stride)
              __attribute__((flatten)) {
     const RecordVector<ListedChunk>& chunks = listed[t].value;
     if (chunks.empty()) return;
-    const std::size_t n = x.size();
-    const double* xs = reinterpret_cast<const double*>(x.data());
-    const double* ms = m.data();
+    const LanePointers<D> lanes(copies);
     const std::tuple<Terms...> local_terms{terms...};  // as in lane_neighbor_pass
     std::apply(
-        [&](const auto&... copies) {
+        [&](const auto&... term_copies) {
           LanePairSample<D> s;
-          s.n = n;
+          s.n = copies.n;
           s.r = s.w = s.dWdh = 0.0;
           LaneOut sums_a{};
           std::uint32_t current = chunks[0].a;
+          double xa[D];
           for (const ListedChunk& c : chunks) {
             if (c.a != current) {
               detail::add_first<width>(reinterpret_cast<const Lanes*>(&sums_a), current, fields,
@@ -647,11 +657,12 @@ auto listed_chunk_body(const ChunkLists& listed,
               current = c.a;
             }
             s.a = c.a;
-            s.ma = ms[c.a];
-            detail::set_offsets(s, xs, xs + D * c.a, ms, c.b0);
+            s.ma = lanes.m[c.a];
+            for (int d = 0; d < D; ++d) xa[d] = lanes.x[d][c.a];
+            detail::set_offsets(s, lanes, xa, c.b0);
             s.F = Lanes::load(c.factor);
             LaneOut terms_a{}, terms_b{};
-            detail::apply_lane_terms<PairRange::Pilot>(s, terms_a, terms_b, copies...);
+            detail::apply_lane_terms<PairRange::Pilot>(s, terms_a, terms_b, term_copies...);
             detail::add_chunk<width>(reinterpret_cast<const Lanes*>(&terms_a),
                                      reinterpret_cast<const Lanes*>(&terms_b), c.b0,
                                      reinterpret_cast<Lanes*>(&sums_a), fields, stride);
@@ -665,15 +676,14 @@ auto listed_chunk_body(const ChunkLists& listed,
 }  // namespace detail
 
 /// One pass of Pilot terms over the chunks lane_pilot_pass recorded, four pairs at a time with
-/// the recorded F (no distances, no kernel): each thread takes the chunks it recorded. No write
-/// windows: the list may have been rebuilt since, so each thread's sums span every particle.
+/// the recorded F (no distances, no kernel), x_b and m_b from the padded copies of the particles
+/// (LaneArrays): each thread takes the chunks it recorded. No write windows: the list may have
+/// been rebuilt since, so each thread's sums span every particle.
 template <class Out, int D, class Finish, class... Terms>
 void lane_listed_chunk_pass(PairAccumulator& acc, const ChunkLists& listed,
-                            const std::vector<Eigen::Matrix<double, D, 1>>& x,
-                            const std::vector<double>& m, Finish&& finish,
-                            const Terms&... terms) {
+                            const LaneArrays<D>& copies, Finish&& finish, const Terms&... terms) {
   acc.accumulate_fields<typename detail::Unpadded<Out>::type>(
-      x.size(), detail::listed_chunk_body<Out, D>(listed, x, m, terms...), finish);
+      copies.n, detail::listed_chunk_body<Out, D>(listed, copies, terms...), finish);
 }
 
 }  // namespace sphdrop

@@ -321,7 +321,7 @@ class PairPhysics final : public RightHandSide<D> {
     };
     if constexpr (kGradHForce) {
       const GradHForce<D> force = grad_h_force_term(p);
-      auto force_body = detail::listed_chunk_body<GradHForceOut, D>(pilot_chunks_, p.x, p.m, force);
+      auto force_body = detail::listed_chunk_body<GradHForceOut, D>(pilot_chunks_, lane_arrays_, force);
       auto force_finish = grad_h_force_finish(p);
       WithFieldPass<GradHForceOut, decltype(force_body), decltype(force_finish)> with_force{
           this->pairs_, force_body, force_finish};
@@ -443,7 +443,7 @@ class PairPhysics final : public RightHandSide<D> {
   /// The dh/dx force over the pilot pairs, a pass of its own (after one_pass).
   void grad_h_force(Particles<D>& p) {
     const GradHForce<D> force = grad_h_force_term(p);
-    lane_listed_chunk_pass<GradHForceOut>(this->pairs_, pilot_chunks_, p.x, p.m,
+    lane_listed_chunk_pass<GradHForceOut>(this->pairs_, pilot_chunks_, lane_arrays_,
                                           grad_h_force_finish(p), force);
   }
 

@@ -231,7 +231,9 @@ std::vector<double> grad_h_force(const Cloud<D>& c, bool lanes, int threads) {
   if (lanes) {
     ChunkLists chunks;
     lane_pilot_pass<Kernel, PilotOut>(acc, list, geo, &chunks, ignore, pilot);
-    lane_listed_chunk_pass<Out>(acc, chunks, c.x, c.m, keep, force);
+    LaneArrays<D> copies;
+    copies.set_positions_and_masses(c.x, c.m);
+    lane_listed_chunk_pass<Out>(acc, chunks, copies, keep, force);
   } else {
     PairLists pairs;
     neighbor_pass<Kernel, PilotOut>(acc, list, geo, PairRecord{&pairs}, ignore, pilot);
@@ -362,6 +364,16 @@ TEMPLATE_TEST_CASE_SIG("the lane passes read the same from the caller's padded c
   LaneArrays<D> without_h;
   without_h.set_positions_and_masses(cloud.x, cloud.m);
   CHECK_THROWS_AS(run(&without_h), std::logic_error);
+  // a pass over recorded chunks refuses copies without positions and masses
+  const std::vector<double> psi(n, 1.0);
+  const GradHForce<D> force{psi.data()};
+  PairAccumulator acc;
+  ChunkLists chunks;
+  auto ignore = [](std::size_t, const GradHForceSum<D>&) {};
+  CHECK_THROWS_AS(
+      lane_listed_chunk_pass<PassOutputs<GradHForceSum<D>>>(acc, chunks, LaneArrays<D>{}, ignore,
+                                                            force),
+      std::logic_error);
 }
 
 TEMPLATE_TEST_CASE_SIG("the lane passes do not depend on the listed pairs beyond the range",
@@ -470,15 +482,17 @@ std::pair<std::vector<double>, bool> pairs_and_chunks(const Cloud<D>& c, bool on
   lane_pilot_pass<Kernel, PilotOut>(acc, list, geo, &chunks, ignore, pilot);
   PairLists pairs;
   neighbor_pass<Kernel, PilotOut>(acc, list, geo, PairRecord{&pairs}, ignore, pilot);
+  LaneArrays<D> copies;
+  copies.set_positions_and_masses(c.x, c.m);
   if (one_region) {
-    auto body = detail::listed_chunk_body<Out, D>(chunks, c.x, c.m, other_force);
+    auto body = detail::listed_chunk_body<Out, D>(chunks, copies, other_force);
     WithFieldPass<Out, decltype(body), decltype(keep_chunks)> both{acc, body, keep_chunks};
     listed_pair_pass<PairRange::Pilot, Out>(both, ListedPairs{pairs}, c.x, c.m, keep_pairs,
                                             force);
   } else {
     listed_pair_pass<PairRange::Pilot, Out>(acc, ListedPairs{pairs}, c.x, c.m, keep_pairs,
                                             force);
-    lane_listed_chunk_pass<Out>(acc, chunks, c.x, c.m, keep_chunks, other_force);
+    lane_listed_chunk_pass<Out>(acc, chunks, copies, keep_chunks, other_force);
   }
   omp_set_num_threads(before);
   return {out, in_order};

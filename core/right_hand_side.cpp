@@ -48,7 +48,9 @@ class PairPhysics final : public RightHandSide<D> {
     for_each_item(n, LoopCost::few_operations, [&](std::size_t a) { update_thermo(p, a, U); });
   }
 
-  void stress_and_heat(Particles<D>& p, const std::vector<Vec>& v) override {
+  void stress_and_heat(Particles<D>& p, const std::vector<Vec>& v,
+                       const ClosingKick* kick) override {
+    kick_ = kick;
     const bool grad_h = grad_h_active();
     if (this->params_.second_derivatives == SecondDerivatives::OnePass) {
       if (grad_h) {
@@ -251,6 +253,15 @@ class PairPhysics final : public RightHandSide<D> {
     if (keeps_P()) P_[a] = p.p[a] / (p.rho[a] * p.rho[a]);
   }
 
+  /// The closing kick (if any) of particle a, whose rates are final.
+  void close(Particles<D>& p, std::size_t a) {
+    if (!kick_) return;
+    const double half = kick_->half_dt;
+    p.v[a] += half * p.acc[a];
+    p.U[a] += half * p.dUdt[a];
+    update_thermo(p, a, p.U);
+  }
+
   void size_thermo_outputs(std::size_t n) {
     this->bad_density_.resize(n);
     if (keeps_P()) P_.resize(n);
@@ -318,6 +329,7 @@ class PairPhysics final : public RightHandSide<D> {
       if (!symmetric)
         p.dUdt[a] += StressMomentumFlux<D>::asymmetric_work(p.rho[a], p.stress_over_rho2[a],
                                                             p.grad_v[a]);
+      if constexpr (!kGradHForce) close(p, a);  // else after the force's finish
     };
     if constexpr (kGradHForce) {
       const GradHForce<D> force = grad_h_force_term(p);
@@ -372,7 +384,12 @@ class PairPhysics final : public RightHandSide<D> {
     } else {
       using Out = PassOutputs<Rates<D>>;
       short_pair_pass<Out>(
-          this->pairs_, p, false, [&](std::size_t a, const Out& s) { add_rates(a, s); }, pressure,
+          this->pairs_, p, false,
+          [&](std::size_t a, const Out& s) {
+            add_rates(a, s);
+            close(p, a);
+          },
+          pressure,
           viscosity, conduction);
     }
   }
@@ -433,10 +450,12 @@ class PairPhysics final : public RightHandSide<D> {
     for (std::size_t a = 0; a < n; ++a) psi_[a] = s * (lambda_h_[a] - mean) / p.rho_pilot[a];
     return GradHForce<D>{psi_.data()};
   }
+  /// The dh/dx force's finish, the last of an evaluation: it closes the particle.
   auto grad_h_force_finish(Particles<D>& p) {
-    return [&p](std::size_t a, const GradHForceSum<D>& sum) {
+    return [this, &p](std::size_t a, const GradHForceSum<D>& sum) {
       const double inv_m = 1.0 / p.m[a];
       for (int d = 0; d < D; ++d) p.acc[a][d] += sum.force[d] * inv_m;
+      close(p, a);
     };
   }
 
@@ -452,6 +471,7 @@ class PairPhysics final : public RightHandSide<D> {
   AdaptiveKernel adke_;
   // grad-h state of the current evaluation
   LaneArrays<D> lane_arrays_;  // x, h and m for the lane passes, set by densities
+  const ClosingKick* kick_ = nullptr;  // of the current stress_and_heat
   ChunkLists pilot_chunks_;  // the pilot pass's chunks of pairs within h0 with F(r, h0)
   ScalarLists short_dwdh_;  // dW/dh of the short pairs
   PairMarks short_marks_;   // or only marks for them (kernel.pair_records: marked)

@@ -17,6 +17,12 @@
 
 namespace sphdrop {
 
+/// The closing half kick of a kick-drift-kick step, v += half_dt acc and U += half_dt dUdt of
+/// the particles themselves, then T and p at the new U (as RightHandSide::thermo).
+struct ClosingKick {
+  double half_dt;
+};
+
 template <int D>
 class RightHandSide {
  public:
@@ -36,8 +42,11 @@ class RightHandSide {
   /// T and p from U at the current densities; flags bad densities.
   virtual void thermo(Particles<D>& p, const std::vector<double>& U) = 0;
   /// After densities() with U: velocity and temperature gradients, stress and heat flux, and
-  /// their rates added to acc and dUdt.
-  virtual void stress_and_heat(Particles<D>& p, const std::vector<Vec>& v) = 0;
+  /// their rates added to acc and dUdt. With a kick, each particle takes it as soon as its rates
+  /// are final, in the rates pass's parallel finish, by the thread that finished them (the
+  /// result is that of the same loop after the pass).
+  virtual void stress_and_heat(Particles<D>& p, const std::vector<Vec>& v,
+                               const ClosingKick* kick) = 0;
   /// Virial sum over a with in_region[a] of sum_b r_ab . F_ab (see Simulation::pair_virial).
   virtual double pair_virial(const Particles<D>& p,
                              const std::vector<unsigned char>& in_region) const = 0;

@@ -58,10 +58,12 @@ void Simulation<D>::compute_thermo(const std::vector<double>& U) {
 }
 
 template <int D>
-void Simulation<D>::evaluate(const std::vector<Vec>& v, const std::vector<double>& U) {
+void Simulation<D>::evaluate(const std::vector<Vec>& v, const std::vector<double>& U,
+                             const ClosingKick* kick) {
   rhs_->densities(p_, v, &U);  // with T and p
   record_density_failure();
-  rhs_->stress_and_heat(p_, v);
+  rhs_->stress_and_heat(p_, v, kick);
+  if (kick) record_density_failure();  // of T and p at the kicked U
 }
 
 // ---- set-up ------------------------------------------------------------------------------
@@ -103,12 +105,10 @@ void Simulation<D>::step_kick_drift_kick() {
     v_pred_[a] = p_.v[a] + half * p_.acc[a];
     U_pred_[a] = p_.U[a] + half * p_.dUdt[a];
   });
-  evaluate(v_pred_, U_pred_);
-  for_each_item(n, LoopCost::few_operations, [&](std::size_t a) {
-    p_.v[a] += half * p_.acc[a];
-    p_.U[a] += half * p_.dUdt[a];
-  });
-  compute_thermo(p_.U);  // T and p of the final state (densities are at x_{n+1} already)
+  // the second half kick, and T and p of the final state (the densities are at x_{n+1}
+  // already), particle by particle in the rates pass's parallel finish
+  const ClosingKick kick{half};
+  evaluate(v_pred_, U_pred_, &kick);
 }
 
 template <int D>

@@ -79,7 +79,10 @@ class Simulation {
   std::optional<NumericalFailure> check_health() const;
 
  private:
-  void evaluate(const std::vector<Vec>& v, const std::vector<double>& U);
+  /// The rates at x with v and U; with a kick, each particle then takes the closing half kick
+  /// and gets T and p at its new U (RightHandSide::ClosingKick).
+  void evaluate(const std::vector<Vec>& v, const std::vector<double>& U,
+                const ClosingKick* kick = nullptr);
   void compute_densities() { rhs_->densities(p_, p_.v, nullptr); }
   void compute_thermo(const std::vector<double>& U);
   void record_density_failure();

@@ -11,7 +11,7 @@ sphdrop_add_test(test_core_analysis SOURCES analysis/test_analysis.cpp analysis/
 sphdrop_add_test(test_core_run SOURCES run/test_run_driver.cpp run/test_work_estimate.cpp io/test_checkpoint.cpp
   io/test_fields.cpp io/test_energy_table.cpp io/test_atomic_file.cpp io/test_vtp.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_scenarios SOURCES test_scenarios.cpp test_diagnostics.cpp test_pair_loop.cpp
-  test_lane_pair_pass.cpp test_record_vector.cpp LIBS sphdrop_core LABELS core)
+  test_lane_pair_pass.cpp test_record_vector.cpp test_right_hand_side.cpp LIBS sphdrop_core LABELS core)
 # the lane primitives with the engine's instruction set, and without any (their portable code)
 sphdrop_add_test(test_core_lanes SOURCES test_lanes.cpp LIBS sphdrop_core LABELS core)
 sphdrop_add_test(test_core_lanes_generic SOURCES test_lanes.cpp LABELS core)

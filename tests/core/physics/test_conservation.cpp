@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
 using namespace sphdrop;
@@ -148,6 +149,43 @@ TEST_CASE("a blow-up stops with the particle, step and reason", "[failure]") {
     CHECK(std::string(e.what()).find("step") != std::string::npos);
   }
   CHECK(failed);
+}
+
+TEST_CASE("the health check names the first particle with each kind of problem",
+          "[failure]") {
+  auto sim = paper_lattice(paper_params(3, 0.9, 0.6), 10);
+  sim->step();
+  REQUIRE_FALSE(sim->check_health());
+  static constexpr double inf = std::numeric_limits<double>::infinity();
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Case {
+    const char* what;
+    void (*spoil)(Particles<2>&, std::size_t);
+  };
+  const Case cases[] = {
+      {"not finite", [](Particles<2>& p, std::size_t a) { p.x[a][1] = inf; }},
+      {"not finite", [](Particles<2>& p, std::size_t a) { p.v[a][0] = nan; }},
+      {"not finite", [](Particles<2>& p, std::size_t a) { p.U[a] = -inf; }},
+      {"temperature became negative", [](Particles<2>& p, std::size_t a) { p.T[a] = -1e-9; }},
+      {"temperature became negative", [](Particles<2>& p, std::size_t a) { p.T[a] = nan; }},
+      {"reached the limit", [](Particles<2>& p, std::size_t a) { p.rho[a] = 2.0; }},
+      {"smoothing length collapsed", [](Particles<2>& p, std::size_t a) { p.h[a] = 0.0; }},
+  };
+  const Particles<2> clean = sim->particles();
+  for (const Case& c : cases) {
+    for (const std::size_t a : {std::size_t{0}, std::size_t{37}, std::size_t{99}}) {
+      sim->mutable_particles() = clean;
+      c.spoil(sim->mutable_particles(), a);
+      if (a < 99) c.spoil(sim->mutable_particles(), 99);  // a later one is not reported
+      const auto failure = sim->check_health();
+      INFO(c.what << ", particle " << a);
+      REQUIRE(failure);
+      CHECK(failure->particle_id == clean.id[a]);
+      CHECK(failure->reason.find(c.what) != std::string::npos);
+    }
+  }
+  sim->mutable_particles() = clean;
+  CHECK_FALSE(sim->check_health());
 }
 
 TEST_CASE("every kernel conserves momentum and energy and keeps the square's symmetry",

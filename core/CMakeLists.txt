@@ -23,6 +23,7 @@ add_library(sphdrop_core
   analysis/oscillation_fit.cpp
   analysis/statistics.cpp
   simulation.cpp
+  parallel.cpp
 )
 target_link_libraries(sphdrop_core PUBLIC sphdrop_options Eigen3::Eigen nlohmann_json::nlohmann_json
   OpenMP::OpenMP_CXX Threads::Threads)

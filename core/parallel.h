@@ -46,6 +46,13 @@ void for_each_item(std::size_t n, LoopCost cost, F&& f) {
   for (std::size_t a = 0; a < n; ++a) f(a);
 }
 
+/// The cores this process may run on (its CPU affinity; at least 1).
+int available_cores();
+
+/// Whether the calling thread's OpenMP team leaves one of this process's cores free, so that a
+/// helper thread beside its parallel regions (a frame's drawing) takes no core from the team.
+inline bool core_beside_team() { return omp_get_max_threads() < available_cores(); }
+
 /// A per-thread object on its own cache line. Containers that threads fill concurrently must
 /// not share the line holding their end pointers: with the vectors' headers side by side, every
 /// push_back of one thread invalidates the other's line (measured: 30 % of the run time).

@@ -1,5 +1,7 @@
 #include "render/frame_sink.h"
 
+#include "core/parallel.h"
+
 #include "render/font.h"
 #include "render/frame_writer.h"
 #include "render/movie.h"
@@ -65,6 +67,14 @@ class PngFrameSink final : public FrameSink {
     if (!thread_.joinable()) thread_ = std::thread(&PngFrameSink::draw_frames, this);
     lock.unlock();
     changed_.notify_all();
+    // With the run's threads on every core, the drawing thread would take a core from one of
+    // them, and the other would wait for it at the next barrier: the run waits for the frame
+    // instead (130 paper frames on 2 threads and 2 cores: 1.2 s beside the run, 0.9 s waited
+    // for). An error is still thrown by the next call.
+    if (!core_beside_team()) {
+      lock.lock();
+      changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || error_; });
+    }
   }
 
   void finish(const std::filesystem::path& out_dir) override {

@@ -1,7 +1,8 @@
 // The run driver's frame hook: PNG frames into OUT/frames/ while a run goes, energy.png and
 // shape.png (and movie.mp4) into OUT/ when it ends. Frames are painted on the sink's own thread from a copy of
 // the frame data, so the simulation does not wait for them (at most two frames queue up; a
-// third frame() waits for the drawing thread).
+// third frame() waits for the drawing thread) where a core is free beside the run's OpenMP
+// threads; where they take every core, frame() waits until its frame is written.
 #pragma once
 
 #include "core/config/run_config.h"
@@ -23,8 +24,9 @@ long frame_index(long step, long frame_every);
 /// nullptr when output.frames is false. Checks the frame options and loads the font now (throws
 /// std::invalid_argument naming the key / std::runtime_error).
 ///
-/// Threads: frame() copies the frame and returns; a drawing thread, started at the first
-/// frame, owns the OSMesa context and writes the files in order. An error there is thrown by
+/// Threads: frame() copies the frame and returns (once the frame is written when the calling
+/// thread's OpenMP team takes every core of the process: core_beside_team()); a drawing thread,
+/// started at the first frame, owns the OSMesa context and writes the files in order. An error there is thrown by
 /// the next frame() or by finish(), which also waits for every queued frame. Destroying the
 /// sink (a stopped or failed run) writes the frames already queued, then ends the thread.
 std::unique_ptr<FrameSink> make_frame_sink(const RunConfig& config);

@@ -3,11 +3,14 @@
 
 #include "render/frame_writer.h"
 #include "render/png_io.h"
+#include "core/parallel.h"
 #include "support.h"
 
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+
+#include <omp.h>
 
 using namespace sphdrop;
 
@@ -116,6 +119,30 @@ TEST_CASE("frames are drawn on the sink's own thread from copies", "[sink]") {
   // The run's kernel settings are captioned on the right of the title band.
   const auto a = render::read_png(out / "frames" / "frame_00000.png").image;
   CHECK(test::ink(a, {100, 0, 100, 25}, render::kWhite).count > 20);
+}
+
+TEST_CASE("with the run's threads on every core, frame() returns once its frame is written",
+          "[sink]") {
+  const auto out = test::scratch_dir("sink_waits");
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(available_cores());
+  REQUIRE_FALSE(core_beside_team());
+  {
+    auto sink = render::make_frame_sink(config_with({"output.frame_every=100",
+                                                     "output.frame.width=160",
+                                                     "output.frame.height=160"}));
+    for (long step = 0; step <= 300; step += 100) {
+      sink->frame(test::synthetic_drop(10, 1.0, step * 0.005, step), out);
+      CHECK(std::filesystem::exists(out / "frames" / render::frame_file_name(step / 100)));
+    }
+  }
+  omp_set_num_threads(available_cores() + 1);
+  CHECK_FALSE(core_beside_team());
+  if (available_cores() > 1) {
+    omp_set_num_threads(available_cores() - 1);
+    CHECK(core_beside_team());
+  }
+  omp_set_num_threads(before);
 }
 
 TEST_CASE("a frame that fails on the drawing thread is reported by the next call", "[sink]") {

@@ -4,7 +4,7 @@
 // of consecutive indices, 6.6 on average, the same at step 60,000 as at the start
 // (bench/experiments/neighbor_runs.cpp). Up to four consecutive neighbours b0 .. b0 + 3 of a
 // run (a chunk) are one SIMD vector of each per-particle array (x, h and m from padded copies,
-// LaneArrays, in the density and pilot passes; velocities with a shuffle), and, with each
+// LaneArrays, in the density, pilot and chunk passes; velocities with a shuffle), and, with each
 // thread's sums stored by field (PairAccumulator::accumulate_fields), their four sums are one
 // vector read, added and written: no gather and no scatter. So the kernels and the terms of a pass run over chunks,
 // lanes past a run's end or outside the range masked to zero. The density pass takes each chunk

@@ -66,6 +66,7 @@ class PairPhysics final : public RightHandSide<D> {
       gradients<false>(p, v);
       rates<false>(p, v);
     }
+    kick_ = nullptr;
   }
 
   double pair_virial(const Particles<D>& p,
@@ -333,7 +334,8 @@ class PairPhysics final : public RightHandSide<D> {
     };
     if constexpr (kGradHForce) {
       const GradHForce<D> force = grad_h_force_term(p);
-      auto force_body = detail::listed_chunk_body<GradHForceOut, D>(pilot_chunks_, lane_arrays_, force);
+      auto force_body =
+          detail::listed_chunk_body<GradHForceOut, D>(pilot_chunks_, lane_arrays_, force);
       auto force_finish = grad_h_force_finish(p);
       WithFieldPass<GradHForceOut, decltype(force_body), decltype(force_finish)> with_force{
           this->pairs_, force_body, force_finish};
@@ -470,7 +472,7 @@ class PairPhysics final : public RightHandSide<D> {
   double density_limit_;  // the EOS's, once (van der Waals: 1/b, a division each particle)
   AdaptiveKernel adke_;
   // grad-h state of the current evaluation
-  LaneArrays<D> lane_arrays_;  // x, h and m for the lane passes, set by densities
+  LaneArrays<D> lane_arrays_;  // x, h and m for the lane passes (and x, m for grad_h's force)
   const ClosingKick* kick_ = nullptr;  // of the current stress_and_heat
   ChunkLists pilot_chunks_;  // the pilot pass's chunks of pairs within h0 with F(r, h0)
   ScalarLists short_dwdh_;  // dW/dh of the short pairs

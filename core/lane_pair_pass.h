@@ -37,10 +37,10 @@
 
 namespace sphdrop {
 
-/// The positions (by component), smoothing lengths and masses that the density and pilot passes
-/// read four at a time, copied into arrays padded with copies of the last particle, so that the
-/// four lanes at any b0 < n are one unaligned load each: no shuffles of interleaved components,
-/// no test of the array's end (load_lanes). In a hand-written density pass, reading them as
+/// The positions (by component), smoothing lengths and masses that the density, pilot and chunk
+/// passes read four at a time, copied into arrays padded with copies of the last particle, so
+/// that the four lanes at any b0 < n are one unaligned load each: no shuffles of interleaved
+/// components, no test of the array's end (load_lanes). In a hand-written density pass, reading them as
 /// load_lanes does cost a third of its time (bench/experiments/avx512_density.cpp). The same
 /// for the velocities gained nothing.
 template <int D>
@@ -55,6 +55,12 @@ struct LaneArrays {
     copy(ms, m);
   }
   void set_smoothing_lengths(const std::vector<double>& hs) { copy(hs, h); }
+  /// Whether x and m are set, padded (and h, if `with_h`), for the n particles they were set from.
+  bool holds_copies(bool with_h) const {
+    bool held = m.size() == padded() && (!with_h || h.size() == padded());
+    for (int d = 0; d < D; ++d) held = held && x[d].size() == padded();
+    return held;
+  }
 
  private:
   std::size_t padded() const { return n + 4; }
@@ -212,10 +218,8 @@ inline Lanes set_offsets(LanePairSample<D>& s, const LanePointers<D>& copies, co
 template <int D>
 inline const LaneArrays<D>& lane_arrays(const PairGeometry<D>& geo, LaneArrays<D>& own) {
   if (geo.lanes) {
-    const std::size_t padded = geo.x.size() + 4;
-    bool fits = geo.lanes->n == geo.x.size() && geo.lanes->m.size() == padded;
-    for (int d = 0; d < D; ++d) fits = fits && geo.lanes->x[d].size() == padded;
-    if (!fits) throw std::logic_error("lane pass: the copies are not of these particles");
+    if (geo.lanes->n != geo.x.size() || !geo.lanes->holds_copies(false))
+      throw std::logic_error("lane pass: the copies are not of these particles");
     return *geo.lanes;
   }
   own.set_positions_and_masses(geo.x, geo.m);
@@ -391,7 +395,7 @@ PassCounts lane_neighbor_pass(PairAccumulator& acc, const NeighborList<D>& list,
   const std::size_t n = geo.x.size();
   LaneArrays<D> own;
   const LaneArrays<D>& arrays = detail::lane_arrays(geo, own);
-  if (arrays.h.size() != n + 4) throw std::logic_error("lane_neighbor_pass: no copies of h");
+  if (!arrays.holds_copies(true)) throw std::logic_error("lane_neighbor_pass: no copies of h");
   PairLists* const record_pairs = detail::recorded_pairs(record);
   ScalarLists* const record_h_derivatives = detail::recorded_h_derivatives(record);
   PairMarks* const record_marks = detail::recorded_marks(record);
@@ -612,16 +616,6 @@ void lane_pilot_pass(PairAccumulator& acc, const NeighborList<D>& list,
 }
 
 namespace detail {
-/// The copies a listed chunk pass reads (positions and masses: its chunks' F are recorded): they
-/// must be of n particles, with their padding.
-template <int D>
-inline const LaneArrays<D>& checked_chunk_copies(const LaneArrays<D>& copies) {
-  bool fits = copies.m.size() == copies.n + 4;
-  for (int d = 0; d < D; ++d) fits = fits && copies.x[d].size() == copies.n + 4;
-  if (!fits) throw std::logic_error("lane chunk pass: the copies lack x or m");
-  return copies;
-}
-
 /// The body of lane_listed_chunk_pass (for PairAccumulator::accumulate_fields): each thread
 /// takes the chunks it recorded, a's sums kept by b mod 4 and b's added by field as in the pilot
 /// pass, x_b and m_b from the padded copies (those of the pass that recorded the chunks, or of
@@ -633,7 +627,8 @@ auto listed_chunk_body(const ChunkLists& listed, const LaneArrays<D>& copies,
   using LaneOut = typename detail::LanesOf<Out>::type;
   constexpr std::size_t width = sizeof(LaneOut) / sizeof(Lanes);
   static_assert(width * sizeof(double) <= sizeof(Out), "the lane form of every field");
-  checked_chunk_copies(copies);
+  if (!copies.holds_copies(false))  // x and m: the chunks' F are recorded
+    throw std::logic_error("lane chunk pass: the copies lack x or m");
   // flatten: with std::apply's call out of line the loop ran 21 % more instructions
   return [&listed, &copies, &terms...](int t, int, double* fields, std::size_t stride)
              __attribute__((flatten)) {

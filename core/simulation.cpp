@@ -153,20 +153,23 @@ template <int D>
 std::optional<NumericalFailure> Simulation<D>::check_health() const {
   const std::size_t n = p_.size();
   const double h_floor = 1e-6 * params_.h0, rho_limit = density_limit();
-  // a branch-free screen of every particle first: 0 x is 0 for a finite x and NaN for an
-  // infinite or NaN one, so the sum is 0 exactly when all are finite
-  bool healthy = true;
-  for (std::size_t a = 0; a < n; ++a) {
+  // branch-free, so that the screen of every particle vectorises: 0 x is 0 for a finite x and
+  // NaN for an infinite or NaN one, so the sum is 0 exactly when all are finite
+  auto finite = [&](std::size_t a) {
     double zero = 0.0 * p_.U[a];
     for (int d = 0; d < D; ++d) zero += 0.0 * p_.x[a][d] + 0.0 * p_.v[a][d];
-    healthy &= (zero == 0.0) & (p_.T[a] >= 0.0) & (p_.rho[a] < rho_limit) & (p_.h[a] > h_floor);
-  }
-  if (healthy) return std::nullopt;
-  for (std::size_t a = 0; a < n; ++a) {
-    const bool finite = p_.x[a].allFinite() && p_.v[a].allFinite() && std::isfinite(p_.U[a]);
-    if (finite && p_.T[a] >= 0.0 && p_.rho[a] < rho_limit && p_.h[a] > h_floor) continue;
+    return zero == 0.0;
+  };
+  auto healthy = [&](std::size_t a) {
+    return finite(a) & (p_.T[a] >= 0.0) & (p_.rho[a] < rho_limit) & (p_.h[a] > h_floor);
+  };
+  bool all_healthy = true;
+  for (std::size_t a = 0; a < n; ++a) all_healthy &= healthy(a);
+  if (all_healthy) return std::nullopt;
+  for (std::size_t a = 0; a < n; ++a) {  // the first one that is not, and why
+    if (healthy(a)) continue;
     std::ostringstream why;
-    if (!finite)
+    if (!finite(a))
       why << "position, velocity or energy is not finite";
     else if (!(p_.T[a] >= 0.0))
       why << "temperature became negative (T = " << p_.T[a] << ", rho = " << p_.rho[a] << ")";

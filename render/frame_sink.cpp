@@ -73,14 +73,14 @@ class PngFrameSink final : public FrameSink {
     // for). An error is still thrown by the next call.
     if (!core_beside_team()) {
       lock.lock();
-      changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || error_; });
+      wait_until_drawn(lock);
     }
   }
 
   void finish(const std::filesystem::path& out_dir) override {
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || error_; });
+      wait_until_drawn(lock);
       rethrow_locked();
     }
     if (!font_) font_.emplace();
@@ -115,6 +115,11 @@ class PngFrameSink final : public FrameSink {
     std::filesystem::path out_dir;
     long index;
   };
+
+  /// Until every queued frame is written, or drawing failed (lock held).
+  void wait_until_drawn(std::unique_lock<std::mutex>& lock) {
+    changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || error_; });
+  }
 
   void rethrow_locked() {
     if (error_) std::rethrow_exception(error_);

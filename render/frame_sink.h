@@ -26,8 +26,8 @@ long frame_index(long step, long frame_every);
 ///
 /// Threads: frame() copies the frame and returns (once the frame is written when the calling
 /// thread's OpenMP team takes every core of the process: core_beside_team()); a drawing thread,
-/// started at the first frame, owns the OSMesa context and writes the files in order. An error there is thrown by
-/// the next frame() or by finish(), which also waits for every queued frame. Destroying the
+/// started at the first frame, owns the OSMesa context and writes the files in order. An error
+/// there is thrown by the next frame() or by finish(), which also waits for every queued frame. Destroying the
 /// sink (a stopped or failed run) writes the frames already queued, then ends the thread.
 std::unique_ptr<FrameSink> make_frame_sink(const RunConfig& config);
 

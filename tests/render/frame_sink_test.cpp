@@ -1,9 +1,9 @@
 // The run driver's hook: frames named by step / frame_every into OUT/frames, plots at finish.
 #include "render/frame_sink.h"
 
+#include "core/parallel.h"
 #include "render/frame_writer.h"
 #include "render/png_io.h"
-#include "core/parallel.h"
 #include "support.h"
 
 #include <catch2/catch.hpp>
